@@ -1,0 +1,50 @@
+# lcerl: Late-start Clustering Evolutionary RL as a distributed actor-learner service over DDS.
+cmake_minimum_required(VERSION 3.25)
+project(lcerl VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# -march=native by default: the learner's GEMMs are the hot path (docs/performance.md).
+# LCERL_PORTABLE=ON builds binaries that run on any x86-64 (e.g. for a heterogeneous worker fleet).
+option(LCERL_PORTABLE "Build without -march=native" OFF)
+if(NOT LCERL_PORTABLE)
+  add_compile_options(-march=native)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(mujoco REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(GTest REQUIRED)
+
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+# Sources include each other as "common/util/status.h", "learner/td3.h", ... from the repository root,
+# and generated code as "idl/<Name>.h" from the build tree.
+include_directories(${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+
+enable_testing()
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(learner)
+add_subdirectory(rollout_worker)
+add_subdirectory(coordinator)
+add_subdirectory(deploy)
+add_subdirectory(tests)

@@ -1,0 +1,1 @@
+# env: owned by its issue

@@ -1,0 +1,1 @@
+# nn: owned by its issue

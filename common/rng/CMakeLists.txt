@@ -1,0 +1,1 @@
+add_library(lcerl_rng STATIC rng.cc)

@@ -1,0 +1,35 @@
+#include "common/util/log.h"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <memory>
+
+namespace lcerl {
+
+std::string DefaultProcessId() {
+  char host[256] = {0};
+  if (gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
+  return std::string(host) + "-" + std::to_string(getpid());
+}
+
+Status InitLogging(std::string_view role, std::string_view level, std::string_view id) {
+  spdlog::level::level_enum lvl;
+  if (level == "trace") lvl = spdlog::level::trace;
+  else if (level == "debug") lvl = spdlog::level::debug;
+  else if (level == "info") lvl = spdlog::level::info;
+  else if (level == "warn") lvl = spdlog::level::warn;
+  else if (level == "error") lvl = spdlog::level::err;
+  else return Status::InvalidArgument("--log-level: '" + std::string(level) +
+                                      "' is not one of trace|debug|info|warn|error");
+  const std::string who = std::string(role) + ":" + (id.empty() ? DefaultProcessId() : std::string(id));
+  auto logger = spdlog::stderr_color_mt("lcerl-" + who);
+  logger->set_pattern("%Y-%m-%d %H:%M:%S.%e %^%-5l%$ [" + who + "] %v");
+  logger->set_level(lvl);
+  logger->flush_on(spdlog::level::warn);
+  spdlog::set_default_logger(std::move(logger));
+  return Status::OK();
+}
+
+}  // namespace lcerl

@@ -1,0 +1,61 @@
+#include "common/util/args.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace lcerl {
+namespace {
+
+Status ParseVec(ArgParser& p, std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  return p.Parse(static_cast<int>(argv.size()), argv.data(), 0);
+}
+
+TEST(ArgParserTest, ParsesFlagsPositionalsAndRepeats) {
+  ArgParser p("prog", "test");
+  std::string topic, config;
+  int64_t steps = 5;
+  bool json = false;
+  std::vector<std::string> sets;
+  p.AddPositional("TOPIC", &topic, "a topic");
+  p.AddString("config", &config, "config file");
+  p.AddInt("steps", &steps, "steps");
+  p.AddBool("json", &json, "json");
+  p.AddRepeated("set", &sets, "override");
+  ASSERT_TRUE(ParseVec(p, {"lcerl/weights", "--config=a.pbtxt", "--steps", "12", "--json", "--set", "x=1",
+                           "--set", "y=2"})
+                  .ok());
+  EXPECT_EQ(topic, "lcerl/weights");
+  EXPECT_EQ(config, "a.pbtxt");
+  EXPECT_EQ(steps, 12);
+  EXPECT_TRUE(json);
+  EXPECT_EQ(sets, (std::vector<std::string>{"x=1", "y=2"}));
+}
+
+TEST(ArgParserTest, ErrorsNameTheFlag) {
+  ArgParser p("prog", "test");
+  int64_t steps = 0;
+  p.AddInt("steps", &steps, "steps");
+  Status s = ParseVec(p, {"--steps", "abc"});
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("--steps"), std::string::npos);
+  Status unknown = ParseVec(p, {"--nope"});
+  EXPECT_NE(unknown.message().find("--nope"), std::string::npos);
+  Status missing = ParseVec(p, {"--steps"});
+  EXPECT_NE(missing.message().find("needs a value"), std::string::npos);
+}
+
+TEST(ArgParserTest, MissingRequiredPositionalAndHelp) {
+  ArgParser p("prog", "test");
+  std::string topic;
+  p.AddPositional("TOPIC", &topic, "a topic");
+  EXPECT_FALSE(ParseVec(p, {}).ok());
+  ASSERT_TRUE(ParseVec(p, {"--help"}).ok());
+  EXPECT_TRUE(p.help_requested());
+  EXPECT_NE(p.Help().find("TOPIC"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lcerl
