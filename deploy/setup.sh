@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs lcerl's Debian 12 dependencies (idempotent; as root or through sudo), then configures and builds
+# everything into build/. Shared first half of deploy/quickstart.sh and deploy/test.sh.
+#   LCERL_PORTABLE=1 deploy/setup.sh    build without -march=native
+#   LCERL_BUILD_DIR=/tmp/b deploy/setup.sh
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="${LCERL_BUILD_DIR:-$repo/build}"
+
+# The design card's packages, plus what a bare Debian 12 lacks to build: cmake, g++, a Java runtime (fastddsgen).
+packages=(
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libeigen3-dev libmujoco-dev libprotobuf-dev protobuf-compiler
+  libspdlog-dev libgtest-dev
+  cmake g++ make default-jre-headless
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo=""
+  if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all Debian packages present" >&2
+fi
+
+portable=OFF
+[[ "${LCERL_PORTABLE:-0}" == 1 ]] && portable=ON
+cmake -S "$repo" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DLCERL_PORTABLE="$portable"
+cmake --build "$build_dir" -j "$(nproc)"
