@@ -1,0 +1,187 @@
+#include "learner/embedded_trainer.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "common/nn/actor_file.h"
+#include "common/rng/rng.h"
+#include "learner/replay_buffer.h"
+
+namespace lcerl::learner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+Status ValidateOptions(const TrainerOptions& o) {
+  if (o.total_steps <= 0) return Status::InvalidArgument("total_steps must be positive");
+  if (o.start_steps < 0) return Status::InvalidArgument("start_steps must not be negative");
+  if (o.eval_interval <= 0) return Status::InvalidArgument("eval_interval must be positive");
+  if (o.eval_episodes <= 0) return Status::InvalidArgument("eval_episodes must be positive");
+  if (o.replay_capacity <= 0) return Status::InvalidArgument("replay_capacity must be positive");
+  if (o.exploration_noise < 0) return Status::InvalidArgument("exploration_noise must not be negative");
+  if (o.td3.batch_size <= 0) return Status::InvalidArgument("td3.batch_size must be positive");
+  if (o.td3.policy_delay <= 0) return Status::InvalidArgument("td3.policy_delay must be positive");
+  if (o.td3.threads < 1 || o.td3.threads > 2) return Status::InvalidArgument("threads must be 1 or 2");
+  return Status::OK();
+}
+
+StatusOr<std::unique_ptr<env::Env>> MakeTaskEnv(const TrainerOptions& o) {
+  if (o.env_factory) return o.env_factory();
+  return env::MakeEnv(o.task, o.task_options);
+}
+
+std::string FormatDuration(double seconds) {
+  const int64_t s = static_cast<int64_t>(std::max(0.0, seconds));
+  char text[32];
+  std::snprintf(text, sizeof(text), "%lldh%02lldm%02llds", static_cast<long long>(s / 3600),
+                static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
+  return text;
+}
+
+}  // namespace
+
+Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, TrainerResult* result) {
+  if (Status valid = ValidateOptions(options); !valid.ok()) return valid;
+  auto train_env_or = MakeTaskEnv(options);
+  if (!train_env_or.ok()) return train_env_or.status();
+  auto eval_env_or = MakeTaskEnv(options);
+  if (!eval_env_or.ok()) return eval_env_or.status();
+  env::Env& train_env = **train_env_or;
+  env::Env& eval_env = **eval_env_or;
+  const env::TaskSpec& spec = train_env.spec();
+  const int obs_dim = spec.obs_dim, act_dim = spec.action_dim;
+
+  // The actor's tanh scale is one number (sfujim's max_action = high[0]): insist that the bounds allow it.
+  const double max_action = spec.action_high.at(0);
+  for (int i = 0; i < act_dim; ++i) {
+    if (spec.action_high[i] != max_action || spec.action_low[i] != -max_action) {
+      return Status::InvalidArgument(spec.name + ": action bounds are not symmetric and equal in every dimension");
+    }
+  }
+
+  Td3Options td3_options = options.td3;
+  if (options.algorithm == Algorithm::kDdpg) {
+    Td3Options ddpg = Td3Options::Ddpg(obs_dim, act_dim, static_cast<float>(max_action), options.seed);
+    td3_options.num_critics = ddpg.num_critics;
+    td3_options.policy_noise = ddpg.policy_noise;
+    td3_options.noise_clip = ddpg.noise_clip;
+    td3_options.policy_delay = ddpg.policy_delay;
+  }
+  td3_options.obs_dim = obs_dim;
+  td3_options.act_dim = act_dim;
+  td3_options.max_action = static_cast<float>(max_action);
+  td3_options.seed = options.seed;
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) return Status::IOError(out_dir + ": cannot create directory: " + ec.message());
+  const std::string curve_path = out_dir + "/curve.csv";
+  std::FILE* curve = std::fopen(curve_path.c_str(), "w");
+  if (curve == nullptr) return Status::IOError(curve_path + ": cannot open for writing");
+  std::fprintf(curve,
+               "counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,best_archive_return_mean,"
+               "best_archive_return_std\n");
+
+  Td3 td3(td3_options);
+  ReplayBuffer buffer(std::min(options.replay_capacity, std::max<int64_t>(options.total_steps, 1)), obs_dim, act_dim);
+  Rng reset_rng = Rng::Stream(options.seed, "env-reset");
+  Rng random_action_rng = Rng::Stream(options.seed, "random-actions");
+  Rng exploration_rng = Rng::Stream(options.seed, "exploration");
+  const Policy greedy = [&td3](const float* obs, float* action) { td3.Act(obs, action); };
+  const uint64_t eval_seed = options.seed + options.eval_seed_offset;
+
+  const Clock::time_point start = Clock::now();
+  auto seconds_since_start = [&start] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  EvalResult last_eval;
+  auto evaluate = [&](int64_t counted) {
+    last_eval = EvaluatePolicy(eval_env, greedy, eval_seed, options.eval_episodes);
+    // Evaluation episodes are neither counted nor stored (spec): total env steps = counted steps here.
+    std::fprintf(curve, "%lld,%lld,%.17g,%.17g,%.17g,,\n", static_cast<long long>(counted),
+                 static_cast<long long>(counted), seconds_since_start(), last_eval.return_mean, last_eval.return_std);
+    std::fflush(curve);
+  };
+
+  std::vector<double> obs(obs_dim), next_obs(obs_dim), action(act_dim);
+  std::vector<float> obs_f(obs_dim), next_obs_f(obs_dim), action_f(act_dim);
+  train_env.Reset(reset_rng, obs.data());
+  for (int i = 0; i < obs_dim; ++i) obs_f[i] = static_cast<float>(obs[i]);
+  double episode_return = 0, last_episode_return = std::nan("");
+  int64_t episodes = 0;
+  Clock::time_point last_progress = start;
+  int64_t progress_steps = 0;
+
+  evaluate(0);
+  for (int64_t counted = 0; counted < options.total_steps;) {
+    if (counted < options.start_steps) {
+      for (int i = 0; i < act_dim; ++i) {
+        action_f[i] = static_cast<float>(random_action_rng.Uniform(spec.action_low[i], spec.action_high[i]));
+      }
+    } else {
+      td3.Act(obs_f.data(), action_f.data());
+      const double noise_std = options.exploration_noise * max_action;
+      for (int i = 0; i < act_dim; ++i) {
+        const double noisy = action_f[i] + exploration_rng.Normal(0.0, noise_std);
+        action_f[i] = static_cast<float>(std::clamp(noisy, spec.action_low[i], spec.action_high[i]));
+      }
+    }
+    for (int i = 0; i < act_dim; ++i) action[i] = action_f[i];
+    const env::StepResult step = train_env.Step(action.data(), next_obs.data());
+    for (int i = 0; i < obs_dim; ++i) next_obs_f[i] = static_cast<float>(next_obs[i]);
+    buffer.Add(obs_f.data(), action_f.data(), static_cast<float>(step.reward), next_obs_f.data(), step.terminated);
+    episode_return += step.reward;
+    ++counted;
+    if (counted >= options.start_steps) td3.Update(buffer);
+
+    if (step.done()) {
+      last_episode_return = episode_return;
+      episode_return = 0;
+      ++episodes;
+      train_env.Reset(reset_rng, obs.data());
+      for (int i = 0; i < obs_dim; ++i) obs_f[i] = static_cast<float>(obs[i]);
+    } else {
+      obs_f.swap(next_obs_f);
+    }
+
+    if (counted % options.eval_interval == 0 || counted == options.total_steps) evaluate(counted);
+
+    if (options.progress_seconds > 0) {
+      const Clock::time_point now = Clock::now();
+      const double since = std::chrono::duration<double>(now - last_progress).count();
+      if (since >= options.progress_seconds) {
+        const double rate = (counted - progress_steps) / since;
+        spdlog::info("{} {} seed {}: step {}/{} ({:.1f}%), {:.0f} steps/s, ETA {}, episodes {}, last return {:.1f}, "
+                     "last eval {:.1f} +- {:.1f}",
+                     options.algorithm == Algorithm::kTd3 ? "TD3" : "DDPG", spec.name, options.seed, counted,
+                     options.total_steps, 100.0 * counted / options.total_steps, rate,
+                     FormatDuration((options.total_steps - counted) / std::max(rate, 1e-9)), episodes,
+                     last_episode_return, last_eval.return_mean, last_eval.return_std);
+        last_progress = now;
+        progress_steps = counted;
+      }
+    }
+  }
+  std::fclose(curve);
+
+  if (Status saved = nn::SaveActor(out_dir + "/final_actor.pb", td3.actor_shape(), td3.actor().data()); !saved.ok()) {
+    return saved;
+  }
+  const double wall = seconds_since_start();
+  spdlog::info("{} {} seed {}: done, {} steps in {}, final eval {:.1f} +- {:.1f}",
+               options.algorithm == Algorithm::kTd3 ? "TD3" : "DDPG", spec.name, options.seed, options.total_steps,
+               FormatDuration(wall), last_eval.return_mean, last_eval.return_std);
+  if (result != nullptr) {
+    result->final_eval = last_eval;
+    result->wall_seconds = wall;
+    result->counted_steps = options.total_steps;
+    result->final_actor = td3.actor();
+    result->actor_shape = td3.actor_shape();
+  }
+  return Status::OK();
+}
+
+}  // namespace lcerl::learner

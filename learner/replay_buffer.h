@@ -1,0 +1,62 @@
+// ReplayBuffer: a fixed-capacity ring of transitions (s, a, r, s', terminated) in float32, the oldest overwritten
+// first, sampled uniformly with replacement from the caller's seeded Rng. Storage for `capacity` transitions is
+// reserved up front but untouched pages cost nothing, so resident memory grows with size() up to the capacity.
+// `terminated` is 1 only for a true termination: a truncated (time-limit) transition is stored with 0, so TD3
+// bootstraps through it. Not thread-safe; const methods may run concurrently with each other.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "common/rng/rng.h"
+
+namespace lcerl::learner {
+
+// Where SampleInto writes row r of a batch: obs + r * obs_stride etc.; a null pointer skips that field.
+struct BatchDestination {
+  float* obs = nullptr;
+  int obs_stride = 0;
+  float* act = nullptr;
+  int act_stride = 0;
+  float* reward = nullptr;  // contiguous, one per row
+  float* next_obs = nullptr;
+  int next_obs_stride = 0;
+  float* terminated = nullptr;  // contiguous, 1 or 0
+};
+
+class ReplayBuffer {
+ public:
+  ReplayBuffer(int64_t capacity, int obs_dim, int act_dim);
+
+  void Add(const float* obs, const float* act, float reward, const float* next_obs, bool terminated);
+  // Appends count transitions given as row-major flat arrays (count x obs_dim, count x act_dim, count, ...);
+  // terminated holds 1 or 0 per transition.
+  void AddBatch(int64_t count, const float* obs, const float* act, const float* reward, const float* next_obs,
+                const float* terminated);
+
+  // Draws rows indices uniformly from [0, size()) with replacement (rng.Below, in row order) and gathers the
+  // transitions straight into the destination. Requires size() > 0.
+  void SampleInto(Rng& rng, int rows, const BatchDestination& destination) const;
+
+  int64_t size() const { return size_; }
+  int64_t capacity() const { return capacity_; }
+  int obs_dim() const { return obs_dim_; }
+  int act_dim() const { return act_dim_; }
+  // The transition in storage slot `slot` (< size()); slots are reused in ring order.
+  const float* obs(int64_t slot) const { return obs_.get() + slot * obs_dim_; }
+  const float* act(int64_t slot) const { return act_.get() + slot * act_dim_; }
+  float reward(int64_t slot) const { return reward_[slot]; }
+  const float* next_obs(int64_t slot) const { return next_obs_.get() + slot * obs_dim_; }
+  bool terminated(int64_t slot) const { return terminated_[slot] != 0.0f; }
+  // The slot the next Add writes.
+  int64_t next_slot() const { return next_; }
+
+ private:
+  int64_t capacity_;
+  int obs_dim_, act_dim_;
+  std::unique_ptr<float[]> obs_, act_, reward_, next_obs_, terminated_;
+  int64_t next_ = 0;
+  int64_t size_ = 0;
+};
+
+}  // namespace lcerl::learner

@@ -1,0 +1,192 @@
+#include "learner/td3.h"
+
+#include <cstring>
+
+#include "common/nn/flat_params.h"
+#include "common/nn/init.h"
+#include "common/nn/polyak.h"
+#include "learner/td3_losses.h"
+
+namespace lcerl::learner {
+namespace {
+
+// Rows [First(lane, n), First(lane, n) + Count(lane, n)) of an n-row batch belong to lane 0 or 1.
+int First(int lane, int n) { return lane == 0 ? 0 : n / 2; }
+int Count(int lane, int n) { return lane == 0 ? n / 2 : n - n / 2; }
+
+}  // namespace
+
+Td3Options Td3Options::Td3(int obs_dim, int act_dim, float max_action, uint64_t seed) {
+  Td3Options o;
+  o.obs_dim = obs_dim;
+  o.act_dim = act_dim;
+  o.max_action = max_action;
+  o.seed = seed;
+  return o;
+}
+
+Td3Options Td3Options::Ddpg(int obs_dim, int act_dim, float max_action, uint64_t seed) {
+  Td3Options o = Td3(obs_dim, act_dim, max_action, seed);
+  o.num_critics = 1;
+  o.policy_noise = 0.0f;
+  o.noise_clip = 0.0f;
+  o.policy_delay = 1;
+  return o;
+}
+
+Td3::Td3(const Td3Options& options)
+    : options_(options),
+      actor_shape_(nn::ActorShape(options.obs_dim, options.act_dim, options.max_action, options.hidden)),
+      critic_shape_(nn::CriticShape(options.obs_dim, options.act_dim, options.hidden)),
+      input_stride_(options.obs_dim + options.act_dim),
+      sample_rng_(Rng::Stream(options.seed, "td3-batch-sampling")),
+      noise_rng_(Rng::Stream(options.seed, "td3-target-smoothing")),
+      executor_(options.threads) {
+  const int batch = options_.batch_size;
+  Rng init = Rng::Stream(options_.seed, "td3-init");
+  actor_.resize(nn::ParamCount(actor_shape_));
+  nn::InitPyTorchDefault(actor_shape_, init, actor_.data());
+  actor_target_ = actor_;
+  actor_adam_ = std::make_unique<nn::Adam>(actor_.size(), nn::AdamOptions{.lr = options_.actor_lr});
+  critics_.resize(options_.num_critics);
+  for (Critic& c : critics_) {
+    c.params.resize(nn::ParamCount(critic_shape_));
+    nn::InitPyTorchDefault(critic_shape_, init, c.params.data());
+    c.target = c.params;
+    c.grad.resize(c.params.size());
+    c.adam = std::make_unique<nn::Adam>(c.params.size(), nn::AdamOptions{.lr = options_.critic_lr});
+    c.mlp = std::make_unique<nn::Mlp<float>>(critic_shape_, batch);
+    c.d_q.resize(batch);
+  }
+  const int lane_rows = batch - batch / 2;
+  for (Lane& lane : lanes_) {
+    lane.actor_mlp = std::make_unique<nn::Mlp<float>>(actor_shape_, lane_rows);
+    lane.critic_mlp = std::make_unique<nn::Mlp<float>>(critic_shape_, lane_rows);
+    lane.actor_grad.resize(actor_.size());
+    lane.d_q.resize(lane_rows);
+    lane.d_action.resize(static_cast<size_t>(lane_rows) * options_.act_dim);
+  }
+  act_mlp_ = std::make_unique<nn::Mlp<float>>(actor_shape_, 1);
+  batch_input_.resize(static_cast<size_t>(batch) * input_stride_);
+  target_input_.resize(batch_input_.size());
+  reward_.resize(batch);
+  terminated_.resize(batch);
+  normals_.resize(static_cast<size_t>(batch) * options_.act_dim);
+  for (auto& q : q_target_) q.resize(batch);
+  y_.resize(batch);
+}
+
+void Td3::TargetsForRows(int lane_index, int first_row, int rows) {
+  Lane& lane = lanes_[lane_index];
+  const int obs_dim = options_.obs_dim, act_dim = options_.act_dim;
+  float* input = target_input_.data() + static_cast<size_t>(first_row) * input_stride_;
+  const float* action = lane.actor_mlp->Forward(actor_target_.data(), input, rows, input_stride_);
+  const bool smoothing = options_.policy_noise > 0.0f;
+  const float max_action = options_.max_action;
+  for (int r = 0; r < rows; ++r) {
+    float* row_action = input + static_cast<size_t>(r) * input_stride_ + obs_dim;
+    std::memcpy(row_action, action + static_cast<size_t>(r) * act_dim, sizeof(float) * act_dim);
+    if (smoothing) {
+      SmoothTargetActions(row_action, normals_.data() + static_cast<size_t>(first_row + r) * act_dim, act_dim,
+                          options_.policy_noise * max_action, options_.noise_clip * max_action, max_action);
+    }
+  }
+  for (int k = 0; k < options_.num_critics; ++k) {
+    const float* q = lane.critic_mlp->Forward(critics_[k].target.data(), input, rows, input_stride_);
+    std::memcpy(q_target_[k].data() + first_row, q, sizeof(float) * rows);
+  }
+  BootstrapTargets(reward_.data() + first_row, terminated_.data() + first_row, q_target_[0].data() + first_row,
+                   options_.num_critics > 1 ? q_target_[1].data() + first_row : nullptr, rows, options_.gamma,
+                   y_.data() + first_row);
+}
+
+void Td3::CriticStep(int k) {
+  Critic& c = critics_[k];
+  const int batch = options_.batch_size;
+  c.loss = CriticLossGrad(*c.mlp, c.params.data(), batch_input_.data(), input_stride_, y_.data(), batch, batch,
+                          c.grad.data(), c.d_q.data());
+  c.adam->Step(c.params.data(), c.grad.data());
+}
+
+void Td3::ActorHalf(int lane_index) {
+  Lane& lane = lanes_[lane_index];
+  const int batch = options_.batch_size;
+  const int first = First(lane_index, batch);
+  lane.actor_loss = ActorLossGrad(*lane.actor_mlp, actor_.data(), *lane.critic_mlp, critics_[0].params.data(),
+                                  batch_input_.data() + static_cast<size_t>(first) * input_stride_,
+                                  Count(lane_index, batch), batch, lane.actor_grad.data(), lane.d_q.data(),
+                                  lane.d_action.data());
+}
+
+void Td3::ApplyActorAndTargets(int lane_index) {
+  const float tau = options_.tau;
+  if (lane_index == 0) {
+    float* grad = lanes_[0].actor_grad.data();
+    const float* other = lanes_[1].actor_grad.data();
+    const int64_t n = static_cast<int64_t>(actor_.size());
+    for (int64_t k = 0; k < n; ++k) grad[k] += other[k];
+    actor_adam_->Step(actor_.data(), grad);
+    nn::SoftUpdate(actor_.data(), actor_target_.data(), n, tau);
+  } else {
+    for (Critic& c : critics_) nn::SoftUpdate(c.params.data(), c.target.data(), c.params.size(), tau);
+  }
+}
+
+Td3UpdateStats Td3::Update(const ReplayBuffer& buffer) {
+  const int batch = options_.batch_size;
+  BatchDestination to;
+  to.obs = batch_input_.data();
+  to.obs_stride = input_stride_;
+  to.act = batch_input_.data() + options_.obs_dim;
+  to.act_stride = input_stride_;
+  to.reward = reward_.data();
+  to.next_obs = target_input_.data();
+  to.next_obs_stride = input_stride_;
+  to.terminated = terminated_.data();
+  buffer.SampleInto(sample_rng_, batch, to);
+  if (options_.policy_noise > 0.0f) {
+    for (float& n : normals_) n = static_cast<float>(noise_rng_.Normal());
+  }
+
+  auto targets = [this, batch](int lane) { TargetsForRows(lane, First(lane, batch), Count(lane, batch)); };
+  executor_.Run(targets);
+  auto critic_steps = [this](int lane) {
+    if (lane < options_.num_critics) CriticStep(lane);
+  };
+  executor_.Run(critic_steps);
+
+  Td3UpdateStats stats;
+  for (const Critic& c : critics_) stats.critic_loss += c.loss;
+  ++updates_;
+  if (updates_ % options_.policy_delay == 0) {
+    auto actor_halves = [this](int lane) { ActorHalf(lane); };
+    executor_.Run(actor_halves);
+    auto apply = [this](int lane) { ApplyActorAndTargets(lane); };
+    executor_.Run(apply);
+    stats.actor_updated = true;
+    stats.actor_loss = lanes_[0].actor_loss + lanes_[1].actor_loss;
+  }
+  return stats;
+}
+
+void Td3::ComputeTargets(const float* next_obs, const float* reward, const float* terminated,
+                         const float* standard_normals, int rows, float* y) {
+  const int obs_dim = options_.obs_dim, act_dim = options_.act_dim;
+  for (int r = 0; r < rows; ++r) {
+    std::memcpy(target_input_.data() + static_cast<size_t>(r) * input_stride_,
+                next_obs + static_cast<size_t>(r) * obs_dim, sizeof(float) * obs_dim);
+  }
+  std::memcpy(reward_.data(), reward, sizeof(float) * rows);
+  std::memcpy(terminated_.data(), terminated, sizeof(float) * rows);
+  if (standard_normals != nullptr) std::memcpy(normals_.data(), standard_normals, sizeof(float) * rows * act_dim);
+  auto targets = [this, rows](int lane) { TargetsForRows(lane, First(lane, rows), Count(lane, rows)); };
+  executor_.Run(targets);
+  std::memcpy(y, y_.data(), sizeof(float) * rows);
+}
+
+void Td3::Act(const float* obs, float* action) {
+  const float* out = act_mlp_->Forward(actor_.data(), obs, 1, options_.obs_dim);
+  std::memcpy(action, out, sizeof(float) * options_.act_dim);
+}
+
+}  // namespace lcerl::learner

@@ -1,0 +1,45 @@
+// TwoLaneExecutor: runs work that the caller has split into exactly two lanes. With threads == 2, lane 0 runs on
+// the calling thread and lane 1 on one persistent worker thread (no thread per call: a TD3 update has 3-4 such
+// phases); with threads == 1 the caller runs lane 0 then lane 1. The split is fixed by the caller, never by the
+// thread count, so results are bit-identical for 1 and 2 threads as long as the lanes touch disjoint memory.
+// Run() may be called from one thread at a time; it returns after both lanes finished.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <thread>
+
+namespace lcerl::learner {
+
+class TwoLaneExecutor {
+ public:
+  explicit TwoLaneExecutor(int threads);
+  ~TwoLaneExecutor();
+  TwoLaneExecutor(const TwoLaneExecutor&) = delete;
+  TwoLaneExecutor& operator=(const TwoLaneExecutor&) = delete;
+
+  int threads() const { return worker_.joinable() ? 2 : 1; }
+
+  // task(int lane) for lane 0 and 1.
+  template <typename Task>
+  void Run(Task& task) {
+    RunErased(&Invoke<Task>, &task);
+  }
+
+ private:
+  template <typename Task>
+  static void Invoke(void* task, int lane) {
+    (*static_cast<Task*>(task))(lane);
+  }
+  void RunErased(void (*fn)(void*, int), void* task);
+  void WorkerLoop();
+
+  void (*fn_)(void*, int) = nullptr;
+  void* task_ = nullptr;
+  std::atomic<uint32_t> posted_{0};    // generation of the last posted lane-1 job
+  std::atomic<uint32_t> finished_{0};  // generation of the last finished lane-1 job
+  std::atomic<bool> stop_{false};
+  std::thread worker_;
+};
+
+}  // namespace lcerl::learner

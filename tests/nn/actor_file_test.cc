@@ -1,0 +1,70 @@
+#include "common/nn/actor_file.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "common/nn/flat_params.h"
+#include "common/nn/init.h"
+
+namespace lcerl::nn {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("lcerl_actor_test_" + name)).string();
+}
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void WriteBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+TEST(ActorFileTest, RoundTrip) {
+  const MlpShape shape = ActorShape(11, 3, 0.4f, {64, 64});
+  std::vector<float> params(ParamCount(shape));
+  Rng rng(1);
+  InitPyTorchDefault(shape, rng, params.data());
+  const std::string path = TempPath("roundtrip.pb");
+  ASSERT_TRUE(SaveActor(path, shape, params.data()).ok());
+  StatusOr<ActorSnapshot> loaded = LoadActor(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  EXPECT_EQ(loaded->shape.sizes, shape.sizes);
+  EXPECT_EQ(loaded->shape.output, OutputActivation::kTanhScaled);
+  EXPECT_EQ(loaded->shape.max_action, 0.4f);
+  EXPECT_EQ(loaded->params, params);
+  std::remove(path.c_str());
+}
+
+TEST(ActorFileTest, CorruptAndTruncatedFilesAreCorruption) {
+  const MlpShape shape = ActorShape(5, 2, 1.0f, {8});
+  std::vector<float> params(ParamCount(shape), 0.5f);
+  const std::string good = SerializeActor(shape, params.data());
+  const std::string path = TempPath("corrupt.pb");
+
+  WriteBytes(path, "\xff\xff\xff this is not a protobuf");
+  StatusOr<ActorSnapshot> garbage = LoadActor(path);
+  ASSERT_FALSE(garbage.ok());
+  EXPECT_EQ(garbage.status().code(), Status::Code::kCorruption);
+  EXPECT_NE(garbage.status().message().find(path), std::string::npos) << garbage.status().message();
+
+  for (size_t keep : {good.size() - 1, good.size() / 2, size_t{3}}) {
+    WriteBytes(path, good.substr(0, keep));
+    StatusOr<ActorSnapshot> truncated = LoadActor(path);
+    ASSERT_FALSE(truncated.ok()) << "kept " << keep << " bytes";
+    EXPECT_EQ(truncated.status().code(), Status::Code::kCorruption);
+    EXPECT_NE(truncated.status().message().find(path), std::string::npos);
+  }
+  std::remove(path.c_str());
+
+  StatusOr<ActorSnapshot> missing = LoadActor(TempPath("does_not_exist.pb"));
+  EXPECT_EQ(missing.status().code(), Status::Code::kIOError);
+}
+
+}  // namespace
+}  // namespace lcerl::nn

@@ -1,0 +1,143 @@
+#include "learner/embedded_trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/nn/actor_file.h"
+#include "common/nn/malloc_tuning.h"
+
+namespace lcerl::learner {
+namespace {
+
+// Contextual bandit: s ~ U(-1, 1)^3, one step, r = -|a - tanh(M s)|^2. The optimal return is 0; a uniform random
+// policy gets about -1.
+class BanditEnv : public env::Env {
+ public:
+  BanditEnv() {
+    spec_.name = "Bandit-test";
+    spec_.obs_dim = 3;
+    spec_.action_dim = 2;
+    spec_.action_low = {-1.0, -1.0};
+    spec_.action_high = {1.0, 1.0};
+    spec_.max_episode_steps = 1;
+  }
+  const env::TaskSpec& spec() const override { return spec_; }
+  void Reset(Rng& rng, double* obs) override {
+    for (int i = 0; i < 3; ++i) obs[i] = state_[i] = rng.Uniform(-1.0, 1.0);
+    steps_ = 0;
+  }
+  env::StepResult Step(const double* action, double* obs) override {
+    static constexpr double kM[2][3] = {{1.0, -0.5, 0.3}, {0.2, 0.8, -1.0}};
+    env::StepResult result;
+    for (int j = 0; j < 2; ++j) {
+      const double best = std::tanh(kM[j][0] * state_[0] + kM[j][1] * state_[1] + kM[j][2] * state_[2]);
+      result.reward -= (action[j] - best) * (action[j] - best);
+    }
+    for (int i = 0; i < 3; ++i) obs[i] = state_[i];
+    result.terminated = true;
+    ++steps_;
+    return result;
+  }
+  int elapsed_steps() const override { return steps_; }
+  std::span<const double> qpos() const override { return {}; }
+  std::span<const double> qvel() const override { return {}; }
+
+ private:
+  env::TaskSpec spec_;
+  double state_[3] = {0, 0, 0};
+  int steps_ = 0;
+};
+
+TrainerOptions BanditOptions(Algorithm algorithm) {
+  TrainerOptions o;
+  o.env_factory = []() -> StatusOr<std::unique_ptr<env::Env>> { return std::unique_ptr<env::Env>(new BanditEnv); };
+  o.algorithm = algorithm;
+  o.seed = 3;
+  o.total_steps = 4000;
+  o.start_steps = 500;
+  o.eval_interval = 1500;
+  o.eval_episodes = 50;
+  o.progress_seconds = 0;
+  o.td3.hidden = {64, 64};
+  o.td3.batch_size = 64;
+  o.td3.actor_lr = 1e-3;
+  o.td3.critic_lr = 1e-3;
+  return o;
+}
+
+std::string OutDir(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("lcerl_trainer_test_" + name)).string();
+}
+
+TEST(EmbeddedTrainerTest, Td3LearnsTheContextualBandit) {
+  nn::TuneMallocForTraining();
+  const std::string dir = OutDir("td3");
+  TrainerResult result;
+  ASSERT_TRUE(TrainEmbedded(BanditOptions(Algorithm::kTd3), dir, &result).ok());
+  EXPECT_GT(result.final_eval.return_mean, -0.05);
+
+  // The curve: header, a row at 0 and at every multiple of the interval, and a final row at the budget.
+  std::ifstream curve(dir + "/curve.csv");
+  std::string line;
+  std::getline(curve, line);
+  EXPECT_EQ(line,
+            "counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,best_archive_return_mean,"
+            "best_archive_return_std");
+  std::vector<int64_t> steps;
+  double last_mean = 0;
+  while (std::getline(curve, line)) {
+    std::stringstream row(line);
+    std::string field;
+    std::getline(row, field, ',');
+    steps.push_back(std::stoll(field));
+    std::getline(row, field, ',');
+    std::getline(row, field, ',');
+    std::getline(row, field, ',');
+    last_mean = std::stod(field);
+    EXPECT_EQ(line.substr(line.size() - 2), ",,");  // no archive for TD3
+  }
+  EXPECT_EQ(steps, (std::vector<int64_t>{0, 1500, 3000, 4000}));
+  EXPECT_EQ(last_mean, result.final_eval.return_mean);  // %.17g reads back exactly
+
+  StatusOr<nn::ActorSnapshot> actor = nn::LoadActor(dir + "/final_actor.pb");
+  ASSERT_TRUE(actor.ok());
+  EXPECT_EQ(actor->params, result.final_actor);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EmbeddedTrainerTest, DdpgLearnsTheContextualBandit) {
+  nn::TuneMallocForTraining();
+  const std::string dir = OutDir("ddpg");
+  TrainerResult result;
+  ASSERT_TRUE(TrainEmbedded(BanditOptions(Algorithm::kDdpg), dir, &result).ok());
+  EXPECT_GT(result.final_eval.return_mean, -0.05);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EmbeddedTrainerTest, SameSeedSameActorWithOneAndTwoThreads) {
+  nn::TuneMallocForTraining();
+  TrainerOptions one = BanditOptions(Algorithm::kTd3);
+  one.total_steps = 1200;
+  TrainerOptions two = one;
+  two.td3.threads = 2;
+  TrainerResult a, b;
+  ASSERT_TRUE(TrainEmbedded(one, OutDir("det1"), &a).ok());
+  ASSERT_TRUE(TrainEmbedded(two, OutDir("det2"), &b).ok());
+  EXPECT_EQ(a.final_actor, b.final_actor);
+  EXPECT_EQ(a.final_eval.return_mean, b.final_eval.return_mean);
+  std::filesystem::remove_all(OutDir("det1"));
+  std::filesystem::remove_all(OutDir("det2"));
+}
+
+TEST(EmbeddedTrainerTest, RejectsBadOptions) {
+  TrainerOptions o = BanditOptions(Algorithm::kTd3);
+  o.eval_interval = 0;
+  EXPECT_EQ(TrainEmbedded(o, OutDir("bad")).code(), Status::Code::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace lcerl::learner
