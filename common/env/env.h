@@ -58,7 +58,8 @@ class Env {
 
   // Starts an episode: initial state + noise drawn from `rng`; writes spec().obs_dim values to obs.
   virtual void Reset(Rng& rng, double* obs) = 0;
-  // Same, with the stream Rng::Stream(seed, "env-reset").
+  // Same, with the stream Rng::Stream(seed, "env-reset"). (Implementations: add `using Env::Reset;` so that
+  // overriding the Rng form does not hide this one.)
   void Reset(uint64_t seed, double* obs) {
     Rng rng = Rng::Stream(seed, "env-reset");
     Reset(rng, obs);

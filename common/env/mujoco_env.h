@@ -69,6 +69,7 @@ class MujocoEnv : public Env {
   MujocoEnv(const MujocoEnv&) = delete;
   MujocoEnv& operator=(const MujocoEnv&) = delete;
 
+  using Env::Reset;  // keep Reset(seed, obs) visible beside the override
   const TaskSpec& spec() const final { return spec_; }
   void Reset(Rng& rng, double* obs) final;
   StepResult Step(const double* action, double* obs) final;
@@ -84,6 +85,9 @@ class MujocoEnv : public Env {
   // for tests and alignment checks that need scripted states. Writes the observation if obs != nullptr.
   void SetState(const double* qpos, const double* qvel, double* obs);
 
+  // The task's health condition on the current data (always true for tasks without one). Public for tests.
+  virtual bool IsHealthy() const { return true; }
+
  protected:
   // post_constraint: call mj_rnePostConstraint after the substeps. Only cacc/cfrc_int/cfrc_ext depend on it, so
   // tasks whose observation and reward never read them pass false and save its cost.
@@ -91,7 +95,6 @@ class MujocoEnv : public Env {
 
   // The forward position (x, y) read from the current data as-is (no mj_forward: v4 reads stale kinematics).
   virtual void ForwardPosition(double xy[2]) const = 0;
-  virtual bool IsHealthy() const { return true; }
   virtual double ContactCost() const { return 0.0; }
   virtual void WriteObservation(double* obs) const = 0;
 

@@ -51,7 +51,12 @@ std::string JsonRow(const Row& r) {
          ",\"healthy\":" + FormatDouble(s.terms.healthy) + "}";
   out += std::string(",\"terminated\":") + (s.terminated ? "true" : "false");
   out += std::string(",\"truncated\":") + (s.truncated ? "true" : "false");
-  out += ",\"x_position\":" + FormatDouble(s.x_position) + ",\"x_velocity\":" + FormatDouble(s.x_velocity);
+  // The reset row has no step, hence no position/velocity of a step: null rather than a made-up 0.
+  if (r.result) {
+    out += ",\"x_position\":" + FormatDouble(s.x_position) + ",\"x_velocity\":" + FormatDouble(s.x_velocity);
+  } else {
+    out += ",\"x_position\":null,\"x_velocity\":null";
+  }
   out += ",\"obs\":";
   AppendJsonArray(out, r.obs);
   out += ",\"qpos\":";
@@ -77,7 +82,8 @@ std::string CsvRow(const Row& r, const TaskSpec& spec) {
   std::string out = std::to_string(r.step) + "," + FormatDouble(s.reward) + "," + FormatDouble(s.terms.forward) + "," +
                     FormatDouble(s.terms.control) + "," + FormatDouble(s.terms.contact) + "," +
                     FormatDouble(s.terms.healthy) + "," + (s.terminated ? "1" : "0") + "," +
-                    (s.truncated ? "1" : "0") + "," + FormatDouble(s.x_position) + "," + FormatDouble(s.x_velocity);
+                    (s.truncated ? "1" : "0") + "," + (r.result ? FormatDouble(s.x_position) : "") + "," +
+                    (r.result ? FormatDouble(s.x_velocity) : "");
   AppendCsvCells(out, r.action, spec.action_dim);
   AppendCsvCells(out, r.obs, spec.obs_dim);
   AppendCsvCells(out, r.qpos, spec.nq);
