@@ -1,6 +1,7 @@
 // VectorEnv: a small fixed set of instances of one task, stepped in one call, for workers that run several
 // episodes at once. Buffers are laid out row-major ([num_envs x obs_dim], [num_envs x action_dim]).
-// No automatic reset: an instance whose episode ended stays put until Reset(i, ...) is called; Step() skips it.
+// No automatic reset: an instance that was never reset, or whose episode ended, stays put until Reset(i, ...)
+// is called; Step() skips it.
 // Step() does not allocate. Thread safety: as Env (one thread at a time per VectorEnv).
 #pragma once
 
