@@ -1,1 +1,20 @@
-
+# Topic types: generated from lcerl.idl at build time into build/idl/ (never committed).
+# -replace: without it fastddsgen silently keeps stale files. -typeobject: publishes type information so that
+# generic tools (lcerl-topics echo) decode samples without compiled-in types (docs/topics.md).
+set(gen_dir ${CMAKE_BINARY_DIR}/idl)
+set(gen_files
+    ${gen_dir}/lcerl.h ${gen_dir}/lcerl.cxx
+    ${gen_dir}/lcerlPubSubTypes.h ${gen_dir}/lcerlPubSubTypes.cxx
+    ${gen_dir}/lcerlTypeObject.h ${gen_dir}/lcerlTypeObject.cxx)
+add_custom_command(
+  OUTPUT ${gen_files}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+  COMMAND ${FASTDDSGEN} -replace -typeobject -d ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/lcerl.idl
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lcerl.idl
+  COMMENT "fastddsgen idl/lcerl.idl"
+  VERBATIM)
+add_library(lcerl_idl STATIC ${gen_dir}/lcerl.cxx ${gen_dir}/lcerlPubSubTypes.cxx ${gen_dir}/lcerlTypeObject.cxx)
+target_include_directories(lcerl_idl PUBLIC ${gen_dir})
+# Generated code is not ours to warn about.
+target_compile_options(lcerl_idl PRIVATE -w)
+target_link_libraries(lcerl_idl PUBLIC fastrtps fastcdr)

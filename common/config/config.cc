@@ -1,0 +1,311 @@
+#include "common/config/config.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "common/env/registry.h"
+
+namespace lcerl::config {
+namespace {
+
+using google::protobuf::FieldDescriptor;
+using google::protobuf::Message;
+using google::protobuf::Reflection;
+
+class CollectErrors : public google::protobuf::io::ErrorCollector {
+ public:
+  explicit CollectErrors(std::string source) : source_(std::move(source)) {}
+  void AddError(int line, int column, const std::string& message) override {
+    if (first_.empty()) first_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+  }
+  void AddWarning(int, int, const std::string&) override {}
+  const std::string& first() const { return first_; }
+
+ private:
+  std::string source_;
+  std::string first_;
+};
+
+Status SetScalarFromText(Message* msg, const FieldDescriptor* field, const std::string& text,
+                         const std::string& path) {
+  const Reflection* r = msg->GetReflection();
+  auto bad = [&](const char* what) {
+    return Status::InvalidArgument("--set " + path + "=" + text + ": " + what);
+  };
+  char* end = nullptr;
+  errno = 0;
+  switch (field->cpp_type()) {
+    case FieldDescriptor::CPPTYPE_STRING: {
+      std::string v = text;
+      if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
+      r->SetString(msg, field, v);
+      return Status::OK();
+    }
+    case FieldDescriptor::CPPTYPE_BOOL:
+      if (text == "true" || text == "1") r->SetBool(msg, field, true);
+      else if (text == "false" || text == "0") r->SetBool(msg, field, false);
+      else return bad("expected true or false");
+      return Status::OK();
+    case FieldDescriptor::CPPTYPE_ENUM: {
+      const auto* value = field->enum_type()->FindValueByName(text);
+      if (value == nullptr) {
+        std::string names;
+        for (int i = 0; i < field->enum_type()->value_count(); ++i)
+          names += (i ? "|" : "") + field->enum_type()->value(i)->name();
+        return bad(("expected one of " + names).c_str());
+      }
+      r->SetEnum(msg, field, value);
+      return Status::OK();
+    }
+    case FieldDescriptor::CPPTYPE_DOUBLE:
+    case FieldDescriptor::CPPTYPE_FLOAT: {
+      double v = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || errno != 0) return bad("not a number");
+      if (field->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE) r->SetDouble(msg, field, v);
+      else r->SetFloat(msg, field, static_cast<float>(v));
+      return Status::OK();
+    }
+    case FieldDescriptor::CPPTYPE_INT32:
+    case FieldDescriptor::CPPTYPE_INT64: {
+      long long v = std::strtoll(text.c_str(), &end, 10);
+      if (text.empty() || *end != '\0' || errno != 0) return bad("not an integer");
+      if (field->cpp_type() == FieldDescriptor::CPPTYPE_INT32) {
+        if (v < INT32_MIN || v > INT32_MAX) return bad("out of 32-bit range");
+        r->SetInt32(msg, field, static_cast<int32_t>(v));
+      } else {
+        r->SetInt64(msg, field, v);
+      }
+      return Status::OK();
+    }
+    case FieldDescriptor::CPPTYPE_UINT32:
+    case FieldDescriptor::CPPTYPE_UINT64: {
+      if (!text.empty() && text[0] == '-') return bad("must not be negative");
+      unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+      if (text.empty() || *end != '\0' || errno != 0) return bad("not a non-negative integer");
+      if (field->cpp_type() == FieldDescriptor::CPPTYPE_UINT32) r->SetUInt32(msg, field, static_cast<uint32_t>(v));
+      else r->SetUInt64(msg, field, v);
+      return Status::OK();
+    }
+    case FieldDescriptor::CPPTYPE_MESSAGE:
+      return bad("names a message, not a field; use a.b.c=VALUE down to a scalar");
+  }
+  return bad("unsupported field type");
+}
+
+void FillDefaultsOf(Message* msg) {
+  const Reflection* r = msg->GetReflection();
+  const auto* d = msg->GetDescriptor();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* f = d->field(i);
+    if (f->is_repeated()) continue;
+    if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
+      FillDefaultsOf(r->MutableMessage(msg, f));
+      continue;
+    }
+    if (r->HasField(*msg, f) || !f->has_default_value()) continue;
+    switch (f->cpp_type()) {
+      case FieldDescriptor::CPPTYPE_STRING: r->SetString(msg, f, f->default_value_string()); break;
+      case FieldDescriptor::CPPTYPE_BOOL: r->SetBool(msg, f, f->default_value_bool()); break;
+      case FieldDescriptor::CPPTYPE_ENUM: r->SetEnum(msg, f, f->default_value_enum()); break;
+      case FieldDescriptor::CPPTYPE_DOUBLE: r->SetDouble(msg, f, f->default_value_double()); break;
+      case FieldDescriptor::CPPTYPE_FLOAT: r->SetFloat(msg, f, f->default_value_float()); break;
+      case FieldDescriptor::CPPTYPE_INT32: r->SetInt32(msg, f, f->default_value_int32()); break;
+      case FieldDescriptor::CPPTYPE_INT64: r->SetInt64(msg, f, f->default_value_int64()); break;
+      case FieldDescriptor::CPPTYPE_UINT32: r->SetUInt32(msg, f, f->default_value_uint32()); break;
+      case FieldDescriptor::CPPTYPE_UINT64: r->SetUInt64(msg, f, f->default_value_uint64()); break;
+      case FieldDescriptor::CPPTYPE_MESSAGE: break;
+    }
+  }
+}
+
+// Collects the first violated rule as "<source>: <field>: <what>".
+class Checker {
+ public:
+  explicit Checker(const std::string& source) : source_(source) {}
+  void Require(bool ok, const std::string& field, const std::string& what) {
+    if (!ok && first_.empty()) first_ = source_ + ": " + field + ": " + what;
+  }
+  template <typename T>
+  void Positive(T value, const std::string& field) {
+    std::ostringstream got;
+    got << value;
+    Require(value > 0, field, "must be > 0, got " + got.str());
+  }
+  template <typename T>
+  void InRange(T value, T low, T high, const std::string& field) {
+    std::ostringstream msg;
+    msg << "must be in [" << low << ", " << high << "], got " << value;
+    Require(value >= low && value <= high && !std::isnan(static_cast<double>(value)), field, msg.str());
+  }
+  Status status() const { return first_.empty() ? Status::OK() : Status::InvalidArgument(first_); }
+
+ private:
+  std::string source_;
+  std::string first_;
+};
+
+bool IsHostPort(const std::string& text) {
+  size_t colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) return false;
+  char* end = nullptr;
+  long port = std::strtol(text.c_str() + colon + 1, &end, 10);
+  return *end == '\0' && port > 0 && port < 65536;
+}
+
+}  // namespace
+
+Status ParseRunConfigText(const std::string& text, const std::string& source, RunConfig* config) {
+  google::protobuf::TextFormat::Parser parser;
+  CollectErrors errors(source);
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFromString(text, config))
+    return Status::InvalidArgument(errors.first().empty() ? source + ": not a valid RunConfig" : errors.first());
+  return Status::OK();
+}
+
+Status ApplyOverride(const std::string& assignment, RunConfig* config) {
+  size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    return Status::InvalidArgument("--set " + assignment + ": expected a.b.c=VALUE");
+  const std::string path = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  Message* msg = config;
+  size_t start = 0;
+  while (true) {
+    size_t dot = path.find('.', start);
+    const std::string name = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const FieldDescriptor* field = msg->GetDescriptor()->FindFieldByName(name);
+    if (field == nullptr)
+      return Status::InvalidArgument("--set " + assignment + ": " + msg->GetDescriptor()->full_name() +
+                                     " has no field '" + name + "'");
+    if (field->is_repeated())
+      return Status::InvalidArgument("--set " + assignment + ": repeated fields cannot be set this way");
+    if (dot == std::string::npos) return SetScalarFromText(msg, field, value, path);
+    if (field->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE)
+      return Status::InvalidArgument("--set " + assignment + ": '" + name + "' is not a message");
+    msg = msg->GetReflection()->MutableMessage(msg, field);
+    start = dot + 1;
+  }
+}
+
+Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
+  Checker check(source);
+  const std::string& task = c.task().name();
+  std::string known;
+  for (const std::string& name : env::RegisteredTaskNames()) known += (known.empty() ? "" : ", ") + name;
+  check.Require(env::IsRegisteredTask(task), "task.name", "unknown task '" + task + "' (known: " + known + ")");
+  check.Positive(c.task().max_episode_steps(), "task.max_episode_steps");
+  if (c.task().has_reset_noise_scale())
+    check.Require(c.task().reset_noise_scale() >= 0, "task.reset_noise_scale", "must be >= 0");
+  if (c.task().has_ctrl_cost_weight())
+    check.Require(c.task().ctrl_cost_weight() >= 0, "task.ctrl_cost_weight", "must be >= 0");
+  if (c.task().has_use_contact_forces() || c.task().has_contact_cost_weight())
+    check.Require(task == "Ant-v4", "task.use_contact_forces", "only Ant-v4 has contact forces, task is " + task);
+
+  const Td3Config& t = c.td3();
+  check.Positive(t.hidden_width(), "td3.hidden_width");
+  check.Positive(t.hidden_layers(), "td3.hidden_layers");
+  check.Positive(t.actor_lr(), "td3.actor_lr");
+  check.Positive(t.critic_lr(), "td3.critic_lr");
+  check.InRange(t.gamma(), 0.0, 1.0, "td3.gamma");
+  check.InRange(t.tau(), 0.0, 1.0, "td3.tau");
+  check.Require(t.tau() > 0, "td3.tau", "must be > 0");
+  check.Positive(t.batch_size(), "td3.batch_size");
+  check.Require(t.policy_noise() >= 0, "td3.policy_noise", "must be >= 0");
+  check.Require(t.noise_clip() >= 0, "td3.noise_clip", "must be >= 0");
+  check.Positive(t.policy_delay(), "td3.policy_delay");
+  check.Require(t.exploration_noise() >= 0, "td3.exploration_noise", "must be >= 0");
+  check.Require(t.start_steps() >= 0, "td3.start_steps", "must be >= 0");
+  check.Require(t.replay_capacity() >= t.batch_size(), "td3.replay_capacity",
+                "must be >= td3.batch_size (" + std::to_string(t.batch_size()) + "), got " +
+                    std::to_string(t.replay_capacity()));
+  check.InRange(t.threads(), 1, 2, "td3.threads");
+
+  const LcerlConfig& l = c.lcerl();
+  check.InRange(l.delta(), 0.0, 1.0, "lcerl.delta");
+  check.InRange(l.early_stop_fraction(), 0.0, 1.0, "lcerl.early_stop_fraction");
+  if (l.early_stop_fraction() > 0)
+    check.Require(l.early_stop_fraction() > (l.late_start() ? l.delta() : 0.0), "lcerl.early_stop_fraction",
+                  "must be after the late-start gate (lcerl.delta)");
+  check.Positive(l.population_size(), "lcerl.population_size");
+  check.Positive(l.clusters(), "lcerl.clusters");
+  check.Require(l.clusters() <= l.population_size(), "lcerl.clusters",
+                "K must be <= lcerl.population_size N (" + std::to_string(l.population_size()) + "), got " +
+                    std::to_string(l.clusters()));
+  check.Require(l.archive_size() >= l.clusters(), "lcerl.archive_size",
+                "must be >= lcerl.clusters (" + std::to_string(l.clusters()) + "), got " +
+                    std::to_string(l.archive_size()));
+  check.Positive(l.cluster_states(), "lcerl.cluster_states");
+  check.Positive(l.kmeans_restarts(), "lcerl.kmeans_restarts");
+  check.Positive(l.kmeans_max_iterations(), "lcerl.kmeans_max_iterations");
+  check.Positive(l.mutation_sigma(), "lcerl.mutation_sigma");
+  check.Require(l.secondary_sigma_factor() >= 1, "lcerl.secondary_sigma_factor", "must be >= 1");
+  check.Positive(l.personal_buffer(), "lcerl.personal_buffer");
+  check.Positive(l.sensitivity_states(), "lcerl.sensitivity_states");
+  check.Require(l.sensitivity_states() <= l.personal_buffer(), "lcerl.sensitivity_states",
+                "drawn without replacement from lcerl.personal_buffer (" + std::to_string(l.personal_buffer()) +
+                    "), so must not exceed it");
+  check.Require(l.sgd_steps() >= 0, "lcerl.sgd_steps", "must be >= 0");
+  check.Positive(l.sgd_lr(), "lcerl.sgd_lr");
+  check.Positive(l.sgd_batch(), "lcerl.sgd_batch");
+  check.Positive(l.fitness_episodes(), "lcerl.fitness_episodes");
+  check.Positive(l.final_eval_episodes(), "lcerl.final_eval_episodes");
+
+  check.Positive(c.budget().counted_steps(), "budget.counted_steps");
+  check.Positive(c.eval().interval_steps(), "eval.interval_steps");
+  check.Positive(c.eval().episodes(), "eval.episodes");
+
+  check.Positive(c.service().workers(), "service.workers");
+  check.Positive(c.service().tasks_per_worker(), "service.tasks_per_worker");
+  check.InRange(c.service().transition_batch(), 1, 4096, "service.transition_batch");
+  check.Positive(c.service().worker_lease_seconds(), "service.worker_lease_seconds");
+
+  // Fast DDS maps the domain id into UDP ports: 7400 + 250 * domain must stay below 65536.
+  check.InRange(c.dds().domain(), 0, 232, "dds.domain");
+  if (!c.dds().discovery_server().empty())
+    check.Require(IsHostPort(c.dds().discovery_server()), "dds.discovery_server",
+                  "expected HOST:PORT, got '" + c.dds().discovery_server() + "'");
+  check.Require(c.dds().shm_transport() || c.dds().udp_transport(), "dds.udp_transport",
+                "at least one of dds.shm_transport and dds.udp_transport must be on");
+  check.Require(c.dds().socket_buffer_bytes() >= 65536, "dds.socket_buffer_bytes", "must be >= 65536");
+  check.Require(c.checkpoint().interval_steps() >= 0, "checkpoint.interval_steps", "must be >= 0");
+  check.Require(!c.output_dir().empty(), "output_dir", "must not be empty");
+  return check.status();
+}
+
+StatusOr<RunConfig> LoadRunConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  RunConfig config;
+  if (!path.empty()) {
+    std::ifstream in(path);
+    if (!in) return Status::NotFound(path + ": cannot open config file");
+    std::stringstream text;
+    text << in.rdbuf();
+    if (Status s = ParseRunConfigText(text.str(), path, &config); !s.ok()) return s;
+  }
+  for (const std::string& o : overrides)
+    if (Status s = ApplyOverride(o, &config); !s.ok()) return s;
+  std::string source = path.empty() ? "(defaults)" : path;
+  if (!overrides.empty()) source += " with --set";
+  if (Status s = ValidateRunConfig(config, source); !s.ok()) return s;
+  return config;
+}
+
+void FillDefaults(RunConfig* config) { FillDefaultsOf(config); }
+
+std::string EffectiveConfigText(const RunConfig& config) {
+  RunConfig filled = config;
+  FillDefaults(&filled);
+  std::string text;
+  google::protobuf::TextFormat::Printer printer;
+  printer.PrintToString(filled, &text);
+  return text;
+}
+
+}  // namespace lcerl::config

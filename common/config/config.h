@@ -1,0 +1,34 @@
+// Reading, overriding, validating and printing a run configuration (lcerl_config.proto).
+// All functions are pure apart from file reading; errors name the file, the field and what is wrong, e.g.
+//   "runs/a.pbtxt: lcerl.clusters: must be <= lcerl.population_size (10), got 12".
+// Thread-compatible: no shared state.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/config/lcerl_config.pb.h"
+#include "common/util/status.h"
+
+namespace lcerl::config {
+
+// Parses Protobuf text format. source names the text in errors (a path, "--set", ...). Unknown fields are errors.
+Status ParseRunConfigText(const std::string& text, const std::string& source, RunConfig* config);
+
+// Applies "a.b.c=VALUE" to the config (scalars and enums; enum values by name, bools true|false).
+Status ApplyOverride(const std::string& assignment, RunConfig* config);
+
+// Semantic checks (ranges, K <= N, known task, ...). source is the file name used in the message.
+Status ValidateRunConfig(const RunConfig& config, const std::string& source);
+
+// Reads path (empty: all defaults), applies overrides in order, validates. The full pipeline of --config/--set.
+StatusOr<RunConfig> LoadRunConfig(const std::string& path, const std::vector<std::string>& overrides);
+
+// Sets every unset field that has an explicit default in the schema, recursively, so that printing shows the
+// effective values. Fields without a schema default (task options meaning "the task's own default") stay unset.
+void FillDefaults(RunConfig* config);
+
+// Text format of the config with every default filled in (what `lcerl config print` shows, config.pbtxt of a run).
+std::string EffectiveConfigText(const RunConfig& config);
+
+}  // namespace lcerl::config

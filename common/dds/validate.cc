@@ -1,0 +1,123 @@
+#include "common/dds/validate.h"
+
+#include "common/dds/vocabulary.h"
+
+#include <cmath>
+#include <string>
+
+namespace lcerl::dds {
+namespace {
+
+template <typename T>
+bool AllFinite(const std::vector<T>& v) {
+  for (const T& x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+Status SizeMismatch(const char* type, const char* field, uint64_t got, uint64_t want, const std::string& why) {
+  return Status::InvalidArgument(std::string(type) + "." + field + " has " + std::to_string(got) +
+                                 " elements, expected " + std::to_string(want) + " (" + why + ")");
+}
+
+}  // namespace
+
+uint64_t ParameterCount(const std::vector<uint32_t>& layer_sizes) {
+  uint64_t n = 0;
+  for (size_t i = 0; i + 1 < layer_sizes.size(); ++i)
+    n += uint64_t{layer_sizes[i]} * layer_sizes[i + 1] + layer_sizes[i + 1];
+  return n;
+}
+
+// The actor fields shared by ActorWeights, Task (actor_*) and TaskResult (actor_*).
+Status ValidateActor(const std::string& where, const std::vector<uint32_t>& sizes, const std::vector<float>& params,
+                     float max_action, const std::string& origin) {
+  if (sizes.size() < 2) return Status::InvalidArgument(where + "layer_sizes needs at least 2 entries");
+  for (uint32_t s : sizes)
+    if (s == 0) return Status::InvalidArgument(where + "layer_sizes has a zero entry");
+  const uint64_t want = ParameterCount(sizes);
+  if (params.size() != want)
+    return Status::InvalidArgument(where + "parameters has " + std::to_string(params.size()) +
+                                   " elements, expected " + std::to_string(want) + " (from layer_sizes)");
+  if (!AllFinite(params)) return Status::InvalidArgument(where + "parameters has NaN or Inf");
+  if (!(std::isfinite(max_action) && max_action > 0))
+    return Status::InvalidArgument(where + "max_action must be finite and > 0");
+  if (!IsOneOf(origin, origin::kAll)) return Status::InvalidArgument(where + "origin '" + origin + "' is unknown");
+  return Status::OK();
+}
+
+Status Validate(const msg::ActorWeights& m) {
+  return ValidateActor("ActorWeights.", m.layer_sizes(), m.parameters(), m.max_action(), m.origin());
+}
+
+Status Validate(const msg::TransitionBatch& m) {
+  if (m.obs_dim() == 0 || m.act_dim() == 0) return Status::InvalidArgument("TransitionBatch obs_dim/act_dim is 0");
+  const uint64_t n = m.count();
+  const std::string dims = "count " + std::to_string(n) + " x obs_dim " + std::to_string(m.obs_dim());
+  if (m.obs().size() != n * m.obs_dim()) return SizeMismatch("TransitionBatch", "obs", m.obs().size(), n * m.obs_dim(), dims);
+  if (m.next_obs().size() != n * m.obs_dim())
+    return SizeMismatch("TransitionBatch", "next_obs", m.next_obs().size(), n * m.obs_dim(), dims);
+  if (m.actions().size() != n * m.act_dim())
+    return SizeMismatch("TransitionBatch", "actions", m.actions().size(), n * m.act_dim(),
+                        "count x act_dim " + std::to_string(m.act_dim()));
+  if (m.rewards().size() != n) return SizeMismatch("TransitionBatch", "rewards", m.rewards().size(), n, "count");
+  if (m.terminated().size() != n)
+    return SizeMismatch("TransitionBatch", "terminated", m.terminated().size(), n, "count");
+  if (m.truncated().size() != n) return SizeMismatch("TransitionBatch", "truncated", m.truncated().size(), n, "count");
+  if (!AllFinite(m.obs()) || !AllFinite(m.next_obs()) || !AllFinite(m.actions()) || !AllFinite(m.rewards()))
+    return Status::InvalidArgument("TransitionBatch has NaN or Inf in obs, next_obs, actions or rewards");
+  return Status::OK();
+}
+
+Status Validate(const msg::Task& m) {
+  if (!IsOneOf(m.kind(), task_kind::kAll)) return Status::InvalidArgument("Task.kind '" + m.kind() + "' is unknown");
+  if (m.episodes() == 0 && m.kind() != task_kind::kMutate) return Status::InvalidArgument("Task.episodes is 0");
+  if (m.kind() == task_kind::kMutate && !IsOneOf(m.mutation(), mutation::kAll))
+    return Status::InvalidArgument("Task.mutation '" + m.mutation() + "' is unknown");
+  if (Status s = ValidateActor("Task.actor_", m.actor_layer_sizes(), m.actor_parameters(), m.actor_max_action(),
+                               m.actor_origin());
+      !s.ok())
+    return s;
+  const uint64_t obs_dim = m.actor_layer_sizes().front();
+  if (m.states().size() != uint64_t{m.state_count()} * obs_dim)
+    return SizeMismatch("Task", "states", m.states().size(), uint64_t{m.state_count()} * obs_dim,
+                        "state_count x actor input size");
+  if (!AllFinite(m.states())) return Status::InvalidArgument("Task.states has NaN or Inf");
+  if (!std::isfinite(m.sigma()) || m.sigma() < 0) return Status::InvalidArgument("Task.sigma must be finite, >= 0");
+  return Status::OK();
+}
+
+Status Validate(const msg::TaskResult& m) {
+  if (!m.ok()) return Status::OK();  // a failure report carries only the error
+  if (!std::isfinite(m.fitness())) return Status::InvalidArgument("TaskResult.fitness is NaN or Inf");
+  if (!m.actor_parameters().empty())
+    return ValidateActor("TaskResult.actor_", m.actor_layer_sizes(), m.actor_parameters(), m.actor_max_action(),
+                         m.actor_origin());
+  return Status::OK();
+}
+
+Status Validate(const msg::StateSampleRequest& m) {
+  if (!IsOneOf(m.source(), state_source::kAll))
+    return Status::InvalidArgument("StateSampleRequest.source '" + m.source() + "' is unknown");
+  if (m.count() == 0) return Status::InvalidArgument("StateSampleRequest.count is 0");
+  return Status::OK();
+}
+
+Status Validate(const msg::StateSampleReply& m) {
+  const uint64_t want = uint64_t{m.count()} * m.obs_dim();
+  if (m.states().size() != want) return SizeMismatch("StateSampleReply", "states", m.states().size(), want, "count x obs_dim");
+  if (!AllFinite(m.states())) return Status::InvalidArgument("StateSampleReply.states has NaN or Inf");
+  return Status::OK();
+}
+
+Status Validate(const msg::SgdChildRequest&) { return Status::OK(); }
+Status Validate(const msg::RunControl& m) {
+  if (!IsOneOf(m.command(), control::kAll))
+    return Status::InvalidArgument("RunControl.command '" + m.command() + "' is unknown");
+  return Status::OK();
+}
+Status Validate(const msg::LearnerStatus&) { return Status::OK(); }
+Status Validate(const msg::WorkerStatus&) { return Status::OK(); }
+Status Validate(const msg::CoordinatorStatus&) { return Status::OK(); }
+
+}  // namespace lcerl::dds

@@ -1,0 +1,292 @@
+// lcerl-topics: watch a live lcerl domain. list | hz TOPIC | echo TOPIC | demo-publish (docs/topics.md).
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "common/dds/demo_samples.h"
+#include "common/dds/dynamic_json.h"
+#include "common/dds/topic_monitor.h"
+#include "common/dds/typed_topic.h"
+#include "common/util/args.h"
+#include "common/util/log.h"
+
+namespace lcerl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
+dds::ParticipantOptions OptionsFrom(const CommonFlags& flags) {
+  dds::ParticipantOptions o;
+  o.domain = flags.domain >= 0 ? static_cast<int>(flags.domain) : 42;
+  o.discovery_server = flags.discovery_server;
+  o.role = "topics";
+  return o;
+}
+
+// Sleeps in small steps so that Ctrl-C ends a command promptly. Returns false once stopped.
+bool SleepFor(std::chrono::milliseconds d) {
+  const auto until = Clock::now() + d;
+  while (!g_stop && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return !g_stop;
+}
+
+int RunList(int argc, char** argv) {
+  CommonFlags flags;
+  double seconds = 3;
+  bool json = false, watch = false;
+  ArgParser p("lcerl-topics list", "Participants (role, host, process) and topics (type, writers, readers) of a domain.");
+  AddCommonFlags(p, &flags);
+  p.AddDouble("seconds", &seconds, "how long to listen to discovery before printing");
+  p.AddBool("json", &json, "JSON lines instead of a table");
+  p.AddBool("watch", &watch, "print again every --seconds until Ctrl-C");
+  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl-topics list", s);
+  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (Status s = InitLogging("topics", flags.log_level); !s.ok()) return UsageError("lcerl-topics list", s);
+  auto monitor = dds::TopicMonitor::Create(OptionsFrom(flags));
+  if (!monitor.ok()) return spdlog::error("{}", monitor.status().message()), 1;
+  do {
+    if (!SleepFor(std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000)))) break;
+    auto participants = (*monitor)->Participants();
+    auto topics = (*monitor)->Topics();
+    if (json) {
+      for (const auto& q : participants)
+        std::printf("{\"participant\":%s,\"role\":%s,\"host\":%s,\"process\":%s,\"guid_prefix\":%s}\n",
+                    dds::JsonQuote(q.name).c_str(), dds::JsonQuote(q.role).c_str(), dds::JsonQuote(q.host).c_str(),
+                    dds::JsonQuote(q.process).c_str(), dds::JsonQuote(q.guid_prefix).c_str());
+      for (const auto& t : topics)
+        std::printf("{\"topic\":%s,\"type\":%s,\"writers\":%zu,\"readers\":%zu}\n", dds::JsonQuote(t.name).c_str(),
+                    dds::JsonQuote(t.type_name).c_str(), t.writers.size(), t.readers.size());
+    } else {
+      std::printf("participants (%zu):\n", participants.size());
+      std::printf("  %-12s %-20s %-24s %s\n", "ROLE", "HOST", "PROCESS", "NAME");
+      for (const auto& q : participants)
+        std::printf("  %-12s %-20s %-24s %s\n", q.role.empty() ? "-" : q.role.c_str(),
+                    q.host.empty() ? "-" : q.host.c_str(), q.process.empty() ? "-" : q.process.c_str(), q.name.c_str());
+      std::printf("topics (%zu):\n", topics.size());
+      std::printf("  %-28s %-32s %7s %7s\n", "TOPIC", "TYPE", "WRITERS", "READERS");
+      for (const auto& t : topics)
+        std::printf("  %-28s %-32s %7zu %7zu\n", t.name.c_str(), t.type_name.c_str(), t.writers.size(),
+                    t.readers.size());
+    }
+    std::fflush(stdout);
+  } while (watch && !g_stop);
+  return 0;
+}
+
+int RunHz(int argc, char** argv) {
+  CommonFlags flags;
+  std::string topic;
+  double seconds = 0, window = 1, wait = 10;
+  bool json = false;
+  ArgParser p("lcerl-topics hz", "Sample rate and bandwidth of one topic, printed every --window seconds.");
+  p.AddPositional("TOPIC", &topic, "topic name, e.g. lcerl/transitions");
+  AddCommonFlags(p, &flags);
+  p.AddDouble("window", &window, "seconds per report");
+  p.AddDouble("seconds", &seconds, "stop after this many seconds (0 = until Ctrl-C)");
+  p.AddDouble("wait", &wait, "seconds to wait for a writer of the topic");
+  p.AddBool("json", &json, "JSON lines");
+  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl-topics hz", s);
+  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (window <= 0) return UsageError("lcerl-topics hz", Status::InvalidArgument("--window must be > 0"));
+  if (Status s = InitLogging("topics", flags.log_level); !s.ok()) return UsageError("lcerl-topics hz", s);
+  auto monitor = dds::TopicMonitor::Create(OptionsFrom(flags));
+  if (!monitor.ok()) return spdlog::error("{}", monitor.status().message()), 1;
+  std::atomic<uint64_t> samples{0}, bytes{0};
+  Status s = (*monitor)->Subscribe(
+      topic, [&](auto*, const auto&, uint32_t size) { samples += 1, bytes += size; },
+      std::chrono::milliseconds(static_cast<int64_t>(wait * 1000)));
+  if (!s.ok()) return spdlog::error("{}", s.message()), 1;
+  const auto start = Clock::now();
+  auto last = start;
+  uint64_t last_samples = 0, last_bytes = 0;
+  while (SleepFor(std::chrono::milliseconds(static_cast<int64_t>(window * 1000)))) {
+    const auto now = Clock::now();
+    const double dt = std::chrono::duration<double>(now - last).count();
+    const uint64_t n = samples.load(), b = bytes.load();
+    const double rate = (n - last_samples) / dt, bandwidth = (b - last_bytes) / dt;
+    if (json)
+      std::printf("{\"topic\":%s,\"rate_hz\":%.6g,\"bytes_per_s\":%.6g,\"samples\":%llu,\"window_s\":%.6g}\n",
+                  dds::JsonQuote(topic).c_str(), rate, bandwidth, static_cast<unsigned long long>(n), dt);
+    else
+      std::printf("%s: %.1f msg/s, %.3f MB/s (%llu samples)\n", topic.c_str(), rate, bandwidth / 1e6,
+                  static_cast<unsigned long long>(n));
+    std::fflush(stdout);
+    last = now, last_samples = n, last_bytes = b;
+    if (seconds > 0 && std::chrono::duration<double>(now - start).count() >= seconds) break;
+  }
+  return 0;
+}
+
+int RunEcho(int argc, char** argv) {
+  CommonFlags flags;
+  std::string topic;
+  int64_t count = 0;
+  double wait = 10;
+  bool full = false;
+  ArgParser p("lcerl-topics echo",
+              "Prints each sample of TOPIC as one JSON line, decoded from the type information on the wire.\n"
+              "Arrays longer than 16 are summarized as {len,min,max,mean} unless --full.");
+  p.AddPositional("TOPIC", &topic, "topic name, e.g. lcerl/status/learner");
+  AddCommonFlags(p, &flags);
+  p.AddInt("count", &count, "stop after this many samples (0 = until Ctrl-C)");
+  p.AddBool("full", &full, "print arrays in full");
+  p.AddDouble("wait", &wait, "seconds to wait for a writer of the topic");
+  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl-topics echo", s);
+  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (Status s = InitLogging("topics", flags.log_level); !s.ok()) return UsageError("lcerl-topics echo", s);
+  auto monitor = dds::TopicMonitor::Create(OptionsFrom(flags));
+  if (!monitor.ok()) return spdlog::error("{}", monitor.status().message()), 1;
+  std::mutex out_mu;
+  std::atomic<int64_t> printed{0};
+  dds::JsonOptions json_options;
+  json_options.full = full;
+  Status s = (*monitor)->Subscribe(
+      topic,
+      [&](auto* sample, const auto& type, uint32_t) {
+        if (count > 0 && printed.load() >= count) return;
+        const std::string line = dds::DynamicToJson(sample, type, json_options);
+        std::lock_guard<std::mutex> lock(out_mu);
+        std::printf("%s\n", line.c_str());
+        std::fflush(stdout);
+        if (++printed >= count && count > 0) g_stop = true;
+      },
+      std::chrono::milliseconds(static_cast<int64_t>(wait * 1000)));
+  if (!s.ok()) return spdlog::error("{}", s.message()), 1;
+  while (SleepFor(std::chrono::milliseconds(100))) {
+  }
+  return 0;
+}
+
+// Writes sample i of a demo generator on one topic; returns false on back-pressure.
+struct DemoTopic {
+  std::string name;
+  std::function<Status(uint64_t)> publish;
+  std::function<int()> matched;
+  std::function<bool(std::chrono::milliseconds)> flush;
+};
+
+template <typename Msg>
+Status AddDemo(dds::Participant& participant, dds::TopicId id, std::function<Msg(uint64_t)> make,
+               std::vector<DemoTopic>& out, std::vector<std::shared_ptr<void>>& keep) {
+  auto writer = dds::TopicWriter<Msg>::Create(participant, id);
+  if (!writer.ok()) return writer.status();
+  std::shared_ptr<dds::TopicWriter<Msg>> w(std::move(*writer));
+  keep.push_back(w);
+  out.push_back({std::string(dds::Info(id).name), [w, make](uint64_t i) { return w->Write(make(i)); },
+                 [w] { return w->matched_readers(); }, [w](auto t) { return w->WaitForAcknowledgments(t); }});
+  return Status::OK();
+}
+
+int RunDemoPublish(int argc, char** argv) {
+  CommonFlags flags;
+  std::string run_id = "demo", only_topic;
+  double rate = 10, wait_readers_s = 0;
+  int64_t count = 0, batch = 64, wait_readers = 0;
+  ArgParser p("lcerl-topics demo-publish",
+              "Publishes every lcerl topic with synthetic samples (common/dds/demo_samples.h), for trying the\n"
+              "monitor alone and for tests. Sample i of each topic is a pure function of (run id, i).");
+  AddCommonFlags(p, &flags);
+  p.AddString("run-id", &run_id, "run id carried by every sample");
+  p.AddString("topic", &only_topic, "publish only this topic (default: all)");
+  p.AddDouble("rate", &rate, "samples per second per topic (0 = as fast as back-pressure allows)");
+  p.AddInt("count", &count, "samples per topic, then wait for acknowledgments and exit (0 = until Ctrl-C)");
+  p.AddInt("batch", &batch, "transitions per TransitionBatch");
+  p.AddInt("wait-readers", &wait_readers, "before publishing, wait until each writer has this many readers");
+  p.AddDouble("wait-readers-seconds", &wait_readers_s, "give up waiting for readers after this long (0 = 30 s)");
+  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl-topics demo-publish", s);
+  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (batch <= 0 || batch > 4096)
+    return UsageError("lcerl-topics demo-publish", Status::InvalidArgument("--batch must be in [1, 4096]"));
+  if (Status s = InitLogging("demo", flags.log_level); !s.ok()) return UsageError("lcerl-topics demo-publish", s);
+  dds::ParticipantOptions options = OptionsFrom(flags);
+  options.role = "demo";
+  auto participant = dds::Participant::Create(options);
+  if (!participant.ok()) return spdlog::error("{}", participant.status().message()), 1;
+  dds::Participant& part = **participant;
+
+  std::vector<DemoTopic> topics;
+  std::vector<std::shared_ptr<void>> keep;
+  const uint32_t b = static_cast<uint32_t>(batch);
+  using namespace dds;
+  Status s;
+  auto want = [&](TopicId id) { return only_topic.empty() || only_topic == Info(id).name; };
+  if (want(TopicId::kWeights))
+    s = AddDemo<msg::ActorWeights>(part, TopicId::kWeights, [&](uint64_t i) { return DemoActorWeights(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kActors))
+    s = AddDemo<msg::ActorWeights>(part, TopicId::kActors, [&](uint64_t i) { return DemoActorWeights(run_id, i + 500); }, topics, keep);
+  if (s.ok() && want(TopicId::kTransitions))
+    s = AddDemo<msg::TransitionBatch>(part, TopicId::kTransitions, [&, b](uint64_t i) { return DemoTransitionBatch(run_id, i, b); }, topics, keep);
+  if (s.ok() && want(TopicId::kTasks))
+    s = AddDemo<msg::Task>(part, TopicId::kTasks, [&](uint64_t i) { return DemoTask(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kTaskResults))
+    s = AddDemo<msg::TaskResult>(part, TopicId::kTaskResults, [&](uint64_t i) { return DemoTaskResult(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kStateRequests))
+    s = AddDemo<msg::StateSampleRequest>(part, TopicId::kStateRequests, [&](uint64_t i) { return DemoStateSampleRequest(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kStateReplies))
+    s = AddDemo<msg::StateSampleReply>(part, TopicId::kStateReplies, [&](uint64_t i) { return DemoStateSampleReply(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kSgdRequests))
+    s = AddDemo<msg::SgdChildRequest>(part, TopicId::kSgdRequests, [&](uint64_t i) { return DemoSgdChildRequest(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kControl))
+    s = AddDemo<msg::RunControl>(part, TopicId::kControl, [&](uint64_t i) { return DemoRunControl(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kLearnerStatus))
+    s = AddDemo<msg::LearnerStatus>(part, TopicId::kLearnerStatus, [&](uint64_t i) { return DemoLearnerStatus(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kWorkerStatus))
+    s = AddDemo<msg::WorkerStatus>(part, TopicId::kWorkerStatus, [&](uint64_t i) { return DemoWorkerStatus(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kCoordinatorStatus))
+    s = AddDemo<msg::CoordinatorStatus>(part, TopicId::kCoordinatorStatus, [&](uint64_t i) { return DemoCoordinatorStatus(run_id, i); }, topics, keep);
+  if (!s.ok()) return spdlog::error("{}", s.message()), 1;
+  if (topics.empty())
+    return UsageError("lcerl-topics demo-publish", Status::InvalidArgument("--topic '" + only_topic + "' is not an lcerl topic"));
+
+  if (wait_readers > 0) {
+    const auto timeout = std::chrono::milliseconds(static_cast<int64_t>((wait_readers_s > 0 ? wait_readers_s : 30) * 1000));
+    for (const DemoTopic& t : topics)
+      if (!WaitUntil([&] { return g_stop || t.matched() >= wait_readers; }, timeout))
+        return spdlog::error("{}: no {} reader(s) within the timeout", t.name, wait_readers), 1;
+  }
+  spdlog::info("publishing {} topic(s) on domain {} as run '{}'", topics.size(), options.domain, run_id);
+  const auto period = rate > 0 ? std::chrono::duration<double>(1.0 / rate) : std::chrono::duration<double>(0);
+  auto next = Clock::now();
+  for (uint64_t i = 0; !g_stop && (count == 0 || i < static_cast<uint64_t>(count)); ++i) {
+    for (const DemoTopic& t : topics) {
+      // Back-pressure: a reliable history that stays full makes Write() time out; retry the same sample.
+      while (!g_stop && !t.publish(i).ok()) {
+      }
+    }
+    if (rate > 0) {
+      next += std::chrono::duration_cast<Clock::duration>(period);
+      std::this_thread::sleep_until(next);
+    }
+  }
+  for (const DemoTopic& t : topics) t.flush(std::chrono::milliseconds(10000));
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const std::string usage =
+      "usage: lcerl-topics list | hz TOPIC | echo TOPIC [--full] | demo-publish   [--help for each]\n"
+      "Monitor a live lcerl DDS domain (common flags: --domain N, --discovery-server HOST:PORT, --log-level L).\n";
+  if (argc < 2) return std::fprintf(stderr, "%s", usage.c_str()), 2;
+  const std::string command = argv[1];
+  if (command == "--help" || command == "-h" || command == "help") return std::printf("%s", usage.c_str()), 0;
+  if (command == "list") return RunList(argc, argv);
+  if (command == "hz") return RunHz(argc, argv);
+  if (command == "echo") return RunEcho(argc, argv);
+  if (command == "demo-publish") return RunDemoPublish(argc, argv);
+  std::fprintf(stderr, "lcerl-topics: unknown command '%s'\n%s", command.c_str(), usage.c_str());
+  return 2;
+}
+
+}  // namespace
+}  // namespace lcerl
+
+int main(int argc, char** argv) { return lcerl::Main(argc, argv); }
