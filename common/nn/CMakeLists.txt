@@ -11,7 +11,7 @@ add_custom_command(
   VERBATIM)
 
 add_library(lcerl_nn STATIC
-  mlp_shape.cc mlp.cc adam.cc polyak.cc malloc_tuning.cc actor_file.cc ${LCERL_NN_PROTO_OUT}/actor.pb.cc)
+  mlp_shape.cc mlp.cc gemm.cc adam.cc polyak.cc malloc_tuning.cc actor_file.cc ${LCERL_NN_PROTO_OUT}/actor.pb.cc)
 target_link_libraries(lcerl_nn PUBLIC lcerl_rng lcerl_util Eigen3::Eigen protobuf::libprotobuf)
 # -fopenmp-simd: vectorisation hints (#pragma omp simd) without linking OpenMP, whose fork/join GEMM is a trap
 # (perf-notes.md). -fno-math-errno lets sqrt and division vectorise in Adam. GCC 12's AVX-512 intrinsics inside

@@ -41,6 +41,7 @@ class Mlp {
   std::vector<std::vector<T>> activations_;  // per layer, rows x out_l: ReLU output, or tanh(z) for the actor's last
   std::vector<T> output_;                    // max_action * tanh(z) when the output is tanh-scaled
   std::vector<T> grad_a_, grad_b_;           // ping-pong dLoss/d(pre-activation) buffers, max_rows x max_width
+  std::vector<T> weight_rows_;               // W [out x in] transposed from the stored W^T, for dX = dZ W
   const T* input_ = nullptr;
   int input_stride_ = 0;
   int rows_ = 0;

@@ -113,6 +113,40 @@ TEST(MlpTest, FloatMatchesDouble) {
   for (int k = 0; k < 32 * 6; ++k) EXPECT_NEAR(yf[k], yd[k], 1e-5);
 }
 
+// Mlp<float> runs the AVX-512 kernels (gemm.h) where available, Mlp<double> Eigen: the gradient checks above
+// validate the double path, this ties the float path to it, for odd sizes that exercise every edge of the kernels.
+void ExpectFloatMatchesDouble(const MlpShape& shape, int rows, int extra_stride) {
+  const int in = shape.input_dim(), stride = in + extra_stride;
+  std::vector<float> pf(ParamCount(shape));
+  Rng rng(3);
+  InitPyTorchDefault(shape, rng, pf.data());
+  const std::vector<double> pd(pf.begin(), pf.end());
+  const std::vector<double> xd = RandomVector(static_cast<size_t>(rows) * stride, 4);
+  const std::vector<float> xf(xd.begin(), xd.end());
+  const std::vector<double> gd = RandomVector(static_cast<size_t>(rows) * shape.output_dim(), 5);
+  const std::vector<float> gf(gd.begin(), gd.end());
+  Mlp<float> mf(shape, rows);
+  Mlp<double> md(shape, rows);
+  const float* yf = mf.Forward(pf.data(), xf.data(), rows, stride);
+  const double* yd = md.Forward(pd.data(), xd.data(), rows, stride);
+  for (int k = 0; k < rows * shape.output_dim(); ++k) ASSERT_NEAR(yf[k], yd[k], 2e-5) << "output " << k;
+  std::vector<float> grad_f(pf.size()), dx_f(static_cast<size_t>(rows) * (in + 1), 7.0f);
+  std::vector<double> grad_d(pd.size()), dx_d(static_cast<size_t>(rows) * (in + 1), 7.0);
+  // Input gradient of columns [1, in) written with a row stride of in + 1 (the last column must stay untouched).
+  mf.Backward(pf.data(), gf.data(), grad_f.data(), dx_f.data(), 1, in - 1, in + 1);
+  md.Backward(pd.data(), gd.data(), grad_d.data(), dx_d.data(), 1, in - 1, in + 1);
+  for (size_t k = 0; k < grad_f.size(); ++k) ASSERT_NEAR(grad_f[k], grad_d[k], 1e-4 * (1 + std::abs(grad_d[k]))) << k;
+  for (size_t k = 0; k < dx_f.size(); ++k) ASSERT_NEAR(dx_f[k], dx_d[k], 1e-4 * (1 + std::abs(dx_d[k]))) << k;
+}
+
+TEST(MlpTest, FloatKernelsMatchDoubleOnOddSizes) {
+  ExpectFloatMatchesDouble(MlpShape{{23, 256, 256, 1}}, 256, 0);
+  ExpectFloatMatchesDouble(MlpShape{{17, 256, 256, 6}, OutputActivation::kTanhScaled, 1.0f}, 128, 6);
+  ExpectFloatMatchesDouble(MlpShape{{5, 37, 19, 3}, OutputActivation::kTanhScaled, 0.4f}, 13, 2);
+  ExpectFloatMatchesDouble(MlpShape{{393, 40, 17}}, 9, 0);
+  ExpectFloatMatchesDouble(MlpShape{{3, 1, 1}}, 1, 0);
+}
+
 TEST(FlatParamsTest, LayoutIsWeightsRowMajorThenBias) {
   const MlpShape shape{{2, 3, 1}};
   EXPECT_EQ(ParamCount(shape), 3 * 2 + 3 + 1 * 3 + 1);
@@ -122,9 +156,9 @@ TEST(FlatParamsTest, LayoutIsWeightsRowMajorThenBias) {
   EXPECT_EQ(offsets[0].bias, 6);
   EXPECT_EQ(offsets[1].weight, 9);
   EXPECT_EQ(offsets[1].bias, 12);
-  // W0[o][i] = (o == 1 && i == 0); b0 = 0; W1 = {0, 1, 0}; b1 = 0.5: output = relu(x0) + 0.5.
+  // W0[o][i] = (o == 1 && i == 0), stored at i * out + o; b0 = 0; W1 = {0, 1, 0}; b1 = 0.5: output = relu(x0) + 0.5.
   std::vector<double> p(13, 0.0);
-  p[1 * 2 + 0] = 1.0;
+  p[0 * 3 + 1] = 1.0;
   p[9 + 1] = 1.0;
   p[12] = 0.5;
   Mlp<double> mlp(shape, 2);
