@@ -6,5 +6,8 @@
 namespace lcerl::bench {
 
 int RunTd3Bench(int argc, char** argv);  // td3_bench.cc
+int RunDdsWeightsBench(int argc, char** argv);      // dds_bench.cc
+int RunDdsTransitionsBench(int argc, char** argv);  // dds_bench.cc
+int RunDdsSubscriber(int argc, char** argv);        // dds_bench.cc: the subscriber child process
 
 }  // namespace lcerl::bench
