@@ -1,1 +1,6 @@
-
+# lcerl_coordinator: the control-flow units of Algorithm 1 (late-start gate, step accounting, archive, clustering
+# selection, elite set, output choice). Plain data in and out: called by the reference runner and the DDS service.
+add_library(lcerl_coordinator STATIC
+  late_start_gate.cc archive.cc clustering.cc elite_selection.cc output_choice.cc)
+target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_rng lcerl_util)
+target_compile_options(lcerl_coordinator PRIVATE -Wno-maybe-uninitialized)
