@@ -10,8 +10,11 @@ function(lcerl_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT}
-                       ENVIRONMENT "LCERL_BIN_DIR=${CMAKE_BINARY_DIR}/bin;LCERL_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  # Where tests find the project's binaries and sources (e.g. deploy/configs); an environment variable of the
+  # same name overrides each at run time.
+  target_compile_definitions(${name} PRIVATE LCERL_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                                             LCERL_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
 add_subdirectory(util)

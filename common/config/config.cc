@@ -23,14 +23,18 @@ class CollectErrors : public google::protobuf::io::ErrorCollector {
  public:
   explicit CollectErrors(std::string source) : source_(std::move(source)) {}
   void AddError(int line, int column, const std::string& message) override {
-    if (first_.empty()) first_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+    if (!first_.empty()) return;
+    first_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+    line_ = static_cast<size_t>(line);
   }
+  size_t line() const { return line_; }
   void AddWarning(int, int, const std::string&) override {}
   const std::string& first() const { return first_; }
 
  private:
   std::string source_;
   std::string first_;
+  size_t line_ = 0;
 };
 
 Status SetScalarFromText(Message* msg, const FieldDescriptor* field, const std::string& text,
@@ -165,8 +169,16 @@ Status ParseRunConfigText(const std::string& text, const std::string& source, Ru
   google::protobuf::TextFormat::Parser parser;
   CollectErrors errors(source);
   parser.RecordErrorsTo(&errors);
-  if (!parser.ParseFromString(text, config))
-    return Status::InvalidArgument(errors.first().empty() ? source + ": not a valid RunConfig" : errors.first());
+  if (!parser.ParseFromString(text, config)) {
+    if (errors.first().empty()) return Status::InvalidArgument(source + ": not a valid RunConfig");
+    // Quote the offending line: the parser's message names the token, the line shows which field it was in.
+    std::string line;
+    const size_t line_no = errors.line();
+    std::istringstream lines(text);
+    for (size_t i = 0; i <= line_no && std::getline(lines, line); ++i) {
+    }
+    return Status::InvalidArgument(errors.first() + " (in: " + line + ")");
+  }
   return Status::OK();
 }
 

@@ -220,7 +220,7 @@ int RunDemoPublish(int argc, char** argv) {
   if (want(TopicId::kWeights))
     s = AddDemo<msg::ActorWeights>(part, TopicId::kWeights, [&](uint64_t i) { return DemoActorWeights(run_id, i); }, topics, keep);
   if (s.ok() && want(TopicId::kActors))
-    s = AddDemo<msg::ActorWeights>(part, TopicId::kActors, [&](uint64_t i) { return DemoActorWeights(run_id, i + 500); }, topics, keep);
+    s = AddDemo<msg::ActorWeights>(part, TopicId::kActors, [&](uint64_t i) { return DemoActorWeights(run_id, i + 500, {376, 256, 256, 17}); }, topics, keep);
   if (s.ok() && want(TopicId::kTransitions))
     s = AddDemo<msg::TransitionBatch>(part, TopicId::kTransitions, [&, b](uint64_t i) { return DemoTransitionBatch(run_id, i, b); }, topics, keep);
   if (s.ok() && want(TopicId::kTasks))

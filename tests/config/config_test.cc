@@ -1,0 +1,141 @@
+// The run configuration: every default is the spec's, every kind of mistake gets an error naming the
+// file and the field, and the shipped configs load.
+#include "common/config/config.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "tests/support/paths.h"
+
+namespace lcerl::config {
+namespace {
+
+TEST(ConfigTest, DefaultsMatchTheSpec) {
+  auto loaded = LoadRunConfig("", {});
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  const RunConfig& c = *loaded;
+  EXPECT_EQ(c.seed(), 0u);
+  EXPECT_EQ(c.algorithm(), LCERL);
+  EXPECT_EQ(c.task().name(), "Hopper-v4");
+  EXPECT_EQ(c.task().max_episode_steps(), 1000);
+  // TD3 (Table III, sfujim/TD3)
+  EXPECT_EQ(c.td3().hidden_width(), 256);
+  EXPECT_EQ(c.td3().hidden_layers(), 2);
+  EXPECT_DOUBLE_EQ(c.td3().actor_lr(), 3e-4);
+  EXPECT_DOUBLE_EQ(c.td3().critic_lr(), 3e-4);
+  EXPECT_DOUBLE_EQ(c.td3().gamma(), 0.99);
+  EXPECT_DOUBLE_EQ(c.td3().tau(), 0.005);
+  EXPECT_EQ(c.td3().batch_size(), 256);
+  EXPECT_DOUBLE_EQ(c.td3().policy_noise(), 0.2);
+  EXPECT_DOUBLE_EQ(c.td3().noise_clip(), 0.5);
+  EXPECT_EQ(c.td3().policy_delay(), 2);
+  EXPECT_DOUBLE_EQ(c.td3().exploration_noise(), 0.1);
+  EXPECT_EQ(c.td3().start_steps(), 25000);
+  EXPECT_EQ(c.td3().replay_capacity(), 1000000);
+  // LCERL (Table II and the spec's [R] choices)
+  EXPECT_DOUBLE_EQ(c.lcerl().delta(), 0.2);
+  EXPECT_TRUE(c.lcerl().late_start());
+  EXPECT_DOUBLE_EQ(c.lcerl().early_stop_fraction(), 0.0);
+  EXPECT_EQ(c.lcerl().population_size(), 10);
+  EXPECT_EQ(c.lcerl().clusters(), 4);
+  EXPECT_EQ(c.lcerl().archive_size(), 20);
+  EXPECT_TRUE(c.lcerl().clustering());
+  EXPECT_EQ(c.lcerl().cluster_states(), 1024);
+  EXPECT_EQ(c.lcerl().mutation(), DOPM);
+  EXPECT_DOUBLE_EQ(c.lcerl().mutation_sigma(), 0.01);
+  EXPECT_DOUBLE_EQ(c.lcerl().secondary_sigma_factor(), 1.5);
+  EXPECT_EQ(c.lcerl().sensitivity_states(), 256);
+  EXPECT_EQ(c.lcerl().personal_buffer(), 8000);
+  EXPECT_EQ(c.lcerl().sgd_steps(), 100);
+  EXPECT_DOUBLE_EQ(c.lcerl().sgd_lr(), 3e-4);
+  EXPECT_EQ(c.lcerl().sgd_batch(), 256);
+  EXPECT_EQ(c.lcerl().fitness_episodes(), 1);
+  EXPECT_EQ(c.lcerl().final_eval_episodes(), 10);
+  // Budget, evaluation, service
+  EXPECT_EQ(c.budget().counted_steps(), 1000000);
+  EXPECT_EQ(c.budget().counting(), PAPER_LITERAL);
+  EXPECT_EQ(c.eval().interval_steps(), 5000);
+  EXPECT_EQ(c.eval().episodes(), 10);
+  EXPECT_EQ(c.eval().seed_offset(), 100);
+  EXPECT_EQ(c.service().mode(), LOCKSTEP);
+  EXPECT_NE(c.dds().domain(), 0) << "domain 0 may carry traffic that is not ours";
+  EXPECT_EQ(c.dds().socket_buffer_bytes(), 4 << 20);
+  EXPECT_EQ(c.checkpoint().interval_steps(), 50000);
+}
+
+TEST(ConfigTest, EffectiveConfigShowsDefaultsButKeepsTaskOptionsUnset) {
+  const std::string text = EffectiveConfigText(RunConfig());
+  EXPECT_NE(text.find("population_size: 10"), std::string::npos) << text;
+  EXPECT_NE(text.find("name: \"Hopper-v4\""), std::string::npos);
+  EXPECT_NE(text.find("counting: PAPER_LITERAL"), std::string::npos);
+  EXPECT_EQ(text.find("reset_noise_scale"), std::string::npos) << "unset = the task's own v4 default";
+  RunConfig reparsed;
+  ASSERT_TRUE(ParseRunConfigText(text, "printed", &reparsed).ok());
+  EXPECT_EQ(EffectiveConfigText(reparsed), text);
+}
+
+TEST(ConfigTest, OverridesSetScalarsAndEnums) {
+  auto c = LoadRunConfig("", {"task.name=Walker2d-v4", "budget.counting=EVERY_STEP", "lcerl.delta=0.1",
+                              "seed=7", "td3.start_steps=1000", "lcerl.late_start=false", "output_dir=\"x y\""});
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->task().name(), "Walker2d-v4");
+  EXPECT_EQ(c->budget().counting(), EVERY_STEP);
+  EXPECT_DOUBLE_EQ(c->lcerl().delta(), 0.1);
+  EXPECT_EQ(c->seed(), 7u);
+  EXPECT_EQ(c->td3().start_steps(), 1000);
+  EXPECT_FALSE(c->lcerl().late_start());
+  EXPECT_EQ(c->output_dir(), "x y");
+}
+
+void ExpectError(const StatusOr<RunConfig>& c, const std::vector<std::string>& parts) {
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.status().code(), Status::Code::kInvalidArgument) << c.status().ToString();
+  for (const std::string& part : parts)
+    EXPECT_NE(c.status().message().find(part), std::string::npos) << "'" << part << "' not in: " << c.status().message();
+}
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = (std::filesystem::temp_directory_path() / (name + "-" + std::to_string(getpid()))).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
+  const std::string unknown_field = WriteTemp("unknown.pbtxt", "seed: 1\nlcerl { populaton_size: 3 }\n");
+  ExpectError(LoadRunConfig(unknown_field, {}), {unknown_field + ":2:", "populaton_size"});
+  const std::string unknown_task = WriteTemp("task.pbtxt", "task { name: \"Hoper-v4\" }\n");
+  ExpectError(LoadRunConfig(unknown_task, {}), {unknown_task, "task.name", "Hoper-v4", "Hopper-v4"});
+  const std::string negative = WriteTemp("neg.pbtxt", "td3 { batch_size: -5 }\n");
+  ExpectError(LoadRunConfig(negative, {}), {negative, "td3.batch_size", "-5"});
+  const std::string k_above_n = WriteTemp("kn.pbtxt", "lcerl { population_size: 4 clusters: 6 }\n");
+  ExpectError(LoadRunConfig(k_above_n, {}), {k_above_n, "lcerl.clusters", "K must be <="});
+  const std::string wrong_type = WriteTemp("type.pbtxt", "budget { counted_steps: \"many\" }\n");
+  ExpectError(LoadRunConfig(wrong_type, {}), {wrong_type, "counted_steps"});
+  ExpectError(LoadRunConfig("", {"lcerl.delta=1.5"}), {"lcerl.delta", "[0, 1]"});
+  ExpectError(LoadRunConfig("", {"budget.counting=SOMETIMES"}), {"budget.counting", "PAPER_LITERAL|EVERY_STEP"});
+  ExpectError(LoadRunConfig("", {"lcerl.nope=1"}), {"lcerl.nope", "no field 'nope'"});
+  ExpectError(LoadRunConfig("", {"seed=-1"}), {"seed", "negative"});
+  ExpectError(LoadRunConfig("", {"dds.discovery_server=localhost"}), {"dds.discovery_server", "HOST:PORT"});
+  ExpectError(LoadRunConfig("", {"task.use_contact_forces=true"}), {"task.use_contact_forces", "Ant-v4"});
+  ExpectError(LoadRunConfig("", {"td3"}), {"a.b.c=VALUE"});
+  auto missing = LoadRunConfig("/nonexistent/run.pbtxt", {});
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.status().message().find("/nonexistent/run.pbtxt"), std::string::npos);
+}
+
+TEST(ConfigTest, ShippedConfigsLoadAndValidate) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::SourcePath("deploy/configs"))) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    auto c = LoadRunConfig(entry.path().string(), {});
+    EXPECT_TRUE(c.ok()) << c.status().ToString();
+    ++count;
+  }
+  EXPECT_GE(count, 3);
+}
+
+}  // namespace
+}  // namespace lcerl::config
