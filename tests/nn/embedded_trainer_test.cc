@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +50,47 @@ class BanditEnv : public env::Env {
  private:
   env::TaskSpec spec_;
   double state_[3] = {0, 0, 0};
+  int steps_ = 0;
+};
+
+// 1-D point mass: obs (x, v), force a in [-1, 1], v' = v + 0.1 a, x' = x + 0.1 v', r = -x'^2; 40 steps, then
+// truncated (never terminated), so values must bootstrap through time and through the truncation.
+class PointMassEnv : public env::Env {
+ public:
+  PointMassEnv() {
+    spec_.name = "PointMass-test";
+    spec_.obs_dim = 2;
+    spec_.action_dim = 1;
+    spec_.action_low = {-1.0};
+    spec_.action_high = {1.0};
+    spec_.max_episode_steps = 40;
+  }
+  const env::TaskSpec& spec() const override { return spec_; }
+  void Reset(Rng& rng, double* obs) override {
+    x_ = rng.Uniform(-1.0, 1.0);
+    v_ = 0.0;
+    steps_ = 0;
+    obs[0] = x_;
+    obs[1] = v_;
+  }
+  env::StepResult Step(const double* action, double* obs) override {
+    v_ += 0.1 * action[0];
+    x_ += 0.1 * v_;
+    ++steps_;
+    env::StepResult result;
+    result.reward = -x_ * x_;
+    result.truncated = steps_ >= spec_.max_episode_steps;
+    obs[0] = x_;
+    obs[1] = v_;
+    return result;
+  }
+  int elapsed_steps() const override { return steps_; }
+  std::span<const double> qpos() const override { return {}; }
+  std::span<const double> qvel() const override { return {}; }
+
+ private:
+  env::TaskSpec spec_;
+  double x_ = 0, v_ = 0;
   int steps_ = 0;
 };
 
@@ -116,6 +158,27 @@ TEST(EmbeddedTrainerTest, DdpgLearnsTheContextualBandit) {
   ASSERT_TRUE(TrainEmbedded(BanditOptions(Algorithm::kDdpg), dir, &result).ok());
   EXPECT_GT(result.final_eval.return_mean, -0.05);
   std::filesystem::remove_all(dir);
+}
+
+TEST(EmbeddedTrainerTest, Td3ControlsThePointMass) {
+  nn::TuneMallocForTraining();
+  TrainerOptions o = BanditOptions(Algorithm::kTd3);
+  o.env_factory = []() -> StatusOr<std::unique_ptr<env::Env>> { return std::unique_ptr<env::Env>(new PointMassEnv); };
+  o.total_steps = 8000;
+  o.start_steps = 1000;
+  o.eval_interval = 4000;
+  // Reference points on the same evaluation episodes: doing nothing, and a hand-tuned PD controller.
+  PointMassEnv eval_env;
+  const uint64_t eval_seed = o.seed + o.eval_seed_offset;
+  const double idle = EvaluatePolicy(eval_env, [](const float*, float* a) { a[0] = 0; }, eval_seed, 50).return_mean;
+  const double pd = EvaluatePolicy(eval_env, [](const float* s, float* a) {
+                      a[0] = std::clamp(-8.0f * s[0] - 4.0f * s[1], -1.0f, 1.0f);
+                    }, eval_seed, 50).return_mean;
+  TrainerResult result;
+  ASSERT_TRUE(TrainEmbedded(o, OutDir("pointmass"), &result).ok());
+  std::filesystem::remove_all(OutDir("pointmass"));
+  // TD3 must get most of the way from idle to the PD controller, or beyond.
+  EXPECT_GT(result.final_eval.return_mean, pd - 0.1 * (pd - idle)) << "idle " << idle << ", PD " << pd;
 }
 
 TEST(EmbeddedTrainerTest, SameSeedSameActorWithOneAndTwoThreads) {
