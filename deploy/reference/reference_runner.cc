@@ -1,0 +1,512 @@
+#include "deploy/reference/reference_runner.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/config/config.h"
+#include "common/env/registry.h"
+#include "common/nn/actor_file.h"
+#include "common/rng/rng.h"
+#include "coordinator/archive.h"
+#include "coordinator/clustering.h"
+#include "coordinator/elite_selection.h"
+#include "coordinator/late_start_gate.h"
+#include "coordinator/output_choice.h"
+#include "coordinator/step_accounting.h"
+#include "learner/embedded_trainer.h"
+#include "learner/evaluation.h"
+#include "learner/personal_buffer.h"
+#include "learner/replay_buffer.h"
+#include "learner/sgd_mutation.h"
+#include "learner/state_sampling.h"
+#include "learner/td3.h"
+#include "learner/trainer_config.h"
+#include "rollout_worker/dopm.h"
+#include "rollout_worker/episode_runner.h"
+
+namespace lcerl::reference {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using coordinator::EpisodeKind;
+
+constexpr double kProgressSeconds = 5.0;
+
+// Shortest exact form for JSON/CSV (cli.md); JSON has no NaN/inf, so those become null.
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char text[40];
+  std::snprintf(text, sizeof(text), "%.17g", v);
+  return text;
+}
+
+std::string FormatDuration(double seconds) {
+  const int64_t s = static_cast<int64_t>(std::max(0.0, seconds));
+  char text[32];
+  std::snprintf(text, sizeof(text), "%lldh%02lldm%02llds", static_cast<long long>(s / 3600),
+                static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
+  return text;
+}
+
+Status WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) return Status::IOError(path + ": cannot write");
+  return Status::OK();
+}
+
+// One member of a generation's new population.
+struct Child {
+  int64_t id = 0;
+  const char* op = "";  // "dopm" | "proximal" | "sgd"
+  std::vector<float> params;
+  double fitness = 0;
+  std::optional<rollout_worker::MutationResult> mutation;  // DOPM/proximal details
+};
+
+struct Actor {
+  int64_t id = -1;
+  double fitness = 0;
+  std::vector<float> params;
+};
+
+class ReferenceRun {
+ public:
+  ReferenceRun(const config::RunConfig& config, const std::string& out_dir)
+      : config_(config),
+        lcerl_(config.lcerl()),
+        out_dir_(out_dir),
+        budget_(config.budget().counted_steps()),
+        gate_(coordinator::LateStartGate::FromConfig(config)),
+        steps_(config.budget().counting()) {}
+
+  Status Run();
+
+ private:
+  Status Setup();
+  void RlEpisode();
+  void Generation();
+  // Called after every counted-or-not step batch: curve rows at each multiple of eval.interval_steps reached.
+  void MaybeEvaluate();
+  void WriteCurveRow(int64_t counted_label);
+  void MaybeProgress(const char* phase);
+  // One stored, counted (RL or elite) step; returns whether the budget allows another.
+  bool OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind);
+  double Fitness(const std::vector<float>& params, uint64_t generation);
+  double Seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+  const config::RunConfig& config_;
+  const config::LcerlConfig& lcerl_;
+  std::string out_dir_;
+  int64_t budget_;
+  coordinator::LateStartGate gate_;
+  coordinator::StepAccounting steps_;
+
+  std::unique_ptr<env::Env> rl_env_, rollout_env_, eval_env_;
+  env::TaskSpec spec_;
+  std::unique_ptr<learner::Td3> td3_;
+  std::unique_ptr<learner::ReplayBuffer> replay_;
+  std::unique_ptr<learner::PersonalBuffer> personal_;
+  std::unique_ptr<coordinator::Archive> archive_;
+  int64_t start_steps_ = 0;
+  double exploration_std_ = 0;
+
+  Rng rl_reset_rng_{0}, random_action_rng_{0}, exploration_rng_{0};
+  std::FILE* curve_ = nullptr;
+  std::FILE* generations_ = nullptr;
+  int64_t next_eval_ = 0;
+  int64_t last_row_ = -1;
+  double last_rl_eval_ = std::nan("");
+  double last_best_eval_ = std::nan("");
+  Actor best_archive_;       // curve's "best archive actor" (best of the last E without an archive)
+  std::vector<Actor> last_elites_;
+  int64_t generation_ = 0;
+  Clock::time_point start_, last_progress_;
+  int64_t progress_counted_ = 0;
+};
+
+Status ReferenceRun::Setup() {
+  const learner::TrainerOptions trainer = learner::TrainerOptionsFromConfig(config_);
+  for (auto* env : {&rl_env_, &rollout_env_, &eval_env_}) {
+    auto made = env::MakeEnv(trainer.task, trainer.task_options);
+    if (!made.ok()) return made.status();
+    *env = std::move(*made);
+  }
+  spec_ = rl_env_->spec();
+  const double max_action = spec_.action_high.at(0);
+  for (int i = 0; i < spec_.action_dim; ++i) {
+    if (spec_.action_high[i] != max_action || spec_.action_low[i] != -max_action) {
+      return Status::InvalidArgument(spec_.name + ": action bounds are not symmetric and equal in every dimension");
+    }
+  }
+  learner::Td3Options td3 = trainer.td3;  // LCERL trains TD3 (paper IV)
+  td3.obs_dim = spec_.obs_dim;
+  td3.act_dim = spec_.action_dim;
+  td3.max_action = static_cast<float>(max_action);
+  td3.seed = config_.seed();
+  td3_ = std::make_unique<learner::Td3>(td3);
+  replay_ = std::make_unique<learner::ReplayBuffer>(std::min(trainer.replay_capacity, std::max<int64_t>(budget_, 1)),
+                                                    spec_.obs_dim, spec_.action_dim);
+  personal_ = std::make_unique<learner::PersonalBuffer>(lcerl_.personal_buffer(), spec_.obs_dim);
+  archive_ = std::make_unique<coordinator::Archive>(lcerl_.archive_size());
+  start_steps_ = trainer.start_steps;
+  exploration_std_ = trainer.exploration_noise * max_action;
+  const uint64_t seed = config_.seed();
+  rl_reset_rng_ = Rng::Stream(seed, "rl-episode-reset");
+  random_action_rng_ = Rng::Stream(seed, "random-actions");
+  exploration_rng_ = Rng::Stream(seed, "exploration");
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir_, ec);
+  if (ec) return Status::IOError(out_dir_ + ": cannot create directory: " + ec.message());
+  curve_ = std::fopen((out_dir_ + "/curve.csv").c_str(), "w");
+  generations_ = std::fopen((out_dir_ + "/generations.jsonl").c_str(), "w");
+  if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
+  std::fprintf(curve_,
+               "counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,best_archive_return_mean,"
+               "best_archive_return_std\n");
+  return Status::OK();
+}
+
+void ReferenceRun::WriteCurveRow(int64_t counted_label) {
+  const uint64_t eval_seed = config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset());
+  const int episodes = config_.eval().episodes();
+  const learner::Policy rl = [this](const float* obs, float* action) { td3_->Act(obs, action); };
+  const learner::EvalResult rl_eval = learner::EvaluatePolicy(*eval_env_, rl, eval_seed, episodes);
+  last_rl_eval_ = rl_eval.return_mean;
+  std::string best_columns = ",";
+  if (best_archive_.id >= 0) {
+    rollout_worker::ActorPolicy actor(td3_->actor_shape(), best_archive_.params.data(), spec_);
+    const learner::Policy best = [&actor](const float* obs, float* action) { actor(obs, action); };
+    const learner::EvalResult best_eval = learner::EvaluatePolicy(*eval_env_, best, eval_seed, episodes);
+    last_best_eval_ = best_eval.return_mean;
+    best_columns = Num(best_eval.return_mean) + "," + Num(best_eval.return_std);
+  }
+  std::fprintf(curve_, "%lld,%lld,%.17g,%s,%s,%s\n", static_cast<long long>(counted_label),
+               static_cast<long long>(steps_.total_env_steps()), Seconds(), Num(rl_eval.return_mean).c_str(),
+               Num(rl_eval.return_std).c_str(), best_columns.c_str());
+  std::fflush(curve_);
+  last_row_ = counted_label;
+}
+
+void ReferenceRun::MaybeEvaluate() {
+  // A fitness batch (EVERY_STEP mode) can pass several multiples at once: one row for each, labelled by the
+  // multiple, evaluated now.
+  while (steps_.counted_steps() >= next_eval_ && next_eval_ <= budget_) {
+    WriteCurveRow(next_eval_);
+    next_eval_ += config_.eval().interval_steps();
+  }
+}
+
+void ReferenceRun::MaybeProgress(const char* phase) {
+  const Clock::time_point now = Clock::now();
+  const double since = std::chrono::duration<double>(now - last_progress_).count();
+  if (since < kProgressSeconds) return;
+  const int64_t counted = steps_.counted_steps();
+  const double rate = (counted - progress_counted_) / since;
+  spdlog::info("LCERL {} seed {}: {} counted {}/{} ({:.1f}%), total env steps {}, {:.0f} counted steps/s, "
+               "generation {}, last eval rl {:.1f} best-archive {:.1f}, ETA {}",
+               spec_.name, config_.seed(), phase, counted, budget_, 100.0 * counted / budget_,
+               steps_.total_env_steps(), rate, generation_, last_rl_eval_, last_best_eval_,
+               FormatDuration((budget_ - counted) / std::max(rate, 1e-9)));
+  last_progress_ = now;
+  progress_counted_ = counted;
+}
+
+bool ReferenceRun::OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind) {
+  replay_->Add(step.obs, step.action, step.reward, step.next_obs, step.terminated);
+  if (kind == EpisodeKind::kRl) personal_->Add(step.obs);
+  steps_.Record(kind, 1);
+  // Algorithm 1 lines 7 and 31: one update per stored transition, after the random warm-up.
+  if (steps_.counted_steps() >= start_steps_) td3_->Update(*replay_);
+  MaybeEvaluate();
+  MaybeProgress(kind == EpisodeKind::kRl ? (steps_.counted_steps() < start_steps_ ? "warm-up" : "rl") : "elites");
+  return steps_.counted_steps() < budget_;
+}
+
+void ReferenceRun::RlEpisode() {
+  const rollout_worker::ActionFn act = [this](const float* obs, float* action) {
+    if (steps_.counted_steps() < start_steps_) {
+      for (int i = 0; i < spec_.action_dim; ++i) {
+        action[i] = static_cast<float>(random_action_rng_.Uniform(spec_.action_low[i], spec_.action_high[i]));
+      }
+      return;
+    }
+    td3_->Act(obs, action);
+    for (int i = 0; i < spec_.action_dim; ++i) {
+      const double noisy = action[i] + exploration_rng_.Normal(0.0, exploration_std_);
+      action[i] = static_cast<float>(std::clamp(noisy, spec_.action_low[i], spec_.action_high[i]));
+    }
+  };
+  rollout_worker::RunEpisode(*rl_env_, rl_reset_rng_, act, [this](const rollout_worker::StepRecord& step) {
+    return OnTrainingStep(step, EpisodeKind::kRl);
+  });
+}
+
+// Every fitness evaluation of generation g starts from the same initial states (stream "fitness-reset", g), so
+// f_before and the candidates are compared on common random numbers [R].
+double ReferenceRun::Fitness(const std::vector<float>& params, uint64_t generation) {
+  int64_t env_steps = 0;
+  const double f = rollout_worker::EvaluateFitness(*rollout_env_, td3_->actor_shape(), params.data(),
+                                                   Rng::Stream(config_.seed(), "fitness-reset", generation),
+                                                   lcerl_.fitness_episodes(), &env_steps);
+  steps_.Record(EpisodeKind::kFitness, env_steps);
+  MaybeEvaluate();
+  return f;
+}
+
+void ReferenceRun::Generation() {
+  const uint64_t seed = config_.seed();
+  const uint64_t g = static_cast<uint64_t>(generation_);
+  const int n = lcerl_.population_size();
+  const nn::MlpShape& actor_shape = td3_->actor_shape();
+  const int64_t counted_start = steps_.counted_steps(), total_start = steps_.total_env_steps();
+
+  // Step 1: f_before of the current RL actor.
+  const std::vector<float> parent = td3_->actor();
+  const double f_before = Fitness(parent, g);
+
+  // Step 2: the new population; even i proximal (DOPM or the ablation), odd i SGD (Algorithm 1 lines 11-18).
+  rollout_worker::MutationOptions mutation;
+  mutation.mutation = lcerl_.mutation();
+  mutation.sigma = lcerl_.mutation_sigma();
+  mutation.secondary_sigma_factor = lcerl_.secondary_sigma_factor();
+  learner::SgdMutationOptions sgd;
+  sgd.steps = lcerl_.sgd_steps();
+  sgd.batch = lcerl_.sgd_batch();
+  sgd.lr = lcerl_.sgd_lr();
+  std::vector<Child> population(n);
+  for (int i = 0; i < n; ++i) {
+    const uint64_t task_id = g * static_cast<uint64_t>(n) + static_cast<uint64_t>(i);
+    Child& child = population[i];
+    child.id = static_cast<int64_t>(task_id);
+    if (i % 2 == 0) {
+      Rng state_rng = Rng::Stream(seed, "sensitivity-states", task_id);
+      const std::vector<float> states =
+          learner::SampleStates(*personal_, lcerl_.sensitivity_states(), /*with_replacement=*/false, state_rng);
+      const std::vector<float> sensitivity = rollout_worker::Sensitivity(
+          actor_shape, parent.data(), states.data(), static_cast<int>(states.size() / spec_.obs_dim));
+      Rng mutation_rng = Rng::Stream(seed, "dopm", task_id);
+      child.mutation = rollout_worker::ProximalMutate(
+          actor_shape, parent, sensitivity, f_before, mutation, mutation_rng,
+          [this, g](const std::vector<float>& params) { return Fitness(params, g); });
+      child.op = lcerl_.mutation() == config::DOPM ? "dopm" : "proximal";
+      child.params = child.mutation->params;
+      child.fitness = child.mutation->fitness;
+    } else {
+      child.op = "sgd";
+      child.params = parent;
+      Rng sgd_rng = Rng::Stream(seed, "sgd-mutation", task_id);
+      learner::SgdMutate(actor_shape, td3_->critic_shape(), td3_->critic(0), *replay_, sgd, sgd_rng, &child.params);
+      child.fitness = Fitness(child.params, g);
+    }
+    MaybeProgress("mutation");
+  }
+
+  // Steps 3-4: archive insertion, clustering selection E_K, then E = E_K + top of the population.
+  std::vector<int64_t> evicted, archive_elites;
+  std::vector<int> assignment;
+  std::vector<coordinator::RankedActor> ranked;
+  for (const Child& c : population) ranked.push_back({c.id, c.fitness});
+  if (lcerl_.clustering()) {
+    for (const Child& c : population) {
+      for (int64_t id : archive_->Insert({c.id, c.fitness, c.params})) evicted.push_back(id);
+    }
+    Rng state_rng = Rng::Stream(seed, "cluster-states", g);
+    const std::vector<float> states =
+        learner::SampleStates(*replay_, lcerl_.cluster_states(), /*with_replacement=*/false, state_rng);
+    const int num_states = static_cast<int>(states.size() / spec_.obs_dim);
+    std::vector<std::vector<float>> behaviours;
+    std::vector<double> fitness;
+    std::vector<int64_t> ids;
+    for (const coordinator::ArchiveEntry& e : archive_->entries()) {
+      behaviours.push_back(coordinator::BehaviourVector(actor_shape, e.params.data(), states.data(), num_states));
+      fitness.push_back(e.fitness);
+      ids.push_back(e.id);
+    }
+    coordinator::KMeansOptions kmeans;
+    kmeans.clusters = lcerl_.clusters();
+    kmeans.restarts = lcerl_.kmeans_restarts();
+    kmeans.max_iterations = lcerl_.kmeans_max_iterations();
+    Rng kmeans_rng = Rng::Stream(seed, "kmeans", g);
+    const coordinator::ClusterSelection selection =
+        coordinator::SelectByClustering(behaviours, fitness, ids, kmeans, kmeans_rng);
+    assignment = selection.assignment;
+    for (int index : selection.selected) archive_elites.push_back(ids[index]);
+  }
+  const std::vector<int64_t> elites = coordinator::SelectElites(archive_elites, ranked, n);
+
+  // Step 5: each elite's noise-free episode, stored and trained on step by step, in E's order.
+  last_elites_.clear();
+  for (int64_t id : elites) {
+    Actor actor;
+    actor.id = id;
+    auto in_population = std::find_if(population.begin(), population.end(), [id](const Child& c) { return c.id == id; });
+    if (in_population != population.end()) {
+      actor.fitness = in_population->fitness;
+      actor.params = in_population->params;
+    } else {
+      const coordinator::ArchiveEntry* entry = archive_->Find(id);
+      actor.fitness = entry->fitness;
+      actor.params = entry->params;
+    }
+    last_elites_.push_back(std::move(actor));
+  }
+  std::vector<double> elite_returns;
+  std::vector<int64_t> elite_steps;
+  for (size_t e = 0; e < last_elites_.size() && steps_.counted_steps() < budget_; ++e) {
+    rollout_worker::ActorPolicy policy(actor_shape, last_elites_[e].params.data(), spec_);
+    Rng reset_rng = Rng::Stream(seed, "elite-reset", g * static_cast<uint64_t>(n) + e);
+    const rollout_worker::EpisodeResult episode = rollout_worker::RunEpisode(
+        *rollout_env_, reset_rng, [&policy](const float* obs, float* action) { policy(obs, action); },
+        [this](const rollout_worker::StepRecord& step) { return OnTrainingStep(step, EpisodeKind::kElite); });
+    elite_returns.push_back(episode.episode_return);
+    elite_steps.push_back(episode.steps);
+  }
+
+  // The curve's best archive actor: the archive's best, or (no archive) the best of this E.
+  if (lcerl_.clustering()) {
+    const coordinator::ArchiveEntry* best = archive_->Best();
+    best_archive_ = {best->id, best->fitness, best->params};
+  } else {
+    const Actor* best = nullptr;
+    for (const Actor& a : last_elites_) {
+      if (best == nullptr || coordinator::BetterActor(a.fitness, a.id, best->fitness, best->id)) best = &a;
+    }
+    if (best != nullptr) best_archive_ = *best;
+  }
+
+  std::string json = "{\"generation\":" + std::to_string(generation_) +
+                     ",\"counted_steps\":" + std::to_string(counted_start) +
+                     ",\"total_env_steps\":" + std::to_string(total_start) +
+                     ",\"counted_steps_end\":" + std::to_string(steps_.counted_steps()) +
+                     ",\"total_env_steps_end\":" + std::to_string(steps_.total_env_steps()) +
+                     ",\"f_before\":" + Num(f_before) + ",\"children\":[";
+  for (int i = 0; i < n; ++i) {
+    const Child& c = population[i];
+    if (i > 0) json += ',';
+    json += "{\"id\":" + std::to_string(c.id) + ",\"operator\":\"" + c.op + "\"";
+    if (c.mutation) {
+      json += ",\"sigma_rounds\":" + std::to_string(c.mutation->rounds.size()) + ",\"winner\":\"" +
+              rollout_worker::MutationWinnerName(c.mutation->winner) + "\",\"rounds\":[";
+      for (size_t r = 0; r < c.mutation->rounds.size(); ++r) {
+        const rollout_worker::MutationRound& round = c.mutation->rounds[r];
+        if (r > 0) json += ',';
+        json += "{\"sigma\":" + Num(round.sigma) + ",\"alpha\":" + Num(round.alpha) +
+                ",\"f_plus\":" + Num(round.f_plus) + ",\"f_minus\":" + Num(round.f_minus) + "}";
+      }
+      json += "]";
+    }
+    json += ",\"fitness\":" + Num(c.fitness) + "}";
+  }
+  json += "],\"archive\":[";
+  for (size_t a = 0; a < archive_->entries().size(); ++a) {
+    const coordinator::ArchiveEntry& e = archive_->entries()[a];
+    if (a > 0) json += ',';
+    json += "{\"id\":" + std::to_string(e.id) + ",\"fitness\":" + Num(e.fitness) +
+            (a < assignment.size() ? ",\"cluster\":" + std::to_string(assignment[a]) : std::string()) + "}";
+  }
+  auto id_list = [](const std::vector<int64_t>& ids) {
+    std::string s = "[";
+    for (size_t i = 0; i < ids.size(); ++i) {
+      if (i > 0) s += ',';
+      s += std::to_string(ids[i]);
+    }
+    return s + "]";
+  };
+  json += "],\"evicted\":" + id_list(evicted) + ",\"archive_elites\":" + id_list(archive_elites) +
+          ",\"elites\":" + id_list(elites) + ",\"elite_returns\":[";
+  for (size_t e = 0; e < elite_returns.size(); ++e) {
+    if (e > 0) json += ',';
+    json += Num(elite_returns[e]);
+  }
+  json += "],\"elite_steps\":" + id_list(elite_steps) + "}\n";
+  std::fputs(json.c_str(), generations_);
+  std::fflush(generations_);
+  ++generation_;
+}
+
+Status ReferenceRun::Run() {
+  if (Status s = Setup(); !s.ok()) return s;
+  start_ = last_progress_ = Clock::now();
+  spdlog::info("LCERL reference run: {} seed {}, budget {} counted steps ({}), EA from j = {}{}", spec_.name,
+               config_.seed(), budget_, config::StepCounting_Name(steps_.mode()), gate_.late_start_step(),
+               gate_.early_stop_step() >= 0 ? " until j = " + std::to_string(gate_.early_stop_step()) : "");
+  MaybeEvaluate();  // the row at j = 0
+  while (steps_.counted_steps() < budget_) {
+    RlEpisode();
+    if (steps_.counted_steps() < budget_ && gate_.IsOpen(steps_.counted_steps())) Generation();
+  }
+  if (last_row_ != budget_) WriteCurveRow(budget_);
+  std::fclose(curve_);
+  std::fclose(generations_);
+
+  // Output (Algorithm 1 lines 37-38): the RL actor or the best-fitness actor of the last E, by fresh evaluations.
+  const uint64_t eval_seed = config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset());
+  const int episodes = lcerl_.final_eval_episodes();
+  const learner::Policy rl = [this](const float* obs, float* action) { td3_->Act(obs, action); };
+  const learner::EvalResult rl_eval = learner::EvaluatePolicy(*eval_env_, rl, eval_seed, episodes);
+  const Actor* best_elite = nullptr;
+  for (const Actor& a : last_elites_) {
+    if (best_elite == nullptr || coordinator::BetterActor(a.fitness, a.id, best_elite->fitness, best_elite->id)) {
+      best_elite = &a;
+    }
+  }
+  learner::EvalResult elite_eval;
+  if (best_elite != nullptr) {
+    rollout_worker::ActorPolicy actor(td3_->actor_shape(), best_elite->params.data(), spec_);
+    const learner::Policy policy = [&actor](const float* obs, float* action) { actor(obs, action); };
+    elite_eval = learner::EvaluatePolicy(*eval_env_, policy, eval_seed, episodes);
+  }
+  const coordinator::OutputActor choice =
+      coordinator::ChooseOutput(rl_eval.return_mean, best_elite != nullptr, elite_eval.return_mean);
+  const std::vector<float>& output =
+      choice == coordinator::OutputActor::kBestElite ? best_elite->params : td3_->actor();
+  if (Status s = nn::SaveActor(out_dir_ + "/final_actor.pb", td3_->actor_shape(), output.data()); !s.ok()) return s;
+  const std::string summary =
+      "{\"output\":\"" + std::string(coordinator::OutputActorName(choice)) +
+      "\",\"rl_return_mean\":" + Num(rl_eval.return_mean) + ",\"rl_return_std\":" + Num(rl_eval.return_std) +
+      ",\"best_elite_id\":" + (best_elite ? std::to_string(best_elite->id) : std::string("null")) +
+      ",\"best_elite_return_mean\":" + (best_elite ? Num(elite_eval.return_mean) : std::string("null")) +
+      ",\"best_elite_return_std\":" + (best_elite ? Num(elite_eval.return_std) : std::string("null")) +
+      ",\"counted_steps\":" + std::to_string(steps_.counted_steps()) +
+      ",\"total_env_steps\":" + std::to_string(steps_.total_env_steps()) + ",\"generations\":" +
+      std::to_string(generation_) + ",\"counting\":\"" + config::StepCounting_Name(steps_.mode()) +
+      "\",\"wall_seconds\":" + Num(Seconds()) + "}\n";
+  if (Status s = WriteText(out_dir_ + "/output.json", summary); !s.ok()) return s;
+  spdlog::info("LCERL {} seed {}: done in {}, {} generations, {} counted / {} total env steps, output {} "
+               "(rl {:.1f}, best elite {:.1f})",
+               spec_.name, config_.seed(), FormatDuration(Seconds()), generation_, steps_.counted_steps(),
+               steps_.total_env_steps(), coordinator::OutputActorName(choice), rl_eval.return_mean,
+               elite_eval.return_mean);
+  return Status::OK();
+}
+
+}  // namespace
+
+Status RunReference(const config::RunConfig& config, const std::string& out_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) return Status::IOError(out_dir + ": cannot create directory: " + ec.message());
+  if (Status s = WriteText(out_dir + "/config.pbtxt", config::EffectiveConfigText(config)); !s.ok()) return s;
+  if (config.algorithm() != config::LCERL) {
+    // TD3/DDPG: no EA, so the embedded trainer is Algorithm 1 without lines 10-35.
+    if (Status s = WriteText(out_dir + "/generations.jsonl", ""); !s.ok()) return s;
+    return learner::TrainEmbedded(learner::TrainerOptionsFromConfig(config), out_dir);
+  }
+  ReferenceRun run(config, out_dir);
+  return run.Run();
+}
+
+}  // namespace lcerl::reference
