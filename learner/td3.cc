@@ -40,7 +40,8 @@ Td3::Td3(const Td3Options& options)
       critic_shape_(nn::CriticShape(options.obs_dim, options.act_dim, options.hidden)),
       input_stride_(options.obs_dim + options.act_dim),
       sample_rng_(Rng::Stream(options.seed, "td3-batch-sampling")),
-      noise_rng_(Rng::Stream(options.seed, "td3-target-smoothing")),
+      noise_rng_{Rng::Stream(options.seed, "td3-target-smoothing", 0),
+                 Rng::Stream(options.seed, "td3-target-smoothing", 1)},
       executor_(options.threads) {
   const int batch = options_.batch_size;
   Rng init = Rng::Stream(options_.seed, "td3-init");
@@ -121,12 +122,9 @@ void Td3::ActorHalf(int lane_index) {
 void Td3::ApplyActorAndTargets(int lane_index) {
   const float tau = options_.tau;
   if (lane_index == 0) {
-    float* grad = lanes_[0].actor_grad.data();
-    const float* other = lanes_[1].actor_grad.data();
-    const int64_t n = static_cast<int64_t>(actor_.size());
-    for (int64_t k = 0; k < n; ++k) grad[k] += other[k];
-    actor_adam_->Step(actor_.data(), grad);
-    nn::SoftUpdate(actor_.data(), actor_target_.data(), n, tau);
+    // Half-batch gradients summed in a fixed order inside Adam's pass: the same bits with 1 or 2 threads.
+    actor_adam_->Step(actor_.data(), lanes_[0].actor_grad.data(), lanes_[1].actor_grad.data());
+    nn::SoftUpdate(actor_.data(), actor_target_.data(), static_cast<int64_t>(actor_.size()), tau);
   } else {
     for (Critic& c : critics_) nn::SoftUpdate(c.params.data(), c.target.data(), c.params.size(), tau);
   }
@@ -144,11 +142,16 @@ Td3UpdateStats Td3::Update(const ReplayBuffer& buffer) {
   to.next_obs_stride = input_stride_;
   to.terminated = terminated_.data();
   buffer.SampleInto(sample_rng_, batch, to);
-  if (options_.policy_noise > 0.0f) {
-    for (float& n : normals_) n = static_cast<float>(noise_rng_.Normal());
-  }
 
-  auto targets = [this, batch](int lane) { TargetsForRows(lane, First(lane, batch), Count(lane, batch)); };
+  auto targets = [this, batch](int lane) {
+    const int first = First(lane, batch), rows = Count(lane, batch);
+    // Each lane draws the smoothing noise of its own rows from its own stream: no serial section.
+    if (options_.policy_noise > 0.0f) {
+      float* normals = normals_.data() + static_cast<size_t>(first) * options_.act_dim;
+      for (int k = 0; k < rows * options_.act_dim; ++k) normals[k] = static_cast<float>(noise_rng_[lane].Normal());
+    }
+    TargetsForRows(lane, first, rows);
+  };
   executor_.Run(targets);
   auto critic_steps = [this](int lane) {
     if (lane < options_.num_critics) CriticStep(lane);

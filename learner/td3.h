@@ -109,7 +109,8 @@ class Td3 {
   std::vector<float> batch_input_;   // B x (obs ++ act): critic training input, then [s, pi(s)] for the actor
   std::vector<float> target_input_;  // B x (obs ++ act): [s', smoothed pi'(s')]
   std::vector<float> reward_, terminated_, normals_, q_target_[2], y_;
-  Rng sample_rng_, noise_rng_;
+  Rng sample_rng_;
+  Rng noise_rng_[2];  // target smoothing noise, one stream per lane (rows of that lane)
   TwoLaneExecutor executor_;
   int64_t updates_ = 0;
 };

@@ -13,7 +13,7 @@ void Adam::Reset() {
   steps_ = 0;
 }
 
-void Adam::Step(float* params, const float* grad) {
+void Adam::Step(float* params, const float* grad, const float* grad_addend) {
   ++steps_;
   // The per-step scalars in double, as PyTorch computes them on the host in Python floats.
   const double correction1 = 1.0 - std::pow(options_.beta1, static_cast<double>(steps_));
@@ -26,14 +26,21 @@ void Adam::Step(float* params, const float* grad) {
   float* m = m_.data();
   float* v = v_.data();
   const int64_t n = size();
+  auto run = [&](auto gradient_at) {
 #pragma omp simd
-  for (int64_t k = 0; k < n; ++k) {
-    const float g = grad[k];
-    const float mk = b1 * m[k] + one_minus_b1 * g;
-    const float vk = b2 * v[k] + one_minus_b2 * g * g;
-    m[k] = mk;
-    v[k] = vk;
-    params[k] -= step_size * mk / (std::sqrt(vk) * inv_sqrt_correction2 + eps);
+    for (int64_t k = 0; k < n; ++k) {
+      const float g = gradient_at(k);
+      const float mk = b1 * m[k] + one_minus_b1 * g;
+      const float vk = b2 * v[k] + one_minus_b2 * g * g;
+      m[k] = mk;
+      v[k] = vk;
+      params[k] -= step_size * mk / (std::sqrt(vk) * inv_sqrt_correction2 + eps);
+    }
+  };
+  if (grad_addend == nullptr) {
+    run([grad](int64_t k) { return grad[k]; });
+  } else {
+    run([grad, grad_addend](int64_t k) { return grad[k] + grad_addend[k]; });
   }
 }
 

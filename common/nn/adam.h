@@ -19,8 +19,9 @@ class Adam {
  public:
   Adam(int64_t size, const AdamOptions& options);
 
-  // One step: params -= update(grad). Both arrays hold size() floats.
-  void Step(float* params, const float* grad);
+  // One step: params -= update(grad), or update(grad + grad_addend) if grad_addend is given (the learner's two
+  // half-batch gradients, summed inside the same pass). All arrays hold size() floats.
+  void Step(float* params, const float* grad, const float* grad_addend = nullptr);
   // Forget m, v and the step count (a fresh optimiser, e.g. for an SGD-mutated child).
   void Reset();
 
