@@ -1,0 +1,175 @@
+// lcerl: the front command. train | config print | eval (docs/cli.md).
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "common/config/config.h"
+#include "common/env/registry.h"
+#include "common/nn/actor_file.h"
+#include "common/nn/malloc_tuning.h"
+#include "common/nn/mlp.h"
+#include "common/util/args.h"
+#include "common/util/log.h"
+#include "learner/embedded_trainer.h"
+#include "learner/evaluation.h"
+#include "learner/trainer_config.h"
+
+namespace lcerl {
+namespace {
+
+// --config, --set and --task: the one way every command reads a run configuration.
+struct ConfigFlags {
+  std::string path;
+  std::vector<std::string> overrides;
+  std::string task;
+  void AddTo(ArgParser& p) {
+    p.AddString("config", &path, "run configuration, Protobuf text format (deploy/configs/*.pbtxt)");
+    p.AddRepeated("set", &overrides, "override one field after reading: a.b.c=VALUE");
+    p.AddString("task", &task, "short for --set task.name=NAME");
+  }
+  StatusOr<config::RunConfig> Load() const {
+    std::vector<std::string> all = overrides;
+    if (!task.empty()) all.push_back("task.name=" + task);
+    return config::LoadRunConfig(path, all);
+  }
+};
+
+int ConfigPrint(int argc, char** argv) {
+  ConfigFlags cf;
+  ArgParser p("lcerl config print", "Prints the effective run configuration with every default filled in.");
+  cf.AddTo(p);
+  if (Status s = p.Parse(argc, argv, 3); !s.ok()) return UsageError("lcerl config print", s);
+  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  auto config = cf.Load();
+  if (!config.ok()) return UsageError("lcerl config print", config.status());
+  std::printf("%s", config::EffectiveConfigText(*config).c_str());
+  return 0;
+}
+
+Status WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  return out ? Status::OK() : Status::IOError(path + ": cannot write");
+}
+
+int Train(int argc, char** argv) {
+  ConfigFlags cf;
+  std::string out_dir, mode, runner = "reference", resume, log_level = "info";
+  int64_t workers = -1;
+  ArgParser p("lcerl train",
+              "A whole run on this host. TD3 and DDPG run the embedded single-process trainer; LCERL runs the\n"
+              "sequential reference of Algorithm 1 (--runner reference). Writes config.pbtxt, curve.csv,\n"
+              "generations.jsonl and final_actor.pb into --out (default: output_dir of the config).");
+  cf.AddTo(p);
+  p.AddString("out", &out_dir, "output directory");
+  p.AddInt("workers", &workers, "rollout workers (service runner; default service.workers)");
+  p.AddString("mode", &mode, "lockstep|async (service runner; default service.mode)");
+  p.AddString("runner", &runner, "service|reference");
+  p.AddString("resume", &resume, "continue the run in this directory from its last checkpoint");
+  p.AddString("log-level", &log_level, "trace|debug|info|warn|error");
+  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl train", s);
+  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (Status s = InitLogging("train", log_level); !s.ok()) return UsageError("lcerl train", s);
+  std::vector<std::string> extra;
+  if (workers >= 0) extra.push_back("service.workers=" + std::to_string(workers));
+  if (mode == "lockstep" || mode == "async") extra.push_back(std::string("service.mode=") + (mode == "async" ? "ASYNC" : "LOCKSTEP"));
+  else if (!mode.empty()) return UsageError("lcerl train", Status::InvalidArgument("--mode must be lockstep or async"));
+  if (runner != "reference" && runner != "service")
+    return UsageError("lcerl train", Status::InvalidArgument("--runner must be service or reference"));
+  if (!resume.empty())
+    return UsageError("lcerl train", Status::InvalidArgument("--resume: checkpoints are not implemented yet"));
+  ConfigFlags all = cf;
+  all.overrides.insert(all.overrides.end(), extra.begin(), extra.end());
+  auto config = all.Load();
+  if (!config.ok()) return UsageError("lcerl train", config.status());
+  if (out_dir.empty()) out_dir = config->output_dir();
+  if (runner == "service")
+    return UsageError("lcerl train", Status::InvalidArgument(
+                                         "--runner service: the distributed service is not built yet; "
+                                         "use --runner reference"));
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) return spdlog::error("{}: cannot create: {}", out_dir, ec.message()), 1;
+  if (Status s = WriteFile(out_dir + "/config.pbtxt", config::EffectiveConfigText(*config)); !s.ok())
+    return spdlog::error("{}", s.message()), 1;
+  nn::TuneMallocForTraining();
+  spdlog::info("{} on {} for {} counted steps (seed {}), writing {}", config::Algorithm_Name(config->algorithm()),
+               config->task().name(), config->budget().counted_steps(), config->seed(), out_dir);
+  if (config->algorithm() == config::LCERL)
+    return spdlog::error("LCERL: the reference runner is not wired in yet"), 1;
+  // TD3/DDPG have no generations; the file exists so that every run directory has the same shape.
+  if (Status s = WriteFile(out_dir + "/generations.jsonl", ""); !s.ok()) return spdlog::error("{}", s.message()), 1;
+  learner::TrainerResult result;
+  if (Status s = learner::TrainEmbedded(learner::TrainerOptionsFromConfig(*config), out_dir, &result); !s.ok())
+    return spdlog::error("{}", s.ToString()), 1;
+  spdlog::info("done in {:.0f} s: final evaluation {:.1f} +- {:.1f}; curve in {}/curve.csv", result.wall_seconds,
+               result.final_eval.return_mean, result.final_eval.return_std, out_dir);
+  return 0;
+}
+
+int Eval(int argc, char** argv) {
+  std::string actor_path, task, split, log_level = "warn";
+  int64_t episodes = 10, seed = 0;
+  ArgParser p("lcerl eval", "Returns of a saved actor (final_actor.pb), noise-free, as one JSON line.");
+  p.AddString("actor", &actor_path, "actor file");
+  p.AddString("task", &task, "task name (lcerl-env list)");
+  p.AddInt("episodes", &episodes, "episodes");
+  p.AddInt("seed", &seed, "seed of the evaluation env's resets");
+  p.AddString("split", &split, "data split for tasks that have one (e.g. test for the microgrid)");
+  p.AddString("log-level", &log_level, "trace|debug|info|warn|error");
+  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl eval", s);
+  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (actor_path.empty() || task.empty())
+    return UsageError("lcerl eval", Status::InvalidArgument("--actor and --task are required"));
+  if (episodes <= 0) return UsageError("lcerl eval", Status::InvalidArgument("--episodes must be > 0"));
+  if (!split.empty()) return UsageError("lcerl eval", Status::InvalidArgument("--split: task " + task + " has no splits"));
+  if (Status s = InitLogging("eval", log_level); !s.ok()) return UsageError("lcerl eval", s);
+  auto env = env::MakeEnv(task);
+  if (!env.ok()) return UsageError("lcerl eval", env.status());
+  auto actor = nn::LoadActor(actor_path);
+  if (!actor.ok()) return spdlog::error("{}", actor.status().ToString()), 1;
+  const env::TaskSpec& spec = (*env)->spec();
+  if (actor->shape.input_dim() != spec.obs_dim || actor->shape.output_dim() != spec.action_dim)
+    return UsageError("lcerl eval", Status::InvalidArgument(
+                                        actor_path + ": actor is " + std::to_string(actor->shape.input_dim()) + " -> " +
+                                        std::to_string(actor->shape.output_dim()) + ", task " + task + " needs " +
+                                        std::to_string(spec.obs_dim) + " -> " + std::to_string(spec.action_dim)));
+  nn::Mlp<float> mlp(actor->shape, 1);
+  const int act_dim = spec.action_dim;
+  learner::EvalResult r = learner::EvaluatePolicy(
+      **env,
+      [&](const float* obs, float* action) {
+        const float* out = mlp.Forward(actor->params.data(), obs, 1, spec.obs_dim);
+        std::copy(out, out + act_dim, action);
+      },
+      static_cast<uint64_t>(seed), static_cast<int>(episodes));
+  std::printf("{\"task\":\"%s\",\"episodes\":%lld,\"seed\":%lld,\"return_mean\":%.17g,\"return_std\":%.17g,"
+              "\"env_steps\":%lld}\n",
+              task.c_str(), static_cast<long long>(episodes), static_cast<long long>(seed), r.return_mean,
+              r.return_std, static_cast<long long>(r.env_steps));
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  const char* usage =
+      "usage: lcerl train --config FILE [--set a.b=V ...] [--out DIR] [--runner reference]\n"
+      "       lcerl config print --config FILE [--set a.b=V ...]\n"
+      "       lcerl eval --actor FILE --task T --episodes E [--seed S]\n"
+      "LCERL (late-start clustering evolutionary RL) and its TD3/DDPG baselines. --help on each command.\n";
+  if (argc < 2) return std::fprintf(stderr, "%s", usage), 2;
+  const std::string command = argv[1];
+  if (command == "--help" || command == "-h" || command == "help") return std::printf("%s", usage), 0;
+  if (command == "train") return Train(argc, argv);
+  if (command == "eval") return Eval(argc, argv);
+  if (command == "config" && argc >= 3 && std::string(argv[2]) == "print") return ConfigPrint(argc, argv);
+  std::fprintf(stderr, "lcerl: unknown command '%s'\n%s", command.c_str(), usage);
+  return 2;
+}
+
+}  // namespace
+}  // namespace lcerl
+
+int main(int argc, char** argv) { return lcerl::Main(argc, argv); }
