@@ -263,6 +263,8 @@ struct Rep {
   uint64_t first_key = 0, end_key = 0;  // [first, end)
   int64_t first_publish_ns = 0;
   int64_t backpressure_events = 0;
+  int64_t backpressure_ns = 0;  // time spent in Write() calls that returned Unavailable
+  int64_t backpressure_max_ns = 0;
 };
 
 // Latencies (ms) of the records of rep, and the last receive time among them.
@@ -334,7 +336,8 @@ Rep PublishWeights(dds::TopicWriter<msg::ActorWeights>& writer, msg::ActorWeight
 // ---------------------------------------------------------------- dds-transitions
 
 struct TransitionFigures {
-  double transitions_per_s = 0, p50_ms = 0, p99_ms = 0, lost = 0, backpressure = 0;
+  double transitions_per_s = 0, p50_ms = 0, p99_ms = 0, lost = 0, backpressure = 0, backpressure_ms = 0,
+         backpressure_max_ms = 0;
 };
 
 // Writes batches [first, first + n): each Write() blocks while the keep-all history is full and returns
@@ -352,8 +355,12 @@ Rep PublishTransitions(dds::TopicWriter<msg::TransitionBatch>& writer, std::vect
     for (;;) {
       batch.publish_time_ns(RealtimeNs());
       if (i == 0) rep.first_publish_ns = batch.publish_time_ns();
+      const SteadyClock::time_point before = SteadyClock::now();
       if (writer.Write(batch).ok()) break;
       ++rep.backpressure_events;
+      const int64_t blocked = std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now() - before).count();
+      rep.backpressure_ns += blocked;
+      rep.backpressure_max_ns = std::max(rep.backpressure_max_ns, blocked);
     }
   }
   if (!writer.WaitForAcknowledgments(std::chrono::seconds(10)))
@@ -374,6 +381,8 @@ TransitionFigures TransitionRepFigures(const std::vector<Record>& records, const
   f.transitions_per_s = seconds > 0 ? static_cast<double>(transitions) / seconds : 0;
   f.lost = static_cast<double>(rep.end_key - rep.first_key) - static_cast<double>(received);
   f.backpressure = static_cast<double>(rep.backpressure_events);
+  f.backpressure_ms = 1e-6 * static_cast<double>(rep.backpressure_ns);
+  f.backpressure_max_ms = 1e-6 * static_cast<double>(rep.backpressure_max_ns);
   return f;
 }
 
@@ -554,12 +563,14 @@ int RunDdsTransitionsBench(int argc, char** argv) {
   const double bytes = static_cast<double>(batch) * (2 * 17 + 6 + 1) * 4 + 2.0 * static_cast<double>(batch);
   if (common.json) {
     std::printf("{\"batch\": %lld, \"transitions\": %lld, \"rate_hz\": %g, \"transitions_per_s\": %.6g, "
-                "\"p50_ms\": %.4g, \"p99_ms\": %.4g, \"backpressure_events\": %.6g, \"lost\": %.6g, "
+                "\"p50_ms\": %.4g, \"p99_ms\": %.4g, \"backpressure_events\": %.6g, \"backpressure_ms\": %.4g, \"backpressure_max_ms\": %.4g, \"lost\": %.6g, "
                 "\"order_violations\": %lld, \"sample_payload_bytes\": %.0f, \"reps\": %lld}\n",
                 static_cast<long long>(batch), static_cast<long long>(batches * batch), rate_hz,
                 median_of(&TransitionFigures::transitions_per_s), median_of(&TransitionFigures::p50_ms),
                 median_of(&TransitionFigures::p99_ms), median_of(&TransitionFigures::backpressure),
-                median_of(&TransitionFigures::lost), static_cast<long long>(order_violations), bytes,
+                median_of(&TransitionFigures::backpressure_ms), median_of(&TransitionFigures::backpressure_max_ms),
+                median_of(&TransitionFigures::lost),
+                static_cast<long long>(order_violations), bytes,
                 static_cast<long long>(common.reps));
   } else {
     std::printf("transitions, batch %lld (%.0f B/sample): %.0f transitions/s, p50 %.3f ms, p99 %.3f ms, "
