@@ -4,4 +4,4 @@ target_link_libraries(lcerl-topics PRIVATE lcerl_dds lcerl_util)
 add_subdirectory(reference)
 
 add_executable(lcerl cli/lcerl_main.cc)
-target_link_libraries(lcerl PRIVATE lcerl_learner lcerl_config lcerl_env lcerl_nn lcerl_util)
+target_link_libraries(lcerl PRIVATE lcerl_reference lcerl_learner lcerl_config lcerl_env lcerl_nn lcerl_util)

@@ -1,9 +1,9 @@
 // lcerl: the front command. train | config print | eval (docs/cli.md).
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "common/config/config.h"
 #include "common/env/registry.h"
@@ -12,9 +12,8 @@
 #include "common/nn/mlp.h"
 #include "common/util/args.h"
 #include "common/util/log.h"
-#include "learner/embedded_trainer.h"
+#include "deploy/reference/reference_runner.h"
 #include "learner/evaluation.h"
-#include "learner/trainer_config.h"
 
 namespace lcerl {
 namespace {
@@ -48,20 +47,16 @@ int ConfigPrint(int argc, char** argv) {
   return 0;
 }
 
-Status WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  return out ? Status::OK() : Status::IOError(path + ": cannot write");
-}
-
+// TD3 and DDPG configs delegate to the embedded trainer inside RunReference, so one call runs every algorithm.
 int Train(int argc, char** argv) {
   ConfigFlags cf;
   std::string out_dir, mode, runner = "reference", resume, log_level = "info";
   int64_t workers = -1;
   ArgParser p("lcerl train",
               "A whole run on this host. TD3 and DDPG run the embedded single-process trainer; LCERL runs the\n"
-              "sequential reference of Algorithm 1 (--runner reference). Writes config.pbtxt, curve.csv,\n"
-              "generations.jsonl and final_actor.pb into --out (default: output_dir of the config).");
+              "sequential reference of Algorithm 1 (--runner reference; the distributed service runner comes\n"
+              "with the service). Writes config.pbtxt, curve.csv, generations.jsonl, final_actor.pb (and for\n"
+              "LCERL output.json) into --out (default: output_dir of the config).");
   cf.AddTo(p);
   p.AddString("out", &out_dir, "output directory");
   p.AddInt("workers", &workers, "rollout workers (service runner; default service.workers)");
@@ -93,20 +88,13 @@ int Train(int argc, char** argv) {
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return spdlog::error("{}: cannot create: {}", out_dir, ec.message()), 1;
-  if (Status s = WriteFile(out_dir + "/config.pbtxt", config::EffectiveConfigText(*config)); !s.ok())
-    return spdlog::error("{}", s.message()), 1;
   nn::TuneMallocForTraining();
   spdlog::info("{} on {} for {} counted steps (seed {}), writing {}", config::Algorithm_Name(config->algorithm()),
                config->task().name(), config->budget().counted_steps(), config->seed(), out_dir);
-  if (config->algorithm() == config::LCERL)
-    return spdlog::error("LCERL: the reference runner is not wired in yet"), 1;
-  // TD3/DDPG have no generations; the file exists so that every run directory has the same shape.
-  if (Status s = WriteFile(out_dir + "/generations.jsonl", ""); !s.ok()) return spdlog::error("{}", s.message()), 1;
-  learner::TrainerResult result;
-  if (Status s = learner::TrainEmbedded(learner::TrainerOptionsFromConfig(*config), out_dir, &result); !s.ok())
-    return spdlog::error("{}", s.ToString()), 1;
-  spdlog::info("done in {:.0f} s: final evaluation {:.1f} +- {:.1f}; curve in {}/curve.csv", result.wall_seconds,
-               result.final_eval.return_mean, result.final_eval.return_std, out_dir);
+  const auto start = std::chrono::steady_clock::now();
+  if (Status s = reference::RunReference(*config, out_dir); !s.ok()) return spdlog::error("{}", s.ToString()), 1;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  spdlog::info("done in {:.0f} s; learning curve in {}/curve.csv", seconds, out_dir);
   return 0;
 }
 
