@@ -2,17 +2,27 @@
 
 #include <immintrin.h>
 
+#include <chrono>
+
 namespace lcerl::learner {
 namespace {
 
-// Spin briefly before sleeping on a futex: a phase of a TD3 update lasts ~0.1-1 ms and the other lane is usually
-// microseconds behind, so a futex wake-up (tens of us) on every phase would cost several percent.
-constexpr int kSpinIterations = 20000;
+// Spin for up to a few milliseconds before sleeping on a futex. A phase of a TD3 update lasts 0.1-1 ms and the
+// gap between updates (an env step) well under a millisecond, so in a training loop neither thread ever sleeps.
+// Sleeping is the trap: on a core shared with another process (even a niced one) the scheduler may let that
+// process finish its slice (~3 ms) before the woken lane runs, on every phase; measured 185 instead of 577
+// updates/s with one niced competitor and a 0.3 ms spin.
+constexpr double kSpinSeconds = 0.005;
 
 void AwaitChange(const std::atomic<uint32_t>& value, uint32_t old) {
-  for (int i = 0; i < kSpinIterations; ++i) {
-    if (value.load(std::memory_order_acquire) != old) return;
-    _mm_pause();
+  if (value.load(std::memory_order_acquire) != old) return;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(kSpinSeconds);
+  for (;;) {
+    for (int i = 0; i < 256; ++i) {
+      if (value.load(std::memory_order_acquire) != old) return;
+      _mm_pause();
+    }
+    if (std::chrono::steady_clock::now() >= deadline) break;
   }
   while (value.load(std::memory_order_acquire) == old) value.wait(old, std::memory_order_acquire);
 }
