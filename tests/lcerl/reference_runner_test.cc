@@ -1,0 +1,180 @@
+// The reference runner on a tiny budget: every algorithm config runs to completion with the documented outputs;
+// the same seed writes the same curve and generation records; step accounting holds per generation.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/config/config.h"
+#include "deploy/reference/reference_runner.h"
+
+namespace lcerl::reference {
+namespace {
+
+// The shipped models, from the build tree (the test binary is not installed next to share/).
+const bool kModelDirSet = [] { return setenv("LCERL_MODEL_DIR", LCERL_TEST_MODEL_DIR, 0) == 0; }();
+
+std::string SourceDir() {
+  const char* dir = std::getenv("LCERL_SOURCE_DIR");
+  return dir != nullptr ? dir : ".";
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream s(text);
+  for (std::string line; std::getline(s, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream s(line);
+  for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.push_back("");
+  return cells;
+}
+
+// The curve without the wall_seconds column.
+std::string CurveWithoutWallTime(const std::string& path) {
+  std::string out;
+  for (const std::string& line : Lines(ReadFile(path))) {
+    std::vector<std::string> cells = Split(line);
+    cells.erase(cells.begin() + 2);
+    for (const std::string& c : cells) out += c + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+// A tiny budget: 3,000 steps, warm-up 500, late start at 1,000, small networks and sample sizes.
+std::vector<std::string> TinyOverrides() {
+  return {"budget.counted_steps=3000", "td3.start_steps=500", "lcerl.delta=0.3333333333333333",
+          "eval.interval_steps=1000", "eval.episodes=2",   "td3.hidden_width=32",
+          "td3.batch_size=32",        "td3.threads=1",     "lcerl.sgd_steps=5",
+          "lcerl.sgd_batch=32",       "lcerl.cluster_states=64", "lcerl.sensitivity_states=32",
+          "lcerl.kmeans_restarts=2",  "lcerl.final_eval_episodes=2"};
+}
+
+std::string RunConfigFile(const std::string& name, const std::string& out_name,
+                          std::vector<std::string> extra = {}) {
+  std::vector<std::string> overrides = TinyOverrides();
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  auto config = config::LoadRunConfig(SourceDir() + "/deploy/configs/" + name + ".pbtxt", overrides);
+  EXPECT_TRUE(config.ok()) << config.status().ToString();
+  const std::string out = (std::filesystem::temp_directory_path() / ("lcerl_reference_test_" + out_name)).string();
+  std::filesystem::remove_all(out);
+  const Status status = RunReference(*config, out);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return out;
+}
+
+void ExpectCompleteRun(const std::string& out) {
+  for (const char* file : {"config.pbtxt", "curve.csv", "generations.jsonl", "final_actor.pb"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << out << "/" << file;
+  }
+  const std::vector<std::string> curve = Lines(ReadFile(out + "/curve.csv"));
+  ASSERT_EQ(curve.size(), 5u) << out;  // header + rows at 0, 1000, 2000, 3000
+  EXPECT_EQ(curve[0],
+            "counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,best_archive_return_mean,"
+            "best_archive_return_std");
+  for (int r = 0; r < 4; ++r) EXPECT_EQ(Split(curve[r + 1])[0], std::to_string(1000 * r));
+}
+
+TEST(ReferenceRunner, LcerlRunsAndIsDeterministic) {
+  const std::string a = RunConfigFile("lcerl", "lcerl_a");
+  const std::string b = RunConfigFile("lcerl", "lcerl_b");
+  ExpectCompleteRun(a);
+  EXPECT_EQ(CurveWithoutWallTime(a + "/curve.csv"), CurveWithoutWallTime(b + "/curve.csv"));
+  EXPECT_EQ(ReadFile(a + "/generations.jsonl"), ReadFile(b + "/generations.jsonl"));
+  const std::vector<std::string> generations = Lines(ReadFile(a + "/generations.jsonl"));
+  ASSERT_FALSE(generations.empty());
+  // The first generation comes right after the first RL episode that reaches T_EA = 1,000.
+  EXPECT_NE(generations[0].find("\"generation\":0,"), std::string::npos);
+  const size_t at = generations[0].find("\"counted_steps\":") + 16;
+  EXPECT_GE(std::stoll(generations[0].substr(at)), 1000);
+  EXPECT_NE(generations[0].find("\"operator\":\"dopm\""), std::string::npos);
+  EXPECT_NE(generations[0].find("\"operator\":\"sgd\""), std::string::npos);
+  EXPECT_NE(generations[0].find("\"archive_elites\":["), std::string::npos);
+  // A different seed gives a different run.
+  const std::string c = RunConfigFile("lcerl", "lcerl_c", {"seed=1"});
+  EXPECT_NE(CurveWithoutWallTime(a + "/curve.csv"), CurveWithoutWallTime(c + "/curve.csv"));
+}
+
+TEST(ReferenceRunner, EveryAblationConfigRunsToCompletion) {
+  for (const char* name : {"lcerl_no_late_start", "lcerl_early_stop", "lcerl_proximal", "lcerl_no_cluster"}) {
+    SCOPED_TRACE(name);
+    const std::string out = RunConfigFile(name, name);
+    ExpectCompleteRun(out);
+    const std::vector<std::string> generations = Lines(ReadFile(out + "/generations.jsonl"));
+    ASSERT_FALSE(generations.empty());
+    const std::string& first = generations[0];
+    if (std::string(name) == "lcerl_no_late_start") {
+      const size_t at = first.find("\"counted_steps\":") + 16;
+      EXPECT_LT(std::stoll(first.substr(at)), 1000);  // EA from the first episode
+    }
+    if (std::string(name) == "lcerl_early_stop") {
+      for (const std::string& g : generations) {  // early stop at 0.6 * 3000 = 1800
+        const size_t at = g.find("\"counted_steps\":") + 16;
+        EXPECT_LT(std::stoll(g.substr(at)), 1800);
+      }
+    }
+    if (std::string(name) == "lcerl_proximal") {
+      EXPECT_EQ(first.find("\"operator\":\"dopm\""), std::string::npos);
+      EXPECT_NE(first.find("\"operator\":\"proximal\",\"sigma_rounds\":1"), std::string::npos);
+    }
+    if (std::string(name) == "lcerl_no_cluster") {
+      EXPECT_NE(first.find("\"archive\":[]"), std::string::npos);
+      EXPECT_NE(first.find("\"elites\":[" ), std::string::npos);
+    }
+  }
+}
+
+TEST(ReferenceRunner, BaselinesDelegateToTheEmbeddedTrainer) {
+  for (const char* name : {"td3", "ddpg"}) {
+    SCOPED_TRACE(name);
+    if (!std::filesystem::exists(SourceDir() + "/deploy/configs/" + name + ".pbtxt")) GTEST_SKIP() << name;
+    const std::string out = RunConfigFile(name, name);
+    ExpectCompleteRun(out);
+    EXPECT_EQ(ReadFile(out + "/generations.jsonl"), "");
+  }
+}
+
+// Per generation: paper-literal counted steps grow by exactly the elites' steps; every-step mode counts all.
+TEST(ReferenceRunner, GenerationRecordsAccountForSteps) {
+  auto field = [](const std::string& g, const std::string& key) {
+    return std::stoll(g.substr(g.find("\"" + key + "\":") + key.size() + 3));
+  };
+  auto elite_steps = [](const std::string& g) {
+    const size_t begin = g.find("\"elite_steps\":[") + 15;
+    int64_t sum = 0;
+    for (const std::string& cell : Split(g.substr(begin, g.find(']', begin) - begin))) {
+      if (!cell.empty()) sum += std::stoll(cell);
+    }
+    return sum;
+  };
+  const std::string literal = RunConfigFile("lcerl", "accounting_literal");
+  for (const std::string& g : Lines(ReadFile(literal + "/generations.jsonl"))) {
+    EXPECT_EQ(field(g, "counted_steps_end") - field(g, "counted_steps"), elite_steps(g));
+    EXPECT_GT(field(g, "total_env_steps_end") - field(g, "total_env_steps"), elite_steps(g));
+  }
+  const std::string every = RunConfigFile("lcerl", "accounting_every", {"budget.counting=EVERY_STEP"});
+  ExpectCompleteRun(every);
+  for (const std::string& g : Lines(ReadFile(every + "/generations.jsonl"))) {
+    EXPECT_EQ(field(g, "counted_steps"), field(g, "total_env_steps"));
+    EXPECT_EQ(field(g, "counted_steps_end"), field(g, "total_env_steps_end"));
+  }
+}
+
+}  // namespace
+}  // namespace lcerl::reference

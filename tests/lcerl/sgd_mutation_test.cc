@@ -1,0 +1,114 @@
+// SGD mutation (spec [R]), the personal buffer and state sampling.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "learner/personal_buffer.h"
+#include "learner/replay_buffer.h"
+#include "learner/sgd_mutation.h"
+#include "learner/state_sampling.h"
+#include "learner/td3.h"
+
+namespace lcerl::learner {
+namespace {
+
+constexpr int kObs = 4, kAct = 2;
+
+void FillRandom(ReplayBuffer& buffer, int count, Rng& rng) {
+  std::vector<float> obs(kObs), act(kAct), next(kObs);
+  for (int i = 0; i < count; ++i) {
+    for (float& v : obs) v = static_cast<float>(rng.Normal());
+    for (float& v : act) v = static_cast<float>(rng.Uniform(-1, 1));
+    for (float& v : next) v = static_cast<float>(rng.Normal());
+    // A reward that prefers a particular action, so the critic has a slope to climb.
+    const float reward = -(act[0] - 0.5f) * (act[0] - 0.5f) + obs[0] * act[1];
+    buffer.Add(obs.data(), act.data(), reward, next.data(), false);
+  }
+}
+
+TEST(SgdMutation, RaisesMeanQ1AndLeavesTheCriticUnchanged) {
+  Td3Options options = Td3Options::Td3(kObs, kAct, 1.0f, 5);
+  options.hidden = {32, 32};
+  options.batch_size = 64;
+  Td3 td3(options);
+  ReplayBuffer replay(2000, kObs, kAct);
+  Rng fill(1);
+  FillRandom(replay, 2000, fill);
+  for (int i = 0; i < 300; ++i) td3.Update(replay);
+
+  const std::vector<float> critic = td3.critic(0), critic_target = td3.critic_target(0), actor = td3.actor();
+  std::vector<float> child = td3.actor();
+  SgdMutationOptions sgd;
+  sgd.steps = 100;
+  sgd.batch = 64;
+  sgd.lr = 1e-3;
+  Rng rng = Rng::Stream(5, "sgd-mutation", 1);
+  const SgdMutationStats stats = SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), replay, sgd, rng, &child);
+
+  Rng state_rng(2);
+  const std::vector<float> states = SampleStates(replay, 256, false, state_rng);
+  const double q_parent = MeanQ1(td3.actor_shape(), actor, td3.critic_shape(), critic, states);
+  const double q_child = MeanQ1(td3.actor_shape(), child, td3.critic_shape(), critic, states);
+  EXPECT_GT(q_child, q_parent + 1e-3);
+  EXPECT_LT(stats.loss_last, stats.loss_first);
+  EXPECT_NE(child, actor);
+  EXPECT_EQ(td3.critic(0), critic);
+  EXPECT_EQ(td3.critic_target(0), critic_target);
+  EXPECT_EQ(td3.actor(), actor);  // the parent is a copy: untouched
+}
+
+TEST(SgdMutation, SameStreamSameChild) {
+  Td3Options options = Td3Options::Td3(kObs, kAct, 1.0f, 6);
+  options.hidden = {16};
+  Td3 td3(options);
+  ReplayBuffer replay(500, kObs, kAct);
+  Rng fill(3);
+  FillRandom(replay, 500, fill);
+  SgdMutationOptions sgd;
+  sgd.steps = 10;
+  sgd.batch = 32;
+  std::vector<float> a = td3.actor(), b = td3.actor();
+  Rng ra(4), rb(4);
+  SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), replay, sgd, ra, &a);
+  SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), replay, sgd, rb, &b);
+  EXPECT_EQ(a, b);
+}
+
+TEST(PersonalBuffer, KeepsTheLastCapacityStates) {
+  PersonalBuffer buffer(3, 1);
+  for (int i = 0; i < 5; ++i) {
+    const float v = static_cast<float>(i);
+    buffer.Add(&v);
+  }
+  EXPECT_EQ(buffer.size(), 3);
+  std::multiset<float> held;
+  for (int64_t s = 0; s < buffer.size(); ++s) held.insert(*buffer.obs(s));
+  EXPECT_EQ(held, (std::multiset<float>{2, 3, 4}));
+}
+
+TEST(StateSampling, WithoutReplacementIsDistinctAndCapped) {
+  Rng rng(1);
+  const std::vector<int64_t> slots = SampleSlots(100, 40, false, rng);
+  EXPECT_EQ(slots.size(), 40u);
+  EXPECT_EQ(std::set<int64_t>(slots.begin(), slots.end()).size(), 40u);
+  const std::vector<int64_t> all = SampleSlots(10, 256, false, rng);
+  EXPECT_EQ(std::set<int64_t>(all.begin(), all.end()), (std::set<int64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  const std::vector<int64_t> with = SampleSlots(10, 256, true, rng);
+  EXPECT_EQ(with.size(), 256u);
+  for (int64_t s : with) EXPECT_LT(s, 10);
+}
+
+TEST(StateSampling, GathersStatesFromEitherBuffer) {
+  PersonalBuffer personal(8, 2);
+  for (int i = 0; i < 8; ++i) {
+    const float obs[2] = {static_cast<float>(i), static_cast<float>(10 * i)};
+    personal.Add(obs);
+  }
+  Rng rng(2);
+  const std::vector<float> states = SampleStates(personal, 5, false, rng);
+  ASSERT_EQ(states.size(), 10u);
+  for (int r = 0; r < 5; ++r) EXPECT_EQ(states[2 * r + 1], 10 * states[2 * r]);
+}
+
+}  // namespace
+}  // namespace lcerl::learner
