@@ -5,4 +5,5 @@ lcerl_add_test(lcerl_test
   LIBS lcerl_reference lcerl_coordinator lcerl_rollout_worker lcerl_learner lcerl_config lcerl_nn
   TIMEOUT 180)
 target_compile_options(lcerl_test PRIVATE -Wno-maybe-uninitialized)
-target_compile_definitions(lcerl_test PRIVATE LCERL_TEST_MODEL_DIR="${CMAKE_BINARY_DIR}/share/lcerl/models")
+target_compile_definitions(lcerl_test PRIVATE LCERL_TEST_MODEL_DIR="${CMAKE_BINARY_DIR}/share/lcerl/models"
+  LCERL_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -20,7 +20,7 @@ const bool kModelDirSet = [] { return setenv("LCERL_MODEL_DIR", LCERL_TEST_MODEL
 
 std::string SourceDir() {
   const char* dir = std::getenv("LCERL_SOURCE_DIR");
-  return dir != nullptr ? dir : ".";
+  return dir != nullptr ? dir : LCERL_TEST_SOURCE_DIR;
 }
 
 std::string ReadFile(const std::string& path) {
@@ -72,6 +72,7 @@ std::string RunConfigFile(const std::string& name, const std::string& out_name,
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   auto config = config::LoadRunConfig(SourceDir() + "/deploy/configs/" + name + ".pbtxt", overrides);
   EXPECT_TRUE(config.ok()) << config.status().ToString();
+  if (!config.ok()) return "/nonexistent";
   const std::string out = (std::filesystem::temp_directory_path() / ("lcerl_reference_test_" + out_name)).string();
   std::filesystem::remove_all(out);
   const Status status = RunReference(*config, out);
