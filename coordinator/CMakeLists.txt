@@ -4,3 +4,7 @@ add_library(lcerl_coordinator STATIC
   late_start_gate.cc archive.cc clustering.cc elite_selection.cc output_choice.cc)
 target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_rng lcerl_util)
 target_compile_options(lcerl_coordinator PRIVATE -Wno-maybe-uninitialized)
+
+# The role process (docs/architecture.md).
+add_executable(lcerl-coordinator lcerl_coordinator_main.cc)
+target_link_libraries(lcerl-coordinator PRIVATE lcerl_coordinator lcerl_dds)

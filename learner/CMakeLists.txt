@@ -8,3 +8,7 @@ target_compile_options(lcerl_learner PRIVATE -Wno-maybe-uninitialized)
 # Temporary: the trainer on its own until `lcerl train` calls TrainEmbedded.
 add_executable(lcerl-td3-train tools/lcerl_td3_train_main.cc)
 target_link_libraries(lcerl-td3-train PRIVATE lcerl_learner)
+
+# The role process (docs/architecture.md).
+add_executable(lcerl-learner lcerl_learner_main.cc)
+target_link_libraries(lcerl-learner PRIVATE lcerl_learner lcerl_dds)

@@ -3,3 +3,7 @@
 add_library(lcerl_rollout_worker STATIC episode_runner.cc dopm.cc)
 target_link_libraries(lcerl_rollout_worker PUBLIC lcerl_nn lcerl_env lcerl_config lcerl_rng lcerl_util)
 target_compile_options(lcerl_rollout_worker PRIVATE -Wno-maybe-uninitialized)
+
+# The role process (docs/architecture.md).
+add_executable(lcerl-worker lcerl_worker_main.cc)
+target_link_libraries(lcerl-worker PRIVATE lcerl_rollout_worker lcerl_dds)

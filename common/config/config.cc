@@ -6,11 +6,13 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "common/env/registry.h"
+#include "common/rng/rng.h"
 
 namespace lcerl::config {
 namespace {
@@ -310,6 +312,22 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path, const std::vector<std
 }
 
 void FillDefaults(RunConfig* config) { FillDefaultsOf(config); }
+
+std::string EffectiveRunId(const RunConfig& config) {
+  if (!config.run_id().empty()) return config.run_id();
+  RunConfig defining;
+  defining.set_seed(config.seed());
+  defining.set_algorithm(config.algorithm());
+  *defining.mutable_task() = config.task();
+  *defining.mutable_td3() = config.td3();
+  *defining.mutable_lcerl() = config.lcerl();
+  *defining.mutable_budget() = config.budget();
+  *defining.mutable_eval() = config.eval();
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx",
+                static_cast<unsigned long long>(StableHash(EffectiveConfigText(defining))));
+  return std::string("run-") + hex;
+}
 
 std::string EffectiveConfigText(const RunConfig& config) {
   RunConfig filled = config;

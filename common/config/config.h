@@ -28,6 +28,11 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path, const std::vector<std
 // effective values. Fields without a schema default (task options meaning "the task's own default") stay unset.
 void FillDefaults(RunConfig* config);
 
+// The run id every sample of this run carries: run_id if set, else "run-<hash>" of the fields that define the
+// run (seed, algorithm, task, td3, lcerl, budget, eval), so processes started separately from the same config
+// file agree on it while process-local settings (dds, service, output_dir) may differ.
+std::string EffectiveRunId(const RunConfig& config);
+
 // Text format of the config with every default filled in (what `lcerl config print` shows, config.pbtxt of a run).
 std::string EffectiveConfigText(const RunConfig& config);
 

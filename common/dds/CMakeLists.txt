@@ -1,2 +1,2 @@
-add_library(lcerl_dds STATIC participant.cc topics.cc validate.cc wait.cc demo_samples.cc dynamic_json.cc topic_monitor.cc)
+add_library(lcerl_dds STATIC participant.cc topics.cc validate.cc wait.cc demo_samples.cc dynamic_json.cc topic_monitor.cc role_process.cc)
 target_link_libraries(lcerl_dds PUBLIC lcerl_idl lcerl_config lcerl_util lcerl_rng fastrtps fastcdr)

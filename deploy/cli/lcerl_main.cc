@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "common/config/config.h"
+#include "common/config/config_flags.h"
 #include "common/env/registry.h"
 #include "common/nn/actor_file.h"
 #include "common/nn/malloc_tuning.h"
@@ -18,22 +19,7 @@
 namespace lcerl {
 namespace {
 
-// --config, --set and --task: the one way every command reads a run configuration.
-struct ConfigFlags {
-  std::string path;
-  std::vector<std::string> overrides;
-  std::string task;
-  void AddTo(ArgParser& p) {
-    p.AddString("config", &path, "run configuration, Protobuf text format (deploy/configs/*.pbtxt)");
-    p.AddRepeated("set", &overrides, "override one field after reading: a.b.c=VALUE");
-    p.AddString("task", &task, "short for --set task.name=NAME");
-  }
-  StatusOr<config::RunConfig> Load() const {
-    std::vector<std::string> all = overrides;
-    if (!task.empty()) all.push_back("task.name=" + task);
-    return config::LoadRunConfig(path, all);
-  }
-};
+using config::ConfigFlags;
 
 int ConfigPrint(int argc, char** argv) {
   ConfigFlags cf;
@@ -75,9 +61,7 @@ int Train(int argc, char** argv) {
     return UsageError("lcerl train", Status::InvalidArgument("--runner must be service or reference"));
   if (!resume.empty())
     return UsageError("lcerl train", Status::InvalidArgument("--resume: checkpoints are not implemented yet"));
-  ConfigFlags all = cf;
-  all.overrides.insert(all.overrides.end(), extra.begin(), extra.end());
-  auto config = all.Load();
+  auto config = cf.Load(extra);
   if (!config.ok()) return UsageError("lcerl train", config.status());
   if (out_dir.empty()) out_dir = config->output_dir();
   if (runner == "service")

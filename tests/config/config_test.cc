@@ -126,6 +126,18 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   EXPECT_NE(missing.status().message().find("/nonexistent/run.pbtxt"), std::string::npos);
 }
 
+TEST(ConfigTest, RunIdIsSharedByProcessesOfOneRunAndDiffersBetweenRuns) {
+  auto a = LoadRunConfig("", {"service.workers=4", "dds.domain=7"});
+  auto b = LoadRunConfig("", {"service.workers=1"});
+  auto other_seed = LoadRunConfig("", {"seed=1"});
+  auto named = LoadRunConfig("", {"run_id=my-run"});
+  ASSERT_TRUE(a.ok() && b.ok() && other_seed.ok() && named.ok());
+  EXPECT_EQ(EffectiveRunId(*a), EffectiveRunId(*b));
+  EXPECT_NE(EffectiveRunId(*a), EffectiveRunId(*other_seed));
+  EXPECT_EQ(EffectiveRunId(*named), "my-run");
+  EXPECT_EQ(EffectiveRunId(*a).rfind("run-", 0), 0u);
+}
+
 TEST(ConfigTest, ShippedConfigsLoadAndValidate) {
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(testing::SourcePath("deploy/configs"))) {

@@ -258,3 +258,42 @@ TEST(DdsTest, TopicsCommandsRejectBadUsageWithExitCode2) {
 
 }  // namespace
 }  // namespace lcerl::dds
+
+namespace lcerl::dds {
+namespace {
+
+TEST(RoleProcessTest, RoleJoinsPublishesStatusAndStopsOnRunControl) {
+  const int domain = 166;
+  const std::string run = UniqueRunId("role");
+  Subprocess worker({BinPath("lcerl-worker"), "--domain", std::to_string(domain), "--set", "run_id=" + run,
+                     "--log-level", "warn"});
+  ASSERT_TRUE(worker.started());
+  auto participant = Join(domain);
+  ASSERT_NE(participant, nullptr);
+  Collector<msg::WorkerStatus> heartbeats;
+  heartbeats.Open(*participant, TopicId::kWorkerStatus, run);
+  ASSERT_TRUE(WaitUntil([&] { return heartbeats.size() >= 1; }, 15s)) << "no heartbeat from the worker";
+  auto control = TopicWriter<msg::RunControl>::Create(*participant, TopicId::kControl);
+  ASSERT_TRUE(control.ok());
+  ASSERT_TRUE((*control)->WaitForReaders(1, 10s));
+  msg::RunControl other = DemoRunControl(run + "-other", 0);
+  other.command(std::string(control::kStop));
+  ASSERT_TRUE((*control)->Write(other).ok());  // another run's STOP must be ignored
+  std::this_thread::sleep_for(500ms);
+  const size_t before = heartbeats.size();
+  ASSERT_TRUE(WaitUntil([&] { return heartbeats.size() > before; }, 5s)) << "a foreign STOP stopped the worker";
+  msg::RunControl stop = DemoRunControl(run, 1);
+  stop.command(std::string(control::kStop));
+  ASSERT_TRUE((*control)->Write(stop).ok());
+  EXPECT_EQ(worker.Wait(), 0);
+}
+
+TEST(RoleProcessTest, InvalidConfigExitsWithCode2) {
+  Subprocess learner({BinPath("lcerl-learner"), "--set", "lcerl.clusters=99"});
+  EXPECT_EQ(learner.Wait(), 2);
+  Subprocess coordinator({BinPath("lcerl-coordinator"), "--config", "/nonexistent.pbtxt"});
+  EXPECT_EQ(coordinator.Wait(), 2);
+}
+
+}  // namespace
+}  // namespace lcerl::dds

@@ -1,0 +1,49 @@
+// RoleProcess: what every role executable (lcerl-learner, lcerl-worker, lcerl-coordinator) does around its own
+// work: the common flags (--domain, --discovery-server, --log-level) and --config/--set/--task, logging with the
+// role in every line, one participant on the run's domain, lcerl/control followed (STOP ends the process,
+// PAUSE/RESUME toggle paused(), CHECKPOINT is counted for the role to act on), SIGINT/SIGTERM as STOP.
+// Thread safety: the flags may be read from any thread; one RoleProcess per process.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "common/config/lcerl_config.pb.h"
+#include "common/dds/participant.h"
+#include "common/dds/typed_topic.h"
+
+namespace lcerl::dds {
+
+class RoleProcess {
+ public:
+  // Parses argv and joins the domain. On failure returns nullptr and sets *exit_code (2 bad usage or config,
+  // 1 runtime failure); on --help prints it and sets *exit_code = 0.
+  static std::unique_ptr<RoleProcess> Start(const std::string& role, const std::string& summary, int argc,
+                                            char** argv, int* exit_code);
+  ~RoleProcess();
+
+  const config::RunConfig& config() const { return config_; }
+  const std::string& run_id() const { return run_id_; }
+  const std::string& process_id() const { return process_id_; }
+  Participant& participant() { return *participant_; }
+
+  bool stop_requested() const { return stop_.load(); }
+  bool paused() const { return paused_.load(); }
+  uint64_t checkpoint_requests() const { return checkpoint_requests_.load(); }
+  // Sleeps up to d, returning early (false) once a stop was requested.
+  bool SleepFor(std::chrono::milliseconds d) const;
+
+ private:
+  RoleProcess() = default;
+  config::RunConfig config_;
+  std::string run_id_, process_id_;
+  std::unique_ptr<Participant> participant_;
+  std::unique_ptr<TopicReader<msg::RunControl>> control_;
+  std::atomic<bool> paused_{false};
+  std::atomic<uint64_t> checkpoint_requests_{0};
+  static std::atomic<bool> stop_;
+};
+
+}  // namespace lcerl::dds
