@@ -2,8 +2,13 @@
 // the calling thread and lane 1 on one persistent worker thread (no thread per call: a TD3 update has 3-4 such
 // phases); with threads == 1 the caller runs lane 0 then lane 1. The split is fixed by the caller, never by the
 // thread count, so results are bit-identical for 1 and 2 threads as long as the lanes touch disjoint memory.
-// Run() may be called from one thread at a time; it returns after both lanes finished.
+// With threads == 2 the constructing thread and the worker are pinned to two different CPUs (restored for the
+// caller on destruction): on a core shared with other processes the scheduler otherwise may stack both lanes on one
+// core, and every phase then waits for a time slice (measured: 48 instead of 577 updates/s beside one niced job).
+// Run() must be called from the constructing thread; it returns after both lanes finished.
 #pragma once
+
+#include <sched.h>
 
 #include <atomic>
 #include <cstdint>
@@ -40,6 +45,8 @@ class TwoLaneExecutor {
   std::atomic<uint32_t> finished_{0};  // generation of the last finished lane-1 job
   std::atomic<bool> stop_{false};
   std::thread worker_;
+  cpu_set_t caller_affinity_;
+  bool restore_affinity_ = false;
 };
 
 }  // namespace lcerl::learner
