@@ -424,7 +424,7 @@ int RunDdsWeightsBench(int argc, char** argv) {
   int64_t subscribers = 1, samples = 300, warmup = 20;
   double rate_hz = 0;
   ArgParser parser(program,
-                   "Walker2d actor (17-256-256-6, 72,710 floats) on lcerl/weights (reliable, transient-local, "
+                   "Walker2d actor (17-256-256-6, 71,942 floats) on lcerl/weights (reliable, transient-local, "
                    "keep-last 1) to N subscriber processes: p50/p99 latency and delivered rate, median of --reps.");
   parser.AddInt("subscribers", &subscribers, "subscriber processes");
   parser.AddDouble("rate", &rate_hz, "publications per second; 0 = unpaced (as fast as Write returns)");
