@@ -9,25 +9,19 @@
 namespace lcerl::learner {
 namespace {
 
-// Spin for up to a few milliseconds before sleeping on a futex. A phase of a TD3 update lasts 0.1-1 ms and the
-// gap between updates (an env step) well under a millisecond, so in a training loop neither thread ever sleeps.
-// Sleeping is the trap: on a core shared with another process (even a niced one) the scheduler may let that
-// process finish its slice (~3 ms) before the woken lane runs, on every phase; measured 185 instead of 577
-// updates/s with one niced competitor and a 0.3 ms spin.
+// Spin for up to 5 ms before sleeping on a futex: a phase of a TD3 update lasts 0.1-1 ms and the gap between
+// updates (an env step) is shorter, so in a training loop neither lane sleeps and no wake-up latency is paid.
+// No sched_yield(): it would hand the core to any other runnable process for a whole slice.
 constexpr double kSpinSeconds = 0.005;
 
 void AwaitChange(const std::atomic<uint32_t>& value, uint32_t old) {
   if (value.load(std::memory_order_acquire) != old) return;
-  const auto start = std::chrono::steady_clock::now();
-  const auto deadline = start + std::chrono::duration<double>(kSpinSeconds);
-  for (int round = 0;; ++round) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(kSpinSeconds);
+  for (;;) {
     for (int i = 0; i < 256; ++i) {
       if (value.load(std::memory_order_acquire) != old) return;
       _mm_pause();
     }
-    // Past ~50 us, give the core away between polls: should the two lanes ever share a core (pinning refused),
-    // a pure spin would hold it for a whole time slice while the other lane waits.
-    if (round > 16) sched_yield();
     if (std::chrono::steady_clock::now() >= deadline) break;
   }
   while (value.load(std::memory_order_acquire) == old) value.wait(old, std::memory_order_acquire);

@@ -3,8 +3,9 @@
 // phases); with threads == 1 the caller runs lane 0 then lane 1. The split is fixed by the caller, never by the
 // thread count, so results are bit-identical for 1 and 2 threads as long as the lanes touch disjoint memory.
 // With threads == 2 the constructing thread and the worker are pinned to two different CPUs (restored for the
-// caller on destruction): on a core shared with other processes the scheduler otherwise may stack both lanes on one
-// core, and every phase then waits for a time slice (measured: 48 instead of 577 updates/s beside one niced job).
+// caller on destruction): otherwise, beside another busy process, the scheduler may stack both lanes on one core
+// and every phase waits for a time slice (measured 48 instead of 577 updates/s). Two lanes pay off only with two
+// otherwise idle cores: a lane sharing its core runs at half speed and the other lane waits for it (170-200).
 // Run() must be called from the constructing thread; it returns after both lanes finished.
 #pragma once
 
