@@ -107,6 +107,11 @@ msg::TaskResult DemoTaskResult(const std::string& run_id, uint64_t index) {
   m.episode_returns({1234.5 + static_cast<double>(index)});
   m.env_steps(1000);
   m.evaluations(2);
+  m.mutation_winner("minus");
+  m.round_sigma({0.01});
+  m.round_alpha({0.5});
+  m.round_f_plus({1200.0});
+  m.round_f_minus({1234.5 + static_cast<double>(index)});
   const msg::ActorWeights child = DemoActorWeights(run_id, index + 1000, {11, 64, 64, 3});
   m.actor_id(child.actor_id());
   m.actor_origin(std::string(origin::kDopm));
@@ -126,6 +131,7 @@ msg::StateSampleRequest DemoStateSampleRequest(const std::string& run_id, uint64
   m.count(index % 2 ? 256 : 1024);
   m.seed(index);
   m.without_replacement(index % 2 == 1);
+  m.stream(index % 2 ? "sensitivity-states" : "cluster-states");
   return m;
 }
 
@@ -147,6 +153,30 @@ msg::SgdChildRequest DemoSgdChildRequest(const std::string& run_id, uint64_t ind
   m.child_actor_id(100 + index);
   m.seed(index);
   m.steps(100);
+  return m;
+}
+
+msg::LearnerCommand DemoLearnerCommand(const std::string& run_id, uint64_t index) {
+  msg::LearnerCommand m;
+  m.run_id(run_id);
+  m.command_id(index + 1);
+  m.kind(std::string(learner_command::kElites));
+  m.generation(static_cast<uint32_t>(index));
+  m.elite_task_ids({10 * index + 1, 10 * index + 2, 10 * index + 3});
+  return m;
+}
+
+msg::LearnerReport DemoLearnerReport(const std::string& run_id, uint64_t index) {
+  msg::LearnerReport m;
+  m.run_id(run_id);
+  m.command_id(index + 1);
+  m.counted_steps(25000 + 1000 * index);
+  m.updates(1000 * index);
+  m.actor_version(index);
+  m.eval_steps({25000});
+  m.eval_return_mean({312.5});
+  m.eval_return_std({12.25});
+  m.elite_steps({1000, 250, 1000});
   return m;
 }
 

@@ -22,6 +22,8 @@ msg::TaskResult DemoTaskResult(const std::string& run_id, uint64_t index);
 msg::StateSampleRequest DemoStateSampleRequest(const std::string& run_id, uint64_t index);
 msg::StateSampleReply DemoStateSampleReply(const std::string& run_id, uint64_t index);
 msg::SgdChildRequest DemoSgdChildRequest(const std::string& run_id, uint64_t index);
+msg::LearnerCommand DemoLearnerCommand(const std::string& run_id, uint64_t index);
+msg::LearnerReport DemoLearnerReport(const std::string& run_id, uint64_t index);
 msg::RunControl DemoRunControl(const std::string& run_id, uint64_t index);
 msg::LearnerStatus DemoLearnerStatus(const std::string& run_id, uint64_t index);
 msg::WorkerStatus DemoWorkerStatus(const std::string& run_id, uint64_t index);

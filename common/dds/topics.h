@@ -26,6 +26,8 @@ enum class TopicId {
   kStateRequests,       // StateSampleRequest: coordinator -> learner
   kStateReplies,        // StateSampleReply: learner -> coordinator
   kSgdRequests,         // SgdChildRequest: coordinator -> learner
+  kLearnerCommands,     // LearnerCommand: coordinator -> learner (lockstep order)
+  kLearnerReports,      // LearnerReport: learner -> coordinator
   kControl,             // RunControl: anyone -> all
   kLearnerStatus,       // LearnerStatus
   kWorkerStatus,        // WorkerStatus

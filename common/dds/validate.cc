@@ -90,6 +90,9 @@ Status Validate(const msg::Task& m) {
 Status Validate(const msg::TaskResult& m) {
   if (!m.ok()) return Status::OK();  // a failure report carries only the error
   if (!std::isfinite(m.fitness())) return Status::InvalidArgument("TaskResult.fitness is NaN or Inf");
+  const uint64_t rounds = m.round_sigma().size();
+  if (m.round_alpha().size() != rounds || m.round_f_plus().size() != rounds || m.round_f_minus().size() != rounds)
+    return Status::InvalidArgument("TaskResult.round_* arrays differ in length");
   if (!m.actor_parameters().empty())
     return ValidateActor("TaskResult.actor_", m.actor_layer_sizes(), m.actor_parameters(), m.actor_max_action(),
                          m.actor_origin());
@@ -100,6 +103,7 @@ Status Validate(const msg::StateSampleRequest& m) {
   if (!IsOneOf(m.source(), state_source::kAll))
     return Status::InvalidArgument("StateSampleRequest.source '" + m.source() + "' is unknown");
   if (m.count() == 0) return Status::InvalidArgument("StateSampleRequest.count is 0");
+  if (m.stream().empty()) return Status::InvalidArgument("StateSampleRequest.stream is empty");
   return Status::OK();
 }
 
@@ -111,6 +115,21 @@ Status Validate(const msg::StateSampleReply& m) {
 }
 
 Status Validate(const msg::SgdChildRequest&) { return Status::OK(); }
+
+Status Validate(const msg::LearnerCommand& m) {
+  if (!IsOneOf(m.kind(), learner_command::kAll))
+    return Status::InvalidArgument("LearnerCommand.kind '" + m.kind() + "' is unknown");
+  return Status::OK();
+}
+
+Status Validate(const msg::LearnerReport& m) {
+  const uint64_t n = m.eval_steps().size();
+  if (m.eval_return_mean().size() != n)
+    return SizeMismatch("LearnerReport", "eval_return_mean", m.eval_return_mean().size(), n, "eval_steps");
+  if (m.eval_return_std().size() != n)
+    return SizeMismatch("LearnerReport", "eval_return_std", m.eval_return_std().size(), n, "eval_steps");
+  return Status::OK();
+}
 Status Validate(const msg::RunControl& m) {
   if (!IsOneOf(m.command(), control::kAll))
     return Status::InvalidArgument("RunControl.command '" + m.command() + "' is unknown");

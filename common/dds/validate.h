@@ -21,6 +21,8 @@ Status Validate(const msg::TaskResult& m);
 Status Validate(const msg::StateSampleRequest& m);
 Status Validate(const msg::StateSampleReply& m);
 Status Validate(const msg::SgdChildRequest& m);
+Status Validate(const msg::LearnerCommand& m);
+Status Validate(const msg::LearnerReport& m);
 Status Validate(const msg::RunControl& m);
 Status Validate(const msg::LearnerStatus& m);
 Status Validate(const msg::WorkerStatus& m);

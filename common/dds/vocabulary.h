@@ -14,8 +14,8 @@ inline constexpr std::array kAll = {kRl, kDopm, kProximal, kSgd, kCheckpoint, kS
 }  // namespace origin
 
 namespace task_kind {
-inline constexpr std::string_view kEvaluate = "EVALUATE", kMutate = "MUTATE", kElite = "ELITE";
-inline constexpr std::array kAll = {kEvaluate, kMutate, kElite};
+inline constexpr std::string_view kEvaluate = "EVALUATE", kMutate = "MUTATE", kElite = "ELITE", kMeasure = "MEASURE";
+inline constexpr std::array kAll = {kEvaluate, kMutate, kElite, kMeasure};
 }  // namespace task_kind
 
 namespace mutation {
@@ -27,6 +27,11 @@ namespace state_source {
 inline constexpr std::string_view kReplay = "REPLAY", kPersonal = "PERSONAL";
 inline constexpr std::array kAll = {kReplay, kPersonal};
 }  // namespace state_source
+
+namespace learner_command {
+inline constexpr std::string_view kRlEpisode = "RL_EPISODE", kElites = "ELITES", kFinish = "FINISH";
+inline constexpr std::array kAll = {kRlEpisode, kElites, kFinish};
+}  // namespace learner_command
 
 namespace control {
 inline constexpr std::string_view kPause = "PAUSE", kResume = "RESUME", kStop = "STOP", kCheckpoint = "CHECKPOINT";

@@ -233,6 +233,10 @@ int RunDemoPublish(int argc, char** argv) {
     s = AddDemo<msg::StateSampleReply>(part, TopicId::kStateReplies, [&](uint64_t i) { return DemoStateSampleReply(run_id, i); }, topics, keep);
   if (s.ok() && want(TopicId::kSgdRequests))
     s = AddDemo<msg::SgdChildRequest>(part, TopicId::kSgdRequests, [&](uint64_t i) { return DemoSgdChildRequest(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kLearnerCommands))
+    s = AddDemo<msg::LearnerCommand>(part, TopicId::kLearnerCommands, [&](uint64_t i) { return DemoLearnerCommand(run_id, i); }, topics, keep);
+  if (s.ok() && want(TopicId::kLearnerReports))
+    s = AddDemo<msg::LearnerReport>(part, TopicId::kLearnerReports, [&](uint64_t i) { return DemoLearnerReport(run_id, i); }, topics, keep);
   if (s.ok() && want(TopicId::kControl))
     s = AddDemo<msg::RunControl>(part, TopicId::kControl, [&](uint64_t i) { return DemoRunControl(run_id, i); }, topics, keep);
   if (s.ok() && want(TopicId::kLearnerStatus))
