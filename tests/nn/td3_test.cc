@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <new>
 #include <cmath>
 #include <vector>
 
@@ -10,6 +13,16 @@
 #include "common/nn/init.h"
 #include "common/nn/malloc_tuning.h"
 #include "learner/td3_losses.h"
+
+// Counts every operator new in this test binary, to check that an update allocates nothing.
+static std::atomic<int64_t> g_allocations{0};
+void* operator new(size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace lcerl::learner {
 namespace {
@@ -195,6 +208,21 @@ TEST(Td3Test, FullSizeNetworksBitIdenticalWithOneAndTwoThreads) {
     two.Update(buffer);
   }
   ExpectSameParameters(one, two, true);
+}
+
+TEST(Td3Test, UpdatesDoNotAllocate) {
+  // Containers only (operator new); with AVX-512 the float path does not touch Eigen's malloc either.
+  const ReplayBuffer buffer = RandomBuffer(500);
+  for (int threads : {1, 2}) {
+    Td3 td3(SmallOptions(threads, 5));
+    td3.Update(buffer);
+    td3.Update(buffer);
+    const int64_t before = g_allocations.load();
+    for (int i = 0; i < 10; ++i) td3.Update(buffer);
+    float obs[kObs] = {0.1f, 0.2f, 0.3f}, action[kAct];
+    td3.Act(obs, action);
+    EXPECT_EQ(g_allocations.load() - before, 0) << threads << " threads";
+  }
 }
 
 TEST(Td3Test, DdpgIsOneCriticNoDelay) {
