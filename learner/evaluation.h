@@ -1,25 +1,13 @@
-// Noise-free evaluation of a policy: the mean and (population) std of episode returns over a number of episodes,
-// with resets drawn in sequence from Rng::Stream(seed, "env-reset") - the same episodes on every call, as
-// sfujim/TD3 re-creates its evaluation env seeded seed + 100 each time. Not counted, not stored.
-// Thread safety: as the Env and the policy passed in.
+// Noise-free evaluation of a policy (learning-curve measurements). It lives in common/episode because workers run
+// the same measurement (MEASURE tasks); these names keep the learner's spelling.
 #pragma once
 
-#include <cstdint>
-#include <functional>
-
-#include "common/env/env.h"
+#include "common/episode/evaluation.h"
 
 namespace lcerl::learner {
 
-struct EvalResult {
-  double return_mean = 0;
-  double return_std = 0;
-  int64_t env_steps = 0;
-};
-
-// policy(obs, action): obs holds spec().obs_dim floats, action gets spec().action_dim floats (used as given).
-using Policy = std::function<void(const float* obs, float* action)>;
-
-EvalResult EvaluatePolicy(env::Env& env, const Policy& policy, uint64_t seed, int episodes);
+using episode::EvalResult;
+using episode::EvaluatePolicy;
+using episode::Policy;
 
 }  // namespace lcerl::learner

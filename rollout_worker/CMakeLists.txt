@@ -1,7 +1,7 @@
 # lcerl_rollout_worker: what a rollout worker computes: episodes of an actor on a task (fitness, elite episodes),
 # DOPM and the plain proximal mutation. Plain data in and out: called by the reference runner and the DDS service.
-add_library(lcerl_rollout_worker STATIC episode_runner.cc dopm.cc)
-target_link_libraries(lcerl_rollout_worker PUBLIC lcerl_nn lcerl_env lcerl_config lcerl_rng lcerl_util)
+add_library(lcerl_rollout_worker STATIC dopm.cc generation_tasks.cc)
+target_link_libraries(lcerl_rollout_worker PUBLIC lcerl_episode lcerl_nn lcerl_env lcerl_config lcerl_rng lcerl_util)
 target_compile_options(lcerl_rollout_worker PRIVATE -Wno-maybe-uninitialized)
 
 # The role process (docs/architecture.md).

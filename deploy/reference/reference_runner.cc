@@ -18,37 +18,29 @@
 #include "common/nn/actor_file.h"
 #include "common/rng/rng.h"
 #include "coordinator/archive.h"
-#include "coordinator/clustering.h"
-#include "coordinator/elite_selection.h"
+#include "coordinator/generation_selection.h"
 #include "coordinator/late_start_gate.h"
 #include "coordinator/output_choice.h"
+#include "coordinator/run_records.h"
 #include "coordinator/step_accounting.h"
 #include "learner/embedded_trainer.h"
 #include "learner/evaluation.h"
-#include "learner/personal_buffer.h"
-#include "learner/replay_buffer.h"
+#include "learner/rl_trainer.h"
 #include "learner/sgd_mutation.h"
 #include "learner/state_sampling.h"
-#include "learner/td3.h"
 #include "learner/trainer_config.h"
 #include "rollout_worker/dopm.h"
 #include "rollout_worker/episode_runner.h"
+#include "rollout_worker/generation_tasks.h"
 
 namespace lcerl::reference {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using coordinator::EpisodeKind;
+using coordinator::Num;
 
 constexpr double kProgressSeconds = 5.0;
-
-// Shortest exact form for JSON/CSV (cli.md); JSON has no NaN/inf, so those become null.
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char text[40];
-  std::snprintf(text, sizeof(text), "%.17g", v);
-  return text;
-}
 
 std::string FormatDuration(double seconds) {
   const int64_t s = static_cast<int64_t>(std::max(0.0, seconds));
@@ -115,14 +107,9 @@ class ReferenceRun {
 
   std::unique_ptr<env::Env> rl_env_, rollout_env_, eval_env_;
   env::TaskSpec spec_;
-  std::unique_ptr<learner::Td3> td3_;
-  std::unique_ptr<learner::ReplayBuffer> replay_;
-  std::unique_ptr<learner::PersonalBuffer> personal_;
+  std::unique_ptr<learner::RlTrainer> trainer_;
+  learner::Td3* td3_ = nullptr;  // trainer_'s
   std::unique_ptr<coordinator::Archive> archive_;
-  int64_t start_steps_ = 0;
-  double exploration_std_ = 0;
-
-  Rng rl_reset_rng_{0}, random_action_rng_{0}, exploration_rng_{0};
   std::FILE* curve_ = nullptr;
   std::FILE* generations_ = nullptr;
   int64_t next_eval_ = 0;
@@ -144,28 +131,11 @@ Status ReferenceRun::Setup() {
     *env = std::move(*made);
   }
   spec_ = rl_env_->spec();
-  const double max_action = spec_.action_high.at(0);
-  for (int i = 0; i < spec_.action_dim; ++i) {
-    if (spec_.action_high[i] != max_action || spec_.action_low[i] != -max_action) {
-      return Status::InvalidArgument(spec_.name + ": action bounds are not symmetric and equal in every dimension");
-    }
-  }
-  learner::Td3Options td3 = trainer.td3;  // LCERL trains TD3 (paper IV)
-  td3.obs_dim = spec_.obs_dim;
-  td3.act_dim = spec_.action_dim;
-  td3.max_action = static_cast<float>(max_action);
-  td3.seed = config_.seed();
-  td3_ = std::make_unique<learner::Td3>(td3);
-  replay_ = std::make_unique<learner::ReplayBuffer>(std::min(trainer.replay_capacity, std::max<int64_t>(budget_, 1)),
-                                                    spec_.obs_dim, spec_.action_dim);
-  personal_ = std::make_unique<learner::PersonalBuffer>(lcerl_.personal_buffer(), spec_.obs_dim);
+  auto made = learner::RlTrainer::Create(config_, spec_);
+  if (!made.ok()) return made.status();
+  trainer_ = std::move(*made);
+  td3_ = &trainer_->td3();
   archive_ = std::make_unique<coordinator::Archive>(lcerl_.archive_size());
-  start_steps_ = trainer.start_steps;
-  exploration_std_ = trainer.exploration_noise * max_action;
-  const uint64_t seed = config_.seed();
-  rl_reset_rng_ = Rng::Stream(seed, "rl-episode-reset");
-  random_action_rng_ = Rng::Stream(seed, "random-actions");
-  exploration_rng_ = Rng::Stream(seed, "exploration");
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir_, ec);
@@ -173,9 +143,7 @@ Status ReferenceRun::Setup() {
   curve_ = std::fopen((out_dir_ + "/curve.csv").c_str(), "w");
   generations_ = std::fopen((out_dir_ + "/generations.jsonl").c_str(), "w");
   if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
-  std::fprintf(curve_,
-               "counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,best_archive_return_mean,"
-               "best_archive_return_std\n");
+  std::fputs(coordinator::CurveHeader().c_str(), curve_);
   return Status::OK();
 }
 
@@ -185,17 +153,22 @@ void ReferenceRun::WriteCurveRow(int64_t counted_label) {
   const learner::Policy rl = [this](const float* obs, float* action) { td3_->Act(obs, action); };
   const learner::EvalResult rl_eval = learner::EvaluatePolicy(*eval_env_, rl, eval_seed, episodes);
   last_rl_eval_ = rl_eval.return_mean;
-  std::string best_columns = ",";
+  coordinator::CurveRow row;
+  row.counted_steps = counted_label;
+  row.total_env_steps = steps_.total_env_steps();
+  row.wall_seconds = Seconds();
+  row.rl_return_mean = rl_eval.return_mean;
+  row.rl_return_std = rl_eval.return_std;
   if (best_archive_.id >= 0) {
     rollout_worker::ActorPolicy actor(td3_->actor_shape(), best_archive_.params.data(), spec_);
     const learner::Policy best = [&actor](const float* obs, float* action) { actor(obs, action); };
     const learner::EvalResult best_eval = learner::EvaluatePolicy(*eval_env_, best, eval_seed, episodes);
     last_best_eval_ = best_eval.return_mean;
-    best_columns = Num(best_eval.return_mean) + "," + Num(best_eval.return_std);
+    row.has_best_archive = true;
+    row.best_archive_return_mean = best_eval.return_mean;
+    row.best_archive_return_std = best_eval.return_std;
   }
-  std::fprintf(curve_, "%lld,%lld,%.17g,%s,%s,%s\n", static_cast<long long>(counted_label),
-               static_cast<long long>(steps_.total_env_steps()), Seconds(), Num(rl_eval.return_mean).c_str(),
-               Num(rl_eval.return_std).c_str(), best_columns.c_str());
+  std::fputs(coordinator::CurveLine(row).c_str(), curve_);
   std::fflush(curve_);
   last_row_ = counted_label;
 }
@@ -225,31 +198,21 @@ void ReferenceRun::MaybeProgress(const char* phase) {
 }
 
 bool ReferenceRun::OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind) {
-  replay_->Add(step.obs, step.action, step.reward, step.next_obs, step.terminated);
-  if (kind == EpisodeKind::kRl) personal_->Add(step.obs);
   steps_.Record(kind, 1);
   // Algorithm 1 lines 7 and 31: one update per stored transition, after the random warm-up.
-  if (steps_.counted_steps() >= start_steps_) td3_->Update(*replay_);
+  trainer_->Train(step.obs, step.action, step.reward, step.next_obs, step.terminated, kind == EpisodeKind::kRl,
+                  steps_.counted_steps());
   MaybeEvaluate();
-  MaybeProgress(kind == EpisodeKind::kRl ? (steps_.counted_steps() < start_steps_ ? "warm-up" : "rl") : "elites");
+  MaybeProgress(kind == EpisodeKind::kRl ? (steps_.counted_steps() < trainer_->start_steps() ? "warm-up" : "rl")
+                                         : "elites");
   return steps_.counted_steps() < budget_;
 }
 
 void ReferenceRun::RlEpisode() {
   const rollout_worker::ActionFn act = [this](const float* obs, float* action) {
-    if (steps_.counted_steps() < start_steps_) {
-      for (int i = 0; i < spec_.action_dim; ++i) {
-        action[i] = static_cast<float>(random_action_rng_.Uniform(spec_.action_low[i], spec_.action_high[i]));
-      }
-      return;
-    }
-    td3_->Act(obs, action);
-    for (int i = 0; i < spec_.action_dim; ++i) {
-      const double noisy = action[i] + exploration_rng_.Normal(0.0, exploration_std_);
-      action[i] = static_cast<float>(std::clamp(noisy, spec_.action_low[i], spec_.action_high[i]));
-    }
+    trainer_->RlAction(steps_.counted_steps(), obs, action);
   };
-  rollout_worker::RunEpisode(*rl_env_, rl_reset_rng_, act, [this](const rollout_worker::StepRecord& step) {
+  rollout_worker::RunEpisode(*rl_env_, trainer_->rl_reset_rng(), act, [this](const rollout_worker::StepRecord& step) {
     return OnTrainingStep(step, EpisodeKind::kRl);
   });
 }
@@ -258,9 +221,9 @@ void ReferenceRun::RlEpisode() {
 // f_before and the candidates are compared on common random numbers [R].
 double ReferenceRun::Fitness(const std::vector<float>& params, uint64_t generation) {
   int64_t env_steps = 0;
-  const double f = rollout_worker::EvaluateFitness(*rollout_env_, td3_->actor_shape(), params.data(),
-                                                   Rng::Stream(config_.seed(), "fitness-reset", generation),
-                                                   lcerl_.fitness_episodes(), &env_steps);
+  const double f = rollout_worker::GenerationFitness(*rollout_env_, td3_->actor_shape(), params.data(),
+                                                     config_.seed(), generation, lcerl_.fitness_episodes(),
+                                                     &env_steps);
   steps_.Record(EpisodeKind::kFitness, env_steps);
   MaybeEvaluate();
   return f;
@@ -278,14 +241,8 @@ void ReferenceRun::Generation() {
   const double f_before = Fitness(parent, g);
 
   // Step 2: the new population; even i proximal (DOPM or the ablation), odd i SGD (Algorithm 1 lines 11-18).
-  rollout_worker::MutationOptions mutation;
-  mutation.mutation = lcerl_.mutation();
-  mutation.sigma = lcerl_.mutation_sigma();
-  mutation.secondary_sigma_factor = lcerl_.secondary_sigma_factor();
-  learner::SgdMutationOptions sgd;
-  sgd.steps = lcerl_.sgd_steps();
-  sgd.batch = lcerl_.sgd_batch();
-  sgd.lr = lcerl_.sgd_lr();
+  const rollout_worker::MutationOptions mutation = rollout_worker::MutationOptionsFromConfig(lcerl_);
+  const learner::SgdMutationOptions sgd = learner::SgdMutationOptionsFromConfig(lcerl_);
   std::vector<Child> population(n);
   for (int i = 0; i < n; ++i) {
     const uint64_t task_id = g * static_cast<uint64_t>(n) + static_cast<uint64_t>(i);
@@ -293,13 +250,10 @@ void ReferenceRun::Generation() {
     child.id = static_cast<int64_t>(task_id);
     if (i % 2 == 0) {
       Rng state_rng = Rng::Stream(seed, "sensitivity-states", task_id);
-      const std::vector<float> states =
-          learner::SampleStates(*personal_, lcerl_.sensitivity_states(), /*with_replacement=*/false, state_rng);
-      const std::vector<float> sensitivity = rollout_worker::Sensitivity(
-          actor_shape, parent.data(), states.data(), static_cast<int>(states.size() / spec_.obs_dim));
-      Rng mutation_rng = Rng::Stream(seed, "dopm", task_id);
-      child.mutation = rollout_worker::ProximalMutate(
-          actor_shape, parent, sensitivity, f_before, mutation, mutation_rng,
+      const std::vector<float> states = learner::SampleStates(trainer_->personal(), lcerl_.sensitivity_states(),
+                                                              /*with_replacement=*/false, state_rng);
+      child.mutation = rollout_worker::MutateChild(
+          actor_shape, parent, states, f_before, mutation, seed, task_id,
           [this, g](const std::vector<float>& params) { return Fitness(params, g); });
       child.op = lcerl_.mutation() == config::DOPM ? "dopm" : "proximal";
       child.params = child.mutation->params;
@@ -308,44 +262,25 @@ void ReferenceRun::Generation() {
       child.op = "sgd";
       child.params = parent;
       Rng sgd_rng = Rng::Stream(seed, "sgd-mutation", task_id);
-      learner::SgdMutate(actor_shape, td3_->critic_shape(), td3_->critic(0), *replay_, sgd, sgd_rng, &child.params);
+      learner::SgdMutate(actor_shape, td3_->critic_shape(), td3_->critic(0), trainer_->replay(), sgd, sgd_rng,
+                         &child.params);
       child.fitness = Fitness(child.params, g);
     }
     MaybeProgress("mutation");
   }
 
   // Steps 3-4: archive insertion, clustering selection E_K, then E = E_K + top of the population.
-  std::vector<int64_t> evicted, archive_elites;
-  std::vector<int> assignment;
-  std::vector<coordinator::RankedActor> ranked;
-  for (const Child& c : population) ranked.push_back({c.id, c.fitness});
+  std::vector<float> cluster_states;
   if (lcerl_.clustering()) {
-    for (const Child& c : population) {
-      for (int64_t id : archive_->Insert({c.id, c.fitness, c.params})) evicted.push_back(id);
-    }
     Rng state_rng = Rng::Stream(seed, "cluster-states", g);
-    const std::vector<float> states =
-        learner::SampleStates(*replay_, lcerl_.cluster_states(), /*with_replacement=*/false, state_rng);
-    const int num_states = static_cast<int>(states.size() / spec_.obs_dim);
-    std::vector<std::vector<float>> behaviours;
-    std::vector<double> fitness;
-    std::vector<int64_t> ids;
-    for (const coordinator::ArchiveEntry& e : archive_->entries()) {
-      behaviours.push_back(coordinator::BehaviourVector(actor_shape, e.params.data(), states.data(), num_states));
-      fitness.push_back(e.fitness);
-      ids.push_back(e.id);
-    }
-    coordinator::KMeansOptions kmeans;
-    kmeans.clusters = lcerl_.clusters();
-    kmeans.restarts = lcerl_.kmeans_restarts();
-    kmeans.max_iterations = lcerl_.kmeans_max_iterations();
-    Rng kmeans_rng = Rng::Stream(seed, "kmeans", g);
-    const coordinator::ClusterSelection selection =
-        coordinator::SelectByClustering(behaviours, fitness, ids, kmeans, kmeans_rng);
-    assignment = selection.assignment;
-    for (int index : selection.selected) archive_elites.push_back(ids[index]);
+    cluster_states =
+        learner::SampleStates(trainer_->replay(), lcerl_.cluster_states(), /*with_replacement=*/false, state_rng);
   }
-  const std::vector<int64_t> elites = coordinator::SelectElites(archive_elites, ranked, n);
+  std::vector<coordinator::PopulationMember> members;
+  for (const Child& c : population) members.push_back({c.id, c.fitness, &c.params});
+  const coordinator::GenerationSelection selection =
+      coordinator::SelectGeneration(lcerl_, actor_shape, members, cluster_states, seed, g, archive_.get());
+  const std::vector<int64_t>& elites = selection.elites;
 
   // Step 5: each elite's noise-free episode, stored and trained on step by step, in E's order.
   last_elites_.clear();
@@ -387,51 +322,32 @@ void ReferenceRun::Generation() {
     if (best != nullptr) best_archive_ = *best;
   }
 
-  std::string json = "{\"generation\":" + std::to_string(generation_) +
-                     ",\"counted_steps\":" + std::to_string(counted_start) +
-                     ",\"total_env_steps\":" + std::to_string(total_start) +
-                     ",\"counted_steps_end\":" + std::to_string(steps_.counted_steps()) +
-                     ",\"total_env_steps_end\":" + std::to_string(steps_.total_env_steps()) +
-                     ",\"f_before\":" + Num(f_before) + ",\"children\":[";
-  for (int i = 0; i < n; ++i) {
-    const Child& c = population[i];
-    if (i > 0) json += ',';
-    json += "{\"id\":" + std::to_string(c.id) + ",\"operator\":\"" + c.op + "\"";
+  coordinator::GenerationRecord record;
+  record.generation = generation_;
+  record.counted_steps = counted_start;
+  record.total_env_steps = total_start;
+  record.counted_steps_end = steps_.counted_steps();
+  record.total_env_steps_end = steps_.total_env_steps();
+  record.f_before = f_before;
+  for (const Child& c : population) {
+    coordinator::ChildRecord child{c.id, c.op};
     if (c.mutation) {
-      json += ",\"sigma_rounds\":" + std::to_string(c.mutation->rounds.size()) + ",\"winner\":\"" +
-              rollout_worker::MutationWinnerName(c.mutation->winner) + "\",\"rounds\":[";
-      for (size_t r = 0; r < c.mutation->rounds.size(); ++r) {
-        const rollout_worker::MutationRound& round = c.mutation->rounds[r];
-        if (r > 0) json += ',';
-        json += "{\"sigma\":" + Num(round.sigma) + ",\"alpha\":" + Num(round.alpha) +
-                ",\"f_plus\":" + Num(round.f_plus) + ",\"f_minus\":" + Num(round.f_minus) + "}";
-      }
-      json += "]";
+      child.mutated = true;
+      child.winner = rollout_worker::MutationWinnerName(c.mutation->winner);
+      for (const rollout_worker::MutationRound& r : c.mutation->rounds)
+        child.rounds.push_back({r.sigma, r.alpha, r.f_plus, r.f_minus});
     }
-    json += ",\"fitness\":" + Num(c.fitness) + "}";
+    child.fitness = c.fitness;
+    record.children.push_back(std::move(child));
   }
-  json += "],\"archive\":[";
-  for (size_t a = 0; a < archive_->entries().size(); ++a) {
-    const coordinator::ArchiveEntry& e = archive_->entries()[a];
-    if (a > 0) json += ',';
-    json += "{\"id\":" + std::to_string(e.id) + ",\"fitness\":" + Num(e.fitness) +
-            (a < assignment.size() ? ",\"cluster\":" + std::to_string(assignment[a]) : std::string()) + "}";
-  }
-  auto id_list = [](const std::vector<int64_t>& ids) {
-    std::string s = "[";
-    for (size_t i = 0; i < ids.size(); ++i) {
-      if (i > 0) s += ',';
-      s += std::to_string(ids[i]);
-    }
-    return s + "]";
-  };
-  json += "],\"evicted\":" + id_list(evicted) + ",\"archive_elites\":" + id_list(archive_elites) +
-          ",\"elites\":" + id_list(elites) + ",\"elite_returns\":[";
-  for (size_t e = 0; e < elite_returns.size(); ++e) {
-    if (e > 0) json += ',';
-    json += Num(elite_returns[e]);
-  }
-  json += "],\"elite_steps\":" + id_list(elite_steps) + "}\n";
+  for (const coordinator::ArchiveEntry& e : archive_->entries()) record.archive.push_back({e.id, e.fitness});
+  record.assignment = selection.assignment;
+  record.evicted = selection.evicted;
+  record.archive_elites = selection.archive_elites;
+  record.elites = elites;
+  record.elite_returns = elite_returns;
+  record.elite_steps = elite_steps;
+  const std::string json = coordinator::GenerationJson(record);
   std::fputs(json.c_str(), generations_);
   std::fflush(generations_);
   ++generation_;
@@ -474,16 +390,22 @@ Status ReferenceRun::Run() {
   const std::vector<float>& output =
       choice == coordinator::OutputActor::kBestElite ? best_elite->params : td3_->actor();
   if (Status s = nn::SaveActor(out_dir_ + "/final_actor.pb", td3_->actor_shape(), output.data()); !s.ok()) return s;
-  const std::string summary =
-      "{\"output\":\"" + std::string(coordinator::OutputActorName(choice)) +
-      "\",\"rl_return_mean\":" + Num(rl_eval.return_mean) + ",\"rl_return_std\":" + Num(rl_eval.return_std) +
-      ",\"best_elite_id\":" + (best_elite ? std::to_string(best_elite->id) : std::string("null")) +
-      ",\"best_elite_return_mean\":" + (best_elite ? Num(elite_eval.return_mean) : std::string("null")) +
-      ",\"best_elite_return_std\":" + (best_elite ? Num(elite_eval.return_std) : std::string("null")) +
-      ",\"counted_steps\":" + std::to_string(steps_.counted_steps()) +
-      ",\"total_env_steps\":" + std::to_string(steps_.total_env_steps()) + ",\"generations\":" +
-      std::to_string(generation_) + ",\"counting\":\"" + config::StepCounting_Name(steps_.mode()) +
-      "\",\"wall_seconds\":" + Num(Seconds()) + "}\n";
+  coordinator::OutputRecord out;
+  out.output = coordinator::OutputActorName(choice);
+  out.rl_return_mean = rl_eval.return_mean;
+  out.rl_return_std = rl_eval.return_std;
+  out.has_best_elite = best_elite != nullptr;
+  if (best_elite != nullptr) {
+    out.best_elite_id = best_elite->id;
+    out.best_elite_return_mean = elite_eval.return_mean;
+    out.best_elite_return_std = elite_eval.return_std;
+  }
+  out.counted_steps = steps_.counted_steps();
+  out.total_env_steps = steps_.total_env_steps();
+  out.generations = generation_;
+  out.counting = config::StepCounting_Name(steps_.mode());
+  out.wall_seconds = Seconds();
+  const std::string summary = coordinator::OutputJson(out);
   if (Status s = WriteText(out_dir_ + "/output.json", summary); !s.ok()) return s;
   spdlog::info("LCERL {} seed {}: done in {}, {} generations, {} counted / {} total env steps, output {} "
                "(rl {:.1f}, best elite {:.1f})",

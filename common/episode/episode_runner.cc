@@ -1,8 +1,8 @@
-#include "rollout_worker/episode_runner.h"
+#include "common/episode/episode_runner.h"
 
 #include <algorithm>
 
-namespace lcerl::rollout_worker {
+namespace lcerl::episode {
 
 EpisodeResult RunEpisode(env::Env& env, Rng& reset_rng, const ActionFn& act, const StepFn& on_step) {
   const env::TaskSpec& spec = env.spec();
@@ -69,4 +69,4 @@ double EvaluateFitness(env::Env& env, const nn::MlpShape& shape, const float* pa
   return episodes > 0 ? sum / episodes : 0.0;
 }
 
-}  // namespace lcerl::rollout_worker
+}  // namespace lcerl::episode

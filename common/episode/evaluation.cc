@@ -1,9 +1,9 @@
-#include "learner/evaluation.h"
+#include "common/episode/evaluation.h"
 
 #include <cmath>
 #include <vector>
 
-namespace lcerl::learner {
+namespace lcerl::episode {
 
 EvalResult EvaluatePolicy(env::Env& env, const Policy& policy, uint64_t seed, int episodes) {
   const env::TaskSpec& spec = env.spec();
@@ -34,4 +34,4 @@ EvalResult EvaluatePolicy(env::Env& env, const Policy& policy, uint64_t seed, in
   return result;
 }
 
-}  // namespace lcerl::learner
+}  // namespace lcerl::episode

@@ -1,0 +1,70 @@
+// The records a run writes (docs/lcerl.md "Outputs"): curve.csv rows, generations.jsonl objects and output.json,
+// formatted in one place so that the reference runner and the service write byte-identical files. Numbers use the
+// shortest exact form (cli.md: %.17g); JSON has no NaN/inf, so those become null. Pure functions; thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lcerl::coordinator {
+
+// %.17g, or "null" when not finite.
+std::string Num(double v);
+
+// curve.csv: the header line and one row (each with its '\n'). The best-archive columns are empty without one.
+std::string CurveHeader();
+struct CurveRow {
+  int64_t counted_steps = 0;  // the multiple of eval.interval_steps (or the budget) the row is for
+  int64_t total_env_steps = 0;
+  double wall_seconds = 0;
+  double rl_return_mean = 0, rl_return_std = 0;
+  bool has_best_archive = false;
+  double best_archive_return_mean = 0, best_archive_return_std = 0;
+};
+std::string CurveLine(const CurveRow& row);
+
+// One generation of Algorithm 1, as generations.jsonl records it.
+struct MutationRoundRecord {
+  double sigma = 0, alpha = 0, f_plus = 0, f_minus = 0;
+};
+struct ChildRecord {
+  int64_t id = 0;
+  std::string op;  // "dopm" | "proximal" | "sgd"
+  bool mutated = false;  // proximal/DOPM: winner and rounds below are set
+  std::string winner;
+  std::vector<MutationRoundRecord> rounds;
+  double fitness = 0;
+};
+struct ArchiveRecord {
+  int64_t id = 0;
+  double fitness = 0;
+};
+struct GenerationRecord {
+  int64_t generation = 0;
+  int64_t counted_steps = 0, total_env_steps = 0;          // at the generation's start
+  int64_t counted_steps_end = 0, total_env_steps_end = 0;  // after its elites
+  double f_before = 0;
+  std::vector<ChildRecord> children;
+  std::vector<ArchiveRecord> archive;  // after insertion, in archive order
+  std::vector<int> assignment;         // cluster of each archive entry (empty without clustering)
+  std::vector<int64_t> evicted, archive_elites, elites;
+  std::vector<double> elite_returns;   // of the elite episodes run (the budget may cut the list and the last one)
+  std::vector<int64_t> elite_steps;
+};
+std::string GenerationJson(const GenerationRecord& record);  // one line, with '\n'
+
+// output.json (Algorithm 1 lines 37-38).
+struct OutputRecord {
+  std::string output;  // OutputActorName
+  double rl_return_mean = 0, rl_return_std = 0;
+  bool has_best_elite = false;
+  int64_t best_elite_id = 0;
+  double best_elite_return_mean = 0, best_elite_return_std = 0;
+  int64_t counted_steps = 0, total_env_steps = 0, generations = 0;
+  std::string counting;  // StepCounting name
+  double wall_seconds = 0;
+};
+std::string OutputJson(const OutputRecord& record);
+
+}  // namespace lcerl::coordinator

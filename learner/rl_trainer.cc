@@ -1,0 +1,67 @@
+#include "learner/rl_trainer.h"
+
+#include <algorithm>
+
+#include "learner/trainer_config.h"
+
+namespace lcerl::learner {
+
+StatusOr<std::unique_ptr<RlTrainer>> RlTrainer::Create(const config::RunConfig& config, const env::TaskSpec& spec) {
+  const double max_action = spec.action_high.at(0);
+  for (int i = 0; i < spec.action_dim; ++i) {
+    if (spec.action_high[i] != max_action || spec.action_low[i] != -max_action) {
+      return Status::InvalidArgument(spec.name + ": action bounds are not symmetric and equal in every dimension");
+    }
+  }
+  const TrainerOptions trainer = TrainerOptionsFromConfig(config);
+  std::unique_ptr<RlTrainer> self(new RlTrainer());
+  self->spec_ = spec;
+  Td3Options td3 = trainer.td3;  // LCERL trains TD3 (paper IV)
+  td3.obs_dim = spec.obs_dim;
+  td3.act_dim = spec.action_dim;
+  td3.max_action = static_cast<float>(max_action);
+  td3.seed = config.seed();
+  self->td3_ = std::make_unique<Td3>(td3);
+  const int64_t budget = config.budget().counted_steps();
+  self->replay_ = std::make_unique<ReplayBuffer>(std::min(trainer.replay_capacity, std::max<int64_t>(budget, 1)),
+                                                 spec.obs_dim, spec.action_dim);
+  self->personal_ = std::make_unique<PersonalBuffer>(config.lcerl().personal_buffer(), spec.obs_dim);
+  self->start_steps_ = trainer.start_steps;
+  self->exploration_std_ = trainer.exploration_noise * max_action;
+  const uint64_t seed = config.seed();
+  self->rl_reset_rng_ = Rng::Stream(seed, "rl-episode-reset");
+  self->random_action_rng_ = Rng::Stream(seed, "random-actions");
+  self->exploration_rng_ = Rng::Stream(seed, "exploration");
+  return self;
+}
+
+void RlTrainer::RlAction(int64_t counted_steps, const float* obs, float* action) {
+  if (counted_steps < start_steps_) {
+    for (int i = 0; i < spec_.action_dim; ++i) {
+      action[i] = static_cast<float>(random_action_rng_.Uniform(spec_.action_low[i], spec_.action_high[i]));
+    }
+    return;
+  }
+  td3_->Act(obs, action);
+  for (int i = 0; i < spec_.action_dim; ++i) {
+    const double noisy = action[i] + exploration_rng_.Normal(0.0, exploration_std_);
+    action[i] = static_cast<float>(std::clamp(noisy, spec_.action_low[i], spec_.action_high[i]));
+  }
+}
+
+void RlTrainer::Train(const float* obs, const float* action, float reward, const float* next_obs, bool terminated,
+                      bool rl_step, int64_t counted_after) {
+  replay_->Add(obs, action, reward, next_obs, terminated);
+  if (rl_step) personal_->Add(obs);
+  if (counted_after >= start_steps_) td3_->Update(*replay_);
+}
+
+SgdMutationOptions SgdMutationOptionsFromConfig(const config::LcerlConfig& lcerl) {
+  SgdMutationOptions sgd;
+  sgd.steps = lcerl.sgd_steps();
+  sgd.batch = lcerl.sgd_batch();
+  sgd.lr = lcerl.sgd_lr();
+  return sgd;
+}
+
+}  // namespace lcerl::learner

@@ -1,0 +1,56 @@
+// RlTrainer: the learner's side of Algorithm 1 for LCERL, shared by the reference runner and the learner service
+// so that both train identically: TD3 (paper IV), the shared replay buffer D, the RL actor's personal buffer P,
+// the RL actor's action rule (lines 4-6: uniform random before start_steps, else clip(pi(s) + N(0, (0.1 max_a)^2)))
+// and the "store, then one update after the warm-up" rule of lines 7 and 31. Every draw comes from the run's
+// named streams ("random-actions", "exploration", "rl-episode-reset"; TD3's own). Counting steps is the caller's:
+// it passes j in. Not thread-safe: one thread drives an RlTrainer.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "common/config/lcerl_config.pb.h"
+#include "common/env/env.h"
+#include "common/rng/rng.h"
+#include "common/util/status.h"
+#include "learner/personal_buffer.h"
+#include "learner/replay_buffer.h"
+#include "learner/sgd_mutation.h"
+#include "learner/td3.h"
+
+namespace lcerl::learner {
+
+class RlTrainer {
+ public:
+  // config must be validated; spec is the task's. InvalidArgument for asymmetric or unequal action bounds.
+  static StatusOr<std::unique_ptr<RlTrainer>> Create(const config::RunConfig& config, const env::TaskSpec& spec);
+
+  // The RL actor's action for obs when j = counted_steps steps have been counted before this one.
+  void RlAction(int64_t counted_steps, const float* obs, float* action);
+
+  // Stores one transition in D (and, for the RL actor's own steps, its state in P); then, with j = counted_after
+  // (j after counting this step), one TD3 update once j >= start_steps.
+  void Train(const float* obs, const float* action, float reward, const float* next_obs, bool terminated,
+             bool rl_step, int64_t counted_after);
+
+  Td3& td3() { return *td3_; }
+  const ReplayBuffer& replay() const { return *replay_; }
+  const PersonalBuffer& personal() const { return *personal_; }
+  Rng& rl_reset_rng() { return rl_reset_rng_; }
+  int64_t start_steps() const { return start_steps_; }
+
+ private:
+  RlTrainer() = default;
+  env::TaskSpec spec_;
+  std::unique_ptr<Td3> td3_;
+  std::unique_ptr<ReplayBuffer> replay_;
+  std::unique_ptr<PersonalBuffer> personal_;
+  int64_t start_steps_ = 0;
+  double exploration_std_ = 0;
+  Rng rl_reset_rng_{0}, random_action_rng_{0}, exploration_rng_{0};
+};
+
+// SGD mutation's options from lcerl.sgd_steps / sgd_batch / sgd_lr.
+SgdMutationOptions SgdMutationOptionsFromConfig(const config::LcerlConfig& lcerl);
+
+}  // namespace lcerl::learner
