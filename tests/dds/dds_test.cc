@@ -66,6 +66,8 @@ TEST(DdsTest, EveryTopicTypeRoundTripsBetweenProcesses) {
   Collector<msg::StateSampleRequest> state_requests;
   Collector<msg::StateSampleReply> state_replies;
   Collector<msg::SgdChildRequest> sgd_requests;
+  Collector<msg::LearnerCommand> learner_commands;
+  Collector<msg::LearnerReport> learner_reports;
   Collector<msg::RunControl> control;
   Collector<msg::LearnerStatus> learner_status;
   Collector<msg::WorkerStatus> worker_status;
@@ -78,10 +80,14 @@ TEST(DdsTest, EveryTopicTypeRoundTripsBetweenProcesses) {
   state_requests.Open(*participant, TopicId::kStateRequests, run);
   state_replies.Open(*participant, TopicId::kStateReplies, run);
   sgd_requests.Open(*participant, TopicId::kSgdRequests, run);
+  learner_commands.Open(*participant, TopicId::kLearnerCommands, run);
+  learner_reports.Open(*participant, TopicId::kLearnerReports, run);
   control.Open(*participant, TopicId::kControl, run);
   learner_status.Open(*participant, TopicId::kLearnerStatus, run);
   worker_status.Open(*participant, TopicId::kWorkerStatus, run);
   coordinator_status.Open(*participant, TopicId::kCoordinatorStatus, run);
+  // A topic added to the table without a check here fails this line: every topic must round-trip.
+  ASSERT_EQ(AllTopics().size(), 14u) << "a new topic needs its Collector in this test";
 
   Subprocess publisher({BinPath("lcerl-topics"), "demo-publish", "--domain", std::to_string(domain), "--run-id", run,
                         "--count", "20", "--rate", "20", "--wait-readers", "1", "--log-level", "warn"});
@@ -89,7 +95,8 @@ TEST(DdsTest, EveryTopicTypeRoundTripsBetweenProcesses) {
   const bool all = WaitUntil(
       [&] {
         return weights.size() && actors.size() && transitions.size() && tasks.size() && results.size() &&
-               state_requests.size() && state_replies.size() && sgd_requests.size() && control.size() &&
+               state_requests.size() && state_replies.size() && sgd_requests.size() && learner_commands.size() && learner_reports.size() &&
+               control.size() &&
                learner_status.size() && worker_status.size() && coordinator_status.size();
       },
       30s);
@@ -112,6 +119,8 @@ TEST(DdsTest, EveryTopicTypeRoundTripsBetweenProcesses) {
   for (const auto& m : state_requests.samples) EXPECT_EQ(m, DemoStateSampleRequest(run, m.request_id() - 1));
   for (const auto& m : state_replies.samples) EXPECT_EQ(m, DemoStateSampleReply(run, m.request_id() - 1));
   for (const auto& m : sgd_requests.samples) EXPECT_EQ(m, DemoSgdChildRequest(run, m.request_id() - 1));
+  for (const auto& m : learner_commands.samples) EXPECT_EQ(m, DemoLearnerCommand(run, m.command_id() - 1));
+  for (const auto& m : learner_reports.samples) EXPECT_EQ(m, DemoLearnerReport(run, m.command_id() - 1));
   for (const auto& m : control.samples) EXPECT_EQ(m, DemoRunControl(run, m.command_id() - 1));
   for (const auto& m : learner_status.samples) EXPECT_EQ(m, DemoLearnerStatus(run, m.actor_version()));
   for (const auto& m : worker_status.samples) EXPECT_EQ(m, DemoWorkerStatus(run, m.tasks_done()));
