@@ -1,0 +1,49 @@
+// MetricsWriter: the scalar metrics sink of every role. Each batch goes to two files under a run directory,
+//   <run_dir>/metrics/<role>.csv                              wall_time,step,tag,value (header on first write)
+//   <run_dir>/metrics/<role>/events.out.tfevents.<secs>.<host>  one Event per batch (event_file_writer.h)
+// One event directory per role because TensorBoard, by default, follows only the newest event file of a
+// directory. The CSV is long (one row per scalar) because roles write batches of different tags at different
+// rates; numbers are %.17g so they read back exactly. Both files are flushed after every batch, and the CSV is
+// appended to if it exists (a resumed run continues it).
+// Thread-safe: Write may be called from any thread.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "common/io/event_file_writer.h"
+#include "common/io/scalar.h"
+#include "common/util/status.h"
+
+namespace lcerl::io {
+
+class MetricsWriter {
+ public:
+  // role names the files: "learner", "coordinator", "worker-3", "reference", ...
+  static StatusOr<std::unique_ptr<MetricsWriter>> Open(const std::string& run_dir, const std::string& role);
+  ~MetricsWriter();
+  MetricsWriter(const MetricsWriter&) = delete;
+  MetricsWriter& operator=(const MetricsWriter&) = delete;
+
+  // Tags must be non-empty and free of ',', '"' and line breaks (InvalidArgument), so the CSV needs no quoting.
+  Status Write(int64_t step, const std::vector<Scalar>& scalars);  // wall time now
+  Status Write(int64_t step, double wall_time, const std::vector<Scalar>& scalars);
+
+  const std::string& csv_path() const { return csv_path_; }
+  const std::string& event_path() const { return events_->path(); }
+
+ private:
+  MetricsWriter(std::string csv_path, std::FILE* csv, std::unique_ptr<EventFileWriter> events)
+      : csv_path_(std::move(csv_path)), csv_(csv), events_(std::move(events)) {}
+
+  std::mutex mu_;
+  const std::string csv_path_;
+  std::FILE* const csv_;
+  const std::unique_ptr<EventFileWriter> events_;
+};
+
+}  // namespace lcerl::io

@@ -1,0 +1,193 @@
+#include "common/io/svg_chart.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace lcerl::io {
+namespace {
+
+// Colour-blind-safe palette (Okabe-Ito), cycled.
+constexpr const char* kColors[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                   "#E69F00", "#56B4E9", "#000000", "#F0E442"};
+constexpr int kLeft = 78, kRight = 190, kTop = 44, kBottom = 58;  // margins in pixels; the legend is on the right
+
+std::string Fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+// Ticks as people write them on learning curves: 250k, 1M, 0.5, 1200.
+std::string TickLabel(double v, double step, double largest) {
+  double scale = 1;
+  const char* suffix = "";
+  if (largest >= 1e6) scale = 1e6, suffix = "M";
+  else if (largest >= 1e4) scale = 1e3, suffix = "k";
+  const double scaled_step = step / scale;
+  const int decimals = scaled_step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(scaled_step) - 1e-9));
+  char buf[64];
+  double shown = v / scale;
+  if (std::fabs(shown) < scaled_step * 1e-9) shown = 0;  // no "-0"
+  std::snprintf(buf, sizeof(buf), "%.*f%s", decimals, shown, suffix);
+  return buf;
+}
+
+struct Range {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  void Add(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  // Empty or zero-width ranges still get an axis.
+  void Settle() {
+    if (!(lo <= hi)) lo = 0, hi = 1;
+    if (lo == hi) lo -= 0.5 * std::max(1.0, std::fabs(lo)), hi += 0.5 * std::max(1.0, std::fabs(hi));
+  }
+};
+
+}  // namespace
+
+std::string EscapeXml(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::vector<double> NiceTicks(double lo, double hi, int target) {
+  if (!(hi > lo) || target < 1) return {lo};
+  const double raw = (hi - lo) / target;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * magnitude >= raw) {
+      step = m * magnitude;
+      break;
+    }
+  std::vector<double> ticks;
+  for (double t = std::floor(lo / step) * step; t <= hi + step * 1e-9; t += step) ticks.push_back(t);
+  if (ticks.front() < lo - step * 1e-9) ticks.erase(ticks.begin());
+  return ticks;
+}
+
+std::string RenderSvg(const LineChart& chart) {
+  Range xr, yr;
+  for (const ChartSeries& s : chart.series)
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      xr.Add(s.x[i]);
+      const double b = i < s.band.size() && std::isfinite(s.band[i]) ? std::fabs(s.band[i]) : 0;
+      yr.Add(s.y[i] - b);
+      yr.Add(s.y[i] + b);
+    }
+  xr.Settle();
+  yr.Settle();
+  // The y axis extends to whole ticks so the band is never clipped; the x axis keeps the data's range (steps
+  // start at 0 and end at the budget).
+  std::vector<double> yticks = NiceTicks(yr.lo, yr.hi);
+  const double ystep = yticks.size() > 1 ? yticks[1] - yticks[0] : 1;
+  yr.lo = std::min(yr.lo, std::floor(yr.lo / ystep) * ystep);
+  yr.hi = std::max(yr.hi, std::ceil(yr.hi / ystep) * ystep);
+  yticks = NiceTicks(yr.lo, yr.hi);
+  const std::vector<double> xticks = NiceTicks(xr.lo, xr.hi);
+  const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : 1;
+
+  const double pw = chart.width - kLeft - kRight, ph = chart.height - kTop - kBottom;
+  auto px = [&](double x) { return kLeft + (x - xr.lo) / (xr.hi - xr.lo) * pw; };
+  auto py = [&](double y) { return kTop + (yr.hi - y) / (yr.hi - yr.lo) * ph; };
+  auto point = [&](double x, double y) { return Fmt("%.2f", px(x)) + "," + Fmt("%.2f", py(y)) + " "; };
+
+  std::string svg;
+  svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(chart.width) + "\" height=\"" +
+         std::to_string(chart.height) + "\" viewBox=\"0 0 " + std::to_string(chart.width) + " " +
+         std::to_string(chart.height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  svg += "<text x=\"" + Fmt("%.1f", kLeft + pw / 2) + "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" +
+         EscapeXml(chart.title) + "</text>\n";
+
+  svg += "<g class=\"grid\" stroke=\"#dddddd\" stroke-width=\"1\">\n";
+  for (double t : yticks)
+    svg += "<line x1=\"" + Fmt("%.2f", px(xr.lo)) + "\" y1=\"" + Fmt("%.2f", py(t)) + "\" x2=\"" +
+           Fmt("%.2f", px(xr.hi)) + "\" y2=\"" + Fmt("%.2f", py(t)) + "\"/>\n";
+  svg += "</g>\n";
+  svg += "<rect x=\"" + std::to_string(kLeft) + "\" y=\"" + std::to_string(kTop) + "\" width=\"" +
+         Fmt("%.2f", pw) + "\" height=\"" + Fmt("%.2f", ph) + "\" fill=\"none\" stroke=\"#333333\"/>\n";
+
+  svg += "<g class=\"x-axis\" text-anchor=\"middle\">\n";
+  for (double t : xticks) {
+    if (t < xr.lo - xstep * 1e-9 || t > xr.hi + xstep * 1e-9) continue;
+    const std::string x = Fmt("%.2f", px(t)), y0 = Fmt("%.2f", kTop + ph);
+    svg += "<line x1=\"" + x + "\" y1=\"" + y0 + "\" x2=\"" + x + "\" y2=\"" + Fmt("%.2f", kTop + ph + 5) +
+           "\" stroke=\"#333333\"/>";
+    svg += "<text x=\"" + x + "\" y=\"" + Fmt("%.2f", kTop + ph + 19) + "\">" +
+           EscapeXml(TickLabel(t, xstep, std::max(std::fabs(xr.lo), std::fabs(xr.hi)))) + "</text>\n";
+  }
+  svg += "<text x=\"" + Fmt("%.1f", kLeft + pw / 2) + "\" y=\"" + Fmt("%.1f", chart.height - 14.0) + "\">" +
+         EscapeXml(chart.x_label) + "</text>\n</g>\n";
+
+  svg += "<g class=\"y-axis\" text-anchor=\"end\">\n";
+  for (double t : yticks) {
+    const std::string y = Fmt("%.2f", py(t));
+    svg += "<line x1=\"" + Fmt("%.2f", kLeft - 5.0) + "\" y1=\"" + y + "\" x2=\"" + std::to_string(kLeft) +
+           "\" y2=\"" + y + "\" stroke=\"#333333\"/>";
+    svg += "<text x=\"" + Fmt("%.2f", kLeft - 8.0) + "\" y=\"" + Fmt("%.2f", py(t) + 4) + "\">" +
+           EscapeXml(TickLabel(t, ystep, std::max(std::fabs(yr.lo), std::fabs(yr.hi)))) + "</text>\n";
+  }
+  const std::string ymid = Fmt("%.1f", kTop + ph / 2);
+  svg += "<text x=\"18\" y=\"" + ymid + "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " + ymid + ")\">" +
+         EscapeXml(chart.y_label) + "</text>\n</g>\n";
+
+  for (size_t k = 0; k < chart.series.size(); ++k) {
+    const ChartSeries& s = chart.series[k];
+    const char* color = kColors[k % (sizeof(kColors) / sizeof(kColors[0]))];
+    std::string line, upper, lower;
+    std::vector<std::string> lower_points;
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      line += point(s.x[i], s.y[i]);
+      if (i < s.band.size()) {
+        const double b = std::isfinite(s.band[i]) ? std::fabs(s.band[i]) : 0;
+        upper += point(s.x[i], s.y[i] + b);
+        lower_points.push_back(point(s.x[i], s.y[i] - b));
+      }
+    }
+    for (auto it = lower_points.rbegin(); it != lower_points.rend(); ++it) lower += *it;
+    svg += "<g class=\"series\" data-label=\"" + EscapeXml(s.label) + "\">\n";
+    if (!upper.empty())
+      svg += "<polygon class=\"band\" points=\"" + upper + lower + "\" fill=\"" + color +
+             "\" fill-opacity=\"0.18\" stroke=\"none\"/>\n";
+    if (!line.empty())
+      svg += "<polyline class=\"line\" points=\"" + line + "\" fill=\"none\" stroke=\"" + color +
+             "\" stroke-width=\"1.8\" stroke-linejoin=\"round\"/>\n";
+    svg += "</g>\n";
+  }
+
+  svg += "<g class=\"legend\">\n";
+  const double lx = kLeft + pw + 16;
+  for (size_t k = 0; k < chart.series.size(); ++k) {
+    const char* color = kColors[k % (sizeof(kColors) / sizeof(kColors[0]))];
+    const double ly = kTop + 10 + 20.0 * k;
+    svg += "<line x1=\"" + Fmt("%.1f", lx) + "\" y1=\"" + Fmt("%.1f", ly) + "\" x2=\"" + Fmt("%.1f", lx + 22) +
+           "\" y2=\"" + Fmt("%.1f", ly) + "\" stroke=\"" + color + "\" stroke-width=\"3\"/>";
+    svg += "<text x=\"" + Fmt("%.1f", lx + 28) + "\" y=\"" + Fmt("%.1f", ly + 4) + "\">" + EscapeXml(chart.series[k].label) +
+           "</text>\n";
+  }
+  svg += "</g>\n</svg>\n";
+  return svg;
+}
+
+}  // namespace lcerl::io

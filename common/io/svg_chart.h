@@ -1,0 +1,37 @@
+// Line charts as standalone SVG (viewable in any browser, no Python): one line per series, an optional shaded
+// band (y - band, y + band) around each, e.g. mean +- std over seeds; axes with "nice" ticks and labels; a
+// title and a legend. Points with a non-finite x or y are left out (empty CSV cells read as NaN).
+// Output is well-formed XML; every text is escaped. Pure functions; safe to call from any thread.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lcerl::io {
+
+struct ChartSeries {
+  std::string label;         // legend text
+  std::vector<double> x;     // same length as y
+  std::vector<double> y;
+  std::vector<double> band;  // half-width around y at each point; empty = no band
+};
+
+struct LineChart {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::vector<ChartSeries> series;
+  int width = 760;  // pixels, legend included
+  int height = 460;
+};
+
+std::string RenderSvg(const LineChart& chart);
+
+// Text with &, <, >, " and ' replaced by entities: safe in XML content and attribute values.
+std::string EscapeXml(std::string_view text);
+
+// About `target` evenly spaced round values (steps of 1, 2 or 5 times a power of ten) covering [lo, hi].
+std::vector<double> NiceTicks(double lo, double hi, int target = 5);
+
+}  // namespace lcerl::io
