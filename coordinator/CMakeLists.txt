@@ -7,5 +7,7 @@ target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_rng l
 target_compile_options(lcerl_coordinator PRIVATE -Wno-maybe-uninitialized)
 
 # The role process (docs/architecture.md).
+add_library(lcerl_coordinator_service STATIC coordinator_service.cc)
+target_link_libraries(lcerl_coordinator_service PUBLIC lcerl_coordinator lcerl_dds)
 add_executable(lcerl-coordinator lcerl_coordinator_main.cc)
-target_link_libraries(lcerl-coordinator PRIVATE lcerl_coordinator lcerl_dds)
+target_link_libraries(lcerl-coordinator PRIVATE lcerl_coordinator_service)

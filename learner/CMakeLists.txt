@@ -10,5 +10,7 @@ add_executable(lcerl-td3-train tools/lcerl_td3_train_main.cc)
 target_link_libraries(lcerl-td3-train PRIVATE lcerl_learner)
 
 # The role process (docs/architecture.md).
+add_library(lcerl_learner_service STATIC learner_service.cc)
+target_link_libraries(lcerl_learner_service PUBLIC lcerl_learner lcerl_dds)
 add_executable(lcerl-learner lcerl_learner_main.cc)
-target_link_libraries(lcerl-learner PRIVATE lcerl_learner lcerl_dds)
+target_link_libraries(lcerl-learner PRIVATE lcerl_learner_service)

@@ -1,22 +1,14 @@
 #include "learner/trainer_config.h"
 
+#include "common/episode/task_options.h"
+
 namespace lcerl::learner {
 
 TrainerOptions TrainerOptionsFromConfig(const lcerl::config::RunConfig& config) {
   TrainerOptions o;
   const config::TaskConfig& task = config.task();
   o.task = task.name();
-  if (task.has_terminate_when_unhealthy()) o.task_options.terminate_when_unhealthy = task.terminate_when_unhealthy();
-  if (task.has_exclude_current_positions_from_observation()) {
-    o.task_options.exclude_current_positions_from_observation = task.exclude_current_positions_from_observation();
-  }
-  if (task.has_reset_noise_scale()) o.task_options.reset_noise_scale = task.reset_noise_scale();
-  if (task.has_ctrl_cost_weight()) o.task_options.ctrl_cost_weight = task.ctrl_cost_weight();
-  if (task.has_forward_reward_weight()) o.task_options.forward_reward_weight = task.forward_reward_weight();
-  if (task.has_healthy_reward()) o.task_options.healthy_reward = task.healthy_reward();
-  if (task.has_use_contact_forces()) o.task_options.use_contact_forces = task.use_contact_forces();
-  if (task.has_contact_cost_weight()) o.task_options.contact_cost_weight = task.contact_cost_weight();
-  o.task_options.max_episode_steps = task.max_episode_steps();
+  o.task_options = episode::TaskOptionsFromConfig(task);
 
   o.algorithm = config.algorithm() == config::DDPG ? Algorithm::kDdpg : Algorithm::kTd3;
   o.seed = config.seed();

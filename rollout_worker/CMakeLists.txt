@@ -5,5 +5,7 @@ target_link_libraries(lcerl_rollout_worker PUBLIC lcerl_episode lcerl_nn lcerl_e
 target_compile_options(lcerl_rollout_worker PRIVATE -Wno-maybe-uninitialized)
 
 # The role process (docs/architecture.md).
+add_library(lcerl_worker_service STATIC worker_service.cc)
+target_link_libraries(lcerl_worker_service PUBLIC lcerl_rollout_worker lcerl_dds)
 add_executable(lcerl-worker lcerl_worker_main.cc)
-target_link_libraries(lcerl-worker PRIVATE lcerl_rollout_worker lcerl_dds)
+target_link_libraries(lcerl-worker PRIVATE lcerl_worker_service)

@@ -22,7 +22,7 @@ EpisodeResult RunEpisode(env::Env& env, Rng& reset_rng, const ActionFn& act, con
     result.truncated = step.truncated;
     if (on_step) {
       const StepRecord record{obs_f.data(), action_f.data(), static_cast<float>(step.reward), next_obs_f.data(),
-                              step.terminated, step.truncated};
+                              step.terminated, step.truncated, result.episode_return};
       if (!on_step(record)) {
         result.stopped = !step.done();
         break;

@@ -26,6 +26,7 @@ struct StepRecord {
   const float* next_obs;
   bool terminated;  // the task's own end (stored as terminal); a time-limit truncation is not
   bool truncated;
+  double episode_return;  // the return so far, this step's reward included, summed in double as EpisodeResult's
 };
 // Called after every step; returning false ends the episode after this step.
 using StepFn = std::function<bool(const StepRecord& step)>;

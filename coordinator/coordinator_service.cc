@@ -1,0 +1,697 @@
+#include "coordinator/coordinator_service.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "common/config/config.h"
+#include "common/dds/actor_message.h"
+#include "common/dds/vocabulary.h"
+#include "common/nn/actor_file.h"
+#include "coordinator/archive.h"
+#include "coordinator/generation_selection.h"
+#include "coordinator/late_start_gate.h"
+#include "coordinator/output_choice.h"
+#include "coordinator/run_records.h"
+
+namespace lcerl::coordinator {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Actor {
+  int64_t id = -1;
+  double fitness = 0;
+  std::vector<float> params;
+};
+
+// A best-archive actor's learning-curve measurement, taken once per actor (EvaluatePolicy is a pure function of
+// the actor and the evaluation seed, so every row that shows this actor shows the same numbers).
+struct BestMeasure {
+  Actor actor;
+  uint64_t task_id = 0;  // 0 until the MEASURE task is submitted
+  bool done = false;
+  double mean = 0, std = 0;
+};
+
+struct PendingRow {
+  CurveRow row;
+  std::shared_ptr<BestMeasure> best;  // null: no archive actor yet
+};
+
+struct WorkerInfo {
+  Clock::time_point last_seen;
+  int in_flight = 0;
+  bool dead = false;
+};
+
+struct TaskState {
+  msg::Task task;
+  std::string worker;  // empty while queued
+  bool done = false;
+  msg::TaskResult result;
+};
+
+}  // namespace
+
+class CoordinatorService::Impl {
+ public:
+  explicit Impl(dds::RoleProcess& role)
+      : role_(role), config_(role.config()), lcerl_(config_.lcerl()), gate_(LateStartGate::FromConfig(config_)) {}
+  Status Run();
+
+ private:
+  Status Setup();
+  Status Generation();
+  Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report);
+  void AddRows(const msg::LearnerReport& report);
+  Status FlushRows(bool all);
+  Status RlActor(uint64_t version, Actor* actor);
+  uint64_t Submit(msg::Task task, const Actor& actor, std::string_view origin);
+  Status TakeResult(uint64_t task_id, msg::TaskResult* result);
+  Status Finish();
+  // Waits until done() (called under mu_) holds; Unavailable when stopped or failed.
+  Status WaitFor(const std::function<bool()>& done);
+  void Housekeep();  // under mu_: liveness, dispatch, status
+  void DispatchLocked();
+  void PublishStatusLocked();
+
+  dds::RoleProcess& role_;
+  const config::RunConfig& config_;
+  const config::LcerlConfig& lcerl_;
+  LateStartGate gate_;
+  std::string out_dir_;
+  int64_t budget_ = 0;
+  int64_t counted_ = 0, fitness_steps_ = 0;  // PAPER_LITERAL: total env steps = counted_ + fitness_steps_
+  int64_t generation_ = 0;
+  uint64_t next_task_ = 1, next_request_ = 1, next_command_ = 1, rl_version_ = 0;
+  nn::MlpShape shape_;
+  std::unique_ptr<Archive> archive_;
+  Actor best_archive_;
+  std::shared_ptr<BestMeasure> best_measure_;
+  std::vector<Actor> last_elites_;
+  std::deque<PendingRow> rows_;
+  int64_t last_row_ = -1;
+  double last_eval_ = 0;
+  std::string phase_ = "idle";
+  Clock::time_point start_;
+  std::FILE* curve_ = nullptr;
+  std::FILE* generations_ = nullptr;
+
+  std::unique_ptr<dds::TopicWriter<msg::Task>> tasks_;
+  std::unique_ptr<dds::TopicWriter<msg::StateSampleRequest>> state_requests_;
+  std::unique_ptr<dds::TopicWriter<msg::SgdChildRequest>> sgd_requests_;
+  std::unique_ptr<dds::TopicWriter<msg::LearnerCommand>> commands_;
+  std::unique_ptr<dds::TopicWriter<msg::CoordinatorStatus>> status_;
+  std::unique_ptr<dds::TopicWriter<msg::RunControl>> control_;
+  std::unique_ptr<dds::TopicReader<msg::TaskResult>> results_reader_;
+  std::unique_ptr<dds::TopicReader<msg::StateSampleReply>> replies_reader_;
+  std::unique_ptr<dds::TopicReader<msg::ActorWeights>> actors_reader_, weights_reader_;
+  std::unique_ptr<dds::TopicReader<msg::LearnerReport>> reports_reader_;
+  std::unique_ptr<dds::TopicReader<msg::WorkerStatus>> workers_reader_;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::map<std::string, WorkerInfo> workers_;
+  std::map<uint64_t, TaskState> task_states_;  // submitted, not yet taken: at most a generation's worth
+  std::deque<uint64_t> queue_;                 // submitted, waiting for a free worker
+  std::map<uint64_t, msg::StateSampleReply> replies_;
+  std::map<uint64_t, msg::ActorWeights> sgd_children_;
+  std::map<uint64_t, msg::LearnerReport> reports_;
+  std::optional<msg::ActorWeights> weights_;
+  std::string failure_;
+  Clock::time_point last_status_;
+};
+
+CoordinatorService::CoordinatorService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
+CoordinatorService::~CoordinatorService() = default;
+Status CoordinatorService::Run() { return impl_->Run(); }
+
+Status CoordinatorService::Impl::Setup() {
+  auto& part = role_.participant();
+  const std::string& run = role_.run_id();
+#define LCERL_WRITER(member, Type, topic)                                  \
+  {                                                                        \
+    auto made = dds::TopicWriter<Type>::Create(part, dds::TopicId::topic); \
+    if (!made.ok()) return made.status();                                  \
+    member = std::move(*made);                                             \
+  }
+  LCERL_WRITER(tasks_, msg::Task, kTasks)
+  LCERL_WRITER(state_requests_, msg::StateSampleRequest, kStateRequests)
+  LCERL_WRITER(sgd_requests_, msg::SgdChildRequest, kSgdRequests)
+  LCERL_WRITER(commands_, msg::LearnerCommand, kLearnerCommands)
+  LCERL_WRITER(status_, msg::CoordinatorStatus, kCoordinatorStatus)
+  LCERL_WRITER(control_, msg::RunControl, kControl)
+#undef LCERL_WRITER
+#define LCERL_READER(member, Type, topic, body)                                                               \
+  {                                                                                                           \
+    auto made = dds::TopicReader<Type>::Create(part, dds::TopicId::topic, run, [this](const Type& m) {        \
+      std::lock_guard<std::mutex> lock(mu_);                                                                  \
+      body;                                                                                                   \
+      cv_.notify_all();                                                                                       \
+    });                                                                                                       \
+    if (!made.ok()) return made.status();                                                                     \
+    member = std::move(*made);                                                                                \
+  }
+  LCERL_READER(results_reader_, msg::TaskResult, kTaskResults, {
+    auto it = task_states_.find(m.task_id());
+    if (it == task_states_.end() || it->second.done) return;  // a re-issued task's second answer
+    if (!m.ok()) {
+      failure_ = "task " + std::to_string(m.task_id()) + " failed on " + m.worker_id() + ": " + m.error();
+    }
+    it->second.done = true;
+    it->second.result = m;
+    auto w = workers_.find(it->second.worker);
+    if (w != workers_.end() && w->second.in_flight > 0) --w->second.in_flight;
+  })
+  LCERL_READER(replies_reader_, msg::StateSampleReply, kStateReplies, { replies_[m.request_id()] = m; })
+  LCERL_READER(actors_reader_, msg::ActorWeights, kActors, {
+    if (m.request_id() != 0) sgd_children_[m.request_id()] = m;
+  })
+  LCERL_READER(weights_reader_, msg::ActorWeights, kWeights, { weights_ = m; })
+  LCERL_READER(reports_reader_, msg::LearnerReport, kLearnerReports, { reports_[m.command_id()] = m; })
+  LCERL_READER(workers_reader_, msg::WorkerStatus, kWorkerStatus, {
+    WorkerInfo& w = workers_[m.worker_id()];
+    if (w.last_seen == Clock::time_point()) spdlog::info("worker {} on {} joined", m.worker_id(), m.host());
+    w.last_seen = Clock::now();
+    w.dead = false;
+  })
+#undef LCERL_READER
+
+  out_dir_ = config_.output_dir();
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir_, ec);
+  if (ec) return Status::IOError(out_dir_ + ": cannot create directory: " + ec.message());
+  {
+    std::ofstream text(out_dir_ + "/config.pbtxt", std::ios::trunc);
+    text << config::EffectiveConfigText(config_);
+    if (!text) return Status::IOError(out_dir_ + "/config.pbtxt: cannot write");
+  }
+  curve_ = std::fopen((out_dir_ + "/curve.csv").c_str(), "w");
+  generations_ = std::fopen((out_dir_ + "/generations.jsonl").c_str(), "w");
+  if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
+  std::fputs(CurveHeader().c_str(), curve_);
+  archive_ = std::make_unique<Archive>(lcerl_.archive_size());
+  return Status::OK();
+}
+
+void CoordinatorService::Impl::PublishStatusLocked() {
+  const auto now = Clock::now();
+  if (now - last_status_ < std::chrono::seconds(1)) return;
+  last_status_ = now;
+  msg::CoordinatorStatus s;
+  s.run_id(role_.run_id());
+  s.process_id(role_.process_id());
+  s.phase(phase_);
+  s.counted_steps(static_cast<uint64_t>(counted_));
+  s.total_env_steps(static_cast<uint64_t>(counted_ + fitness_steps_));
+  s.budget_steps(static_cast<uint64_t>(budget_));
+  s.generation(static_cast<uint32_t>(generation_));
+  s.archive_size(static_cast<uint32_t>(archive_ ? archive_->size() : 0));
+  if (archive_ && !archive_->empty()) {
+    double lo = archive_->entries()[0].fitness, hi = lo, sum = 0;
+    for (const ArchiveEntry& e : archive_->entries()) lo = std::min(lo, e.fitness), hi = std::max(hi, e.fitness), sum += e.fitness;
+    s.archive_min_fitness(lo);
+    s.archive_max_fitness(hi);
+    s.archive_mean_fitness(sum / archive_->size());
+    s.best_fitness(hi);
+  }
+  s.last_eval_return(last_eval_);
+  uint32_t alive = 0;
+  for (const auto& [id, w] : workers_) alive += w.dead ? 0 : 1;
+  s.workers_alive(alive);
+  status_->Write(s);
+}
+
+void CoordinatorService::Impl::DispatchLocked() {
+  const int slots = std::max(1, config_.service().tasks_per_worker());
+  int alive = 0;
+  for (const auto& [id, w] : workers_) alive += w.dead ? 0 : 1;
+  // A worker takes tasks once our task writer has matched every live worker's reader (volatile topic: a task
+  // written before the match would be lost).
+  if (alive == 0 || tasks_->matched_readers() < alive) return;
+  while (!queue_.empty()) {
+    std::string chosen;
+    int least = slots;
+    for (const auto& [id, w] : workers_) {
+      if (!w.dead && w.in_flight < least) chosen = id, least = w.in_flight;
+    }
+    if (chosen.empty()) return;
+    TaskState& t = task_states_[queue_.front()];
+    queue_.pop_front();
+    t.worker = chosen;
+    t.task.worker_id(chosen);
+    ++workers_[chosen].in_flight;
+    while (!tasks_->Write(t.task).ok() && !role_.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+void CoordinatorService::Impl::Housekeep() {
+  const auto now = Clock::now();
+  const auto lease = std::chrono::duration<double>(config_.service().worker_lease_seconds());
+  for (auto& [id, w] : workers_) {
+    if (w.dead || now - w.last_seen < lease) continue;
+    w.dead = true;
+    w.in_flight = 0;
+    int reissued = 0;
+    for (auto& [task_id, t] : task_states_) {
+      if (t.done || t.worker != id) continue;
+      t.worker.clear();
+      queue_.push_front(task_id);  // same task id: the learner accepts its transitions once
+      ++reissued;
+    }
+    spdlog::warn("worker {} silent for {:.1f} s: dead; {} task(s) re-issued", id, lease.count(), reissued);
+  }
+  DispatchLocked();
+  PublishStatusLocked();
+}
+
+Status CoordinatorService::Impl::WaitFor(const std::function<bool()>& done) {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    if (!failure_.empty()) return Status::Internal(failure_);
+    if (done()) return Status::OK();
+    if (role_.stop_requested()) return Status::Unavailable("stopped");
+    Housekeep();
+    cv_.wait_for(lock, std::chrono::milliseconds(50));
+  }
+}
+
+uint64_t CoordinatorService::Impl::Submit(msg::Task task, const Actor& actor, std::string_view origin) {
+  const uint64_t id = next_task_++;
+  task.run_id(role_.run_id());
+  task.task_id(id);
+  dds::WireActor wire{static_cast<uint64_t>(std::max<int64_t>(actor.id, 0)), 0, std::string(origin), -1, shape_,
+                      actor.params};
+  dds::SetTaskActor(wire, &task);
+  std::lock_guard<std::mutex> lock(mu_);
+  task_states_[id].task = std::move(task);
+  queue_.push_back(id);
+  DispatchLocked();
+  return id;
+}
+
+Status CoordinatorService::Impl::TakeResult(uint64_t task_id, msg::TaskResult* result) {
+  if (Status s = WaitFor([&] { return task_states_[task_id].done; }); !s.ok()) return s;
+  std::lock_guard<std::mutex> lock(mu_);
+  *result = std::move(task_states_[task_id].result);
+  task_states_.erase(task_id);
+  return Status::OK();
+}
+
+Status CoordinatorService::Impl::Command(std::string_view kind, const std::vector<uint64_t>& elites,
+                                         msg::LearnerReport* report) {
+  msg::LearnerCommand c;
+  c.run_id(role_.run_id());
+  const uint64_t id = next_command_++;
+  c.command_id(id);
+  c.kind(std::string(kind));
+  c.generation(static_cast<uint32_t>(generation_));
+  c.elite_task_ids(elites);
+  while (!commands_->Write(c).ok() && !role_.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  if (Status s = WaitFor([&] { return reports_.count(id) > 0; }); !s.ok()) return s;
+  std::lock_guard<std::mutex> lock(mu_);
+  *report = std::move(reports_[id]);
+  reports_.erase(id);
+  counted_ = static_cast<int64_t>(report->counted_steps());
+  rl_version_ = report->actor_version();
+  return Status::OK();
+}
+
+void CoordinatorService::Impl::AddRows(const msg::LearnerReport& report) {
+  for (size_t i = 0; i < report.eval_steps().size(); ++i) {
+    PendingRow p;
+    p.row.counted_steps = static_cast<int64_t>(report.eval_steps()[i]);
+    p.row.total_env_steps = p.row.counted_steps + fitness_steps_;
+    p.row.rl_return_mean = report.eval_return_mean()[i];
+    p.row.rl_return_std = report.eval_return_std()[i];
+    last_eval_ = p.row.rl_return_mean;
+    p.best = best_measure_;
+    if (p.best && p.best->task_id == 0) {
+      msg::Task t;
+      t.kind(std::string(dds::task_kind::kMeasure));
+      t.seed(config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset()));
+      t.episodes(static_cast<uint32_t>(config_.eval().episodes()));
+      p.best->task_id = Submit(t, p.best->actor, dds::origin::kDopm);
+    }
+    last_row_ = p.row.counted_steps;
+    rows_.push_back(std::move(p));
+  }
+}
+
+// Writes the rows whose measurements are in, in order; with all, waits for every one.
+Status CoordinatorService::Impl::FlushRows(bool all) {
+  while (!rows_.empty()) {
+    PendingRow& p = rows_.front();
+    if (p.best && !p.best->done) {
+      bool ready;
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        ready = task_states_[p.best->task_id].done;
+      }
+      if (!ready && !all) return Status::OK();
+      msg::TaskResult r;
+      if (Status s = TakeResult(p.best->task_id, &r); !s.ok()) return s;
+      p.best->done = true;
+      p.best->mean = r.fitness();
+      p.best->std = r.return_std();
+    }
+    if (p.best) {
+      p.row.has_best_archive = true;
+      p.row.best_archive_return_mean = p.best->mean;
+      p.row.best_archive_return_std = p.best->std;
+    }
+    p.row.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+    std::fputs(CurveLine(p.row).c_str(), curve_);
+    std::fflush(curve_);
+    rows_.pop_front();
+  }
+  return Status::OK();
+}
+
+Status CoordinatorService::Impl::RlActor(uint64_t version, Actor* actor) {
+  if (Status s = WaitFor([&] { return weights_ && weights_->version() >= version; }); !s.ok()) return s;
+  std::lock_guard<std::mutex> lock(mu_);
+  if (weights_->version() != version) return Status::Internal("missed RL actor version " + std::to_string(version));
+  auto wire = dds::FromMessage(*weights_);
+  if (!wire.ok()) return wire.status();
+  shape_ = wire->shape;
+  actor->id = -1;
+  actor->params = std::move(wire->params);
+  return Status::OK();
+}
+
+Status CoordinatorService::Impl::Run() {
+  if (config_.algorithm() != config::LCERL) return Status::InvalidArgument("the service runs LCERL configs only");
+  if (config_.budget().counting() != config::PAPER_LITERAL)
+    return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
+  if (config_.service().mode() != config::LOCKSTEP)
+    return Status::InvalidArgument("service.mode ASYNC is not built yet: use LOCKSTEP");
+  budget_ = config_.budget().counted_steps();
+  if (Status s = Setup(); !s.ok()) return s;
+  spdlog::info("waiting for the learner and a worker");
+  phase_ = "idle";
+  if (Status s = WaitFor([&] {
+        return commands_->matched_readers() > 0 && state_requests_->matched_readers() > 0 &&
+               sgd_requests_->matched_readers() > 0 && reports_reader_->matched_writers() > 0 &&
+               replies_reader_->matched_writers() > 0 && actors_reader_->matched_writers() > 0 && weights_ &&
+               !workers_.empty();
+      });
+      !s.ok())
+    return s;
+  start_ = Clock::now();
+  spdlog::info("run {}: {} counted steps, EA from j = {}", role_.run_id(), budget_, gate_.late_start_step());
+  while (counted_ < budget_) {
+    phase_ = counted_ < config_.td3().start_steps() ? "warmup" : "rl-only";
+    msg::LearnerReport report;
+    if (Status s = Command(dds::learner_command::kRlEpisode, {}, &report); !s.ok()) return s;
+    AddRows(report);
+    if (Status s = FlushRows(false); !s.ok()) return s;
+    if (counted_ < budget_ && gate_.IsOpen(counted_)) {
+      phase_ = "evolution";
+      if (Status s = Generation(); !s.ok()) return s;
+    }
+  }
+  return Finish();
+}
+
+Status CoordinatorService::Impl::Generation() {
+  const uint64_t seed = config_.seed(), g = static_cast<uint64_t>(generation_);
+  const int n = lcerl_.population_size();
+  const int64_t counted_start = counted_, total_start = counted_ + fitness_steps_;
+  Actor parent;
+  if (Status s = RlActor(rl_version_, &parent); !s.ok()) return s;
+
+  // Step 1: f_before.
+  msg::Task fitness_task;
+  fitness_task.kind(std::string(dds::task_kind::kEvaluate));
+  fitness_task.generation(static_cast<uint32_t>(g));
+  fitness_task.episodes(static_cast<uint32_t>(lcerl_.fitness_episodes()));
+  msg::TaskResult r;
+  if (Status s = TakeResult(Submit(fitness_task, parent, dds::origin::kRl), &r); !s.ok()) return s;
+  const double f_before = r.fitness();
+  fitness_steps_ += static_cast<int64_t>(r.env_steps());
+
+  // Step 2: the children; even i proximal (states from P), odd i SGD (made by the learner). Requests go out at
+  // once; each child's task goes to a worker as soon as its input is in.
+  std::vector<ChildRecord> children(n);
+  std::vector<std::vector<float>> params(n);
+  std::vector<uint64_t> request(n), task(n, 0);
+  for (int i = 0; i < n; ++i) {
+    const uint64_t child_id = g * static_cast<uint64_t>(n) + static_cast<uint64_t>(i);
+    children[i].id = static_cast<int64_t>(child_id);
+    request[i] = next_request_++;
+    if (i % 2 == 0) {
+      children[i].op = lcerl_.mutation() == config::DOPM ? "dopm" : "proximal";
+      msg::StateSampleRequest q;
+      q.run_id(role_.run_id());
+      q.request_id(request[i]);
+      q.source(std::string(dds::state_source::kPersonal));
+      q.count(static_cast<uint32_t>(lcerl_.sensitivity_states()));
+      q.seed(child_id);
+      q.without_replacement(true);
+      q.stream("sensitivity-states");
+      while (!state_requests_->Write(q).ok()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    } else {
+      children[i].op = "sgd";
+      msg::SgdChildRequest q;
+      q.run_id(role_.run_id());
+      q.request_id(request[i]);
+      q.child_actor_id(child_id);
+      q.seed(child_id);
+      q.steps(static_cast<uint32_t>(lcerl_.sgd_steps()));
+      while (!sgd_requests_->Write(q).ok()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  int submitted = 0;
+  while (submitted < n) {
+    if (Status s = WaitFor([&] {
+          for (int i = 0; i < n; ++i)
+            if (task[i] == 0 && (replies_.count(request[i]) || sgd_children_.count(request[i]))) return true;
+          return false;
+        });
+        !s.ok())
+      return s;
+    for (int i = 0; i < n; ++i) {
+      if (task[i] != 0) continue;
+      std::unique_lock<std::mutex> lock(mu_);
+      if (i % 2 == 0 && replies_.count(request[i])) {
+        msg::StateSampleReply reply = std::move(replies_[request[i]]);
+        replies_.erase(request[i]);
+        lock.unlock();
+        msg::Task t;
+        t.kind(std::string(dds::task_kind::kMutate));
+        t.generation(static_cast<uint32_t>(g));
+        t.seed(static_cast<uint64_t>(children[i].id));
+        t.episodes(static_cast<uint32_t>(lcerl_.fitness_episodes()));
+        t.mutation(std::string(lcerl_.mutation() == config::DOPM ? dds::mutation::kDopm : dds::mutation::kProximal));
+        t.sigma(lcerl_.mutation_sigma());
+        t.f_before(f_before);
+        t.state_count(reply.count());
+        t.states(reply.states());
+        task[i] = Submit(t, parent, dds::origin::kRl);
+        ++submitted;
+      } else if (i % 2 == 1 && sgd_children_.count(request[i])) {
+        msg::ActorWeights child = std::move(sgd_children_[request[i]]);
+        sgd_children_.erase(request[i]);
+        lock.unlock();
+        params[i] = child.parameters();
+        Actor a{children[i].id, 0, params[i]};
+        task[i] = Submit(fitness_task, a, dds::origin::kSgd);
+        ++submitted;
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (Status s = TakeResult(task[i], &r); !s.ok()) return s;
+    fitness_steps_ += static_cast<int64_t>(r.env_steps());
+    children[i].fitness = r.fitness();
+    if (i % 2 == 0) {
+      children[i].mutated = true;
+      children[i].winner = r.mutation_winner();
+      for (size_t k = 0; k < r.round_sigma().size(); ++k)
+        children[i].rounds.push_back({r.round_sigma()[k], r.round_alpha()[k], r.round_f_plus()[k], r.round_f_minus()[k]});
+      params[i] = r.actor_parameters();
+    }
+  }
+
+  // Steps 3-4: archive, clustering selection, E.
+  std::vector<float> cluster_states;
+  if (lcerl_.clustering()) {
+    msg::StateSampleRequest q;
+    q.run_id(role_.run_id());
+    const uint64_t id = next_request_++;
+    q.request_id(id);
+    q.source(std::string(dds::state_source::kReplay));
+    q.count(static_cast<uint32_t>(lcerl_.cluster_states()));
+    q.seed(g);
+    q.without_replacement(true);
+    q.stream("cluster-states");
+    while (!state_requests_->Write(q).ok()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (Status s = WaitFor([&] { return replies_.count(id) > 0; }); !s.ok()) return s;
+    std::lock_guard<std::mutex> lock(mu_);
+    cluster_states = std::move(replies_[id].states());
+    replies_.erase(id);
+  }
+  std::vector<PopulationMember> members;
+  for (int i = 0; i < n; ++i) members.push_back({children[i].id, children[i].fitness, &params[i]});
+  const GenerationSelection selection =
+      SelectGeneration(lcerl_, shape_, members, cluster_states, seed, g, archive_.get());
+
+  // Step 5: the elites' episodes on workers; the learner applies their transitions in E's order.
+  last_elites_.clear();
+  std::vector<uint64_t> elite_tasks;
+  for (size_t e = 0; e < selection.elites.size(); ++e) {
+    const int64_t id = selection.elites[e];
+    Actor actor;
+    actor.id = id;
+    if (id >= children[0].id && id < children[0].id + n) {
+      actor.fitness = children[id - children[0].id].fitness;
+      actor.params = params[id - children[0].id];
+    } else {
+      const ArchiveEntry* entry = archive_->Find(id);
+      actor.fitness = entry->fitness;
+      actor.params = entry->params;
+    }
+    msg::Task t;
+    t.kind(std::string(dds::task_kind::kElite));
+    t.generation(static_cast<uint32_t>(g));
+    t.seed(g * static_cast<uint64_t>(n) + e);
+    t.episodes(1);
+    elite_tasks.push_back(Submit(t, actor, dds::origin::kDopm));
+    last_elites_.push_back(std::move(actor));
+  }
+  const int64_t counted_before_elites = counted_;
+  msg::LearnerReport report;
+  if (Status s = Command(dds::learner_command::kElites, elite_tasks, &report); !s.ok()) return s;
+  AddRows(report);
+  std::vector<double> elite_returns;
+  std::vector<int64_t> elite_steps;
+  int64_t j = counted_before_elites;
+  for (size_t e = 0; e < elite_tasks.size(); ++e) {
+    if (Status s = TakeResult(elite_tasks[e], &r); !s.ok()) return s;
+    if (j >= budget_) continue;  // the budget ended E before this elite (its result is dropped)
+    const int64_t steps = std::min<int64_t>(static_cast<int64_t>(r.step_returns().size()), budget_ - j);
+    elite_returns.push_back(steps > 0 ? r.step_returns()[steps - 1] : 0.0);
+    elite_steps.push_back(steps);
+    j += steps;
+  }
+  if (j != counted_)
+    return Status::Internal("learner counted " + std::to_string(counted_) + " after the elites, expected " +
+                            std::to_string(j));
+
+  if (lcerl_.clustering()) {
+    const ArchiveEntry* best = archive_->Best();
+    best_archive_ = {best->id, best->fitness, best->params};
+  } else {
+    const Actor* best = nullptr;
+    for (const Actor& a : last_elites_)
+      if (best == nullptr || BetterActor(a.fitness, a.id, best->fitness, best->id)) best = &a;
+    if (best != nullptr) best_archive_ = *best;
+  }
+  if (!best_measure_ || best_measure_->actor.id != best_archive_.id) {
+    best_measure_ = std::make_shared<BestMeasure>();
+    best_measure_->actor = best_archive_;
+  }
+
+  GenerationRecord record;
+  record.generation = generation_;
+  record.counted_steps = counted_start;
+  record.total_env_steps = total_start;
+  record.counted_steps_end = counted_;
+  record.total_env_steps_end = counted_ + fitness_steps_;
+  record.f_before = f_before;
+  record.children = std::move(children);
+  for (const ArchiveEntry& e : archive_->entries()) record.archive.push_back({e.id, e.fitness});
+  record.assignment = selection.assignment;
+  record.evicted = selection.evicted;
+  record.archive_elites = selection.archive_elites;
+  record.elites = selection.elites;
+  record.elite_returns = std::move(elite_returns);
+  record.elite_steps = std::move(elite_steps);
+  std::fputs(GenerationJson(record).c_str(), generations_);
+  std::fflush(generations_);
+  ++generation_;
+  spdlog::info("generation {} done: j = {}, f_before {:.1f}, archive {}", generation_ - 1, counted_, f_before,
+               archive_->size());
+  return FlushRows(false);
+}
+
+Status CoordinatorService::Impl::Finish() {
+  phase_ = "final-eval";
+  msg::LearnerReport report;
+  if (Status s = Command(dds::learner_command::kFinish, {}, &report); !s.ok()) return s;
+  AddRows(report);
+  if (Status s = FlushRows(true); !s.ok()) return s;
+  std::fclose(curve_);
+  std::fclose(generations_);
+  curve_ = generations_ = nullptr;
+
+  // Output (Algorithm 1 lines 37-38): the RL actor or the best-fitness actor of the last E, by fresh evaluations.
+  Actor rl;
+  if (Status s = RlActor(rl_version_, &rl); !s.ok()) return s;
+  msg::Task measure;
+  measure.kind(std::string(dds::task_kind::kMeasure));
+  measure.seed(config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset()));
+  measure.episodes(static_cast<uint32_t>(lcerl_.final_eval_episodes()));
+  const Actor* best_elite = nullptr;
+  for (const Actor& a : last_elites_)
+    if (best_elite == nullptr || BetterActor(a.fitness, a.id, best_elite->fitness, best_elite->id)) best_elite = &a;
+  const uint64_t rl_task = Submit(measure, rl, dds::origin::kRl);
+  const uint64_t elite_task = best_elite ? Submit(measure, *best_elite, dds::origin::kDopm) : 0;
+  msg::TaskResult rl_eval, elite_eval;
+  if (Status s = TakeResult(rl_task, &rl_eval); !s.ok()) return s;
+  if (best_elite)
+    if (Status s = TakeResult(elite_task, &elite_eval); !s.ok()) return s;
+  const OutputActor choice = ChooseOutput(rl_eval.fitness(), best_elite != nullptr, elite_eval.fitness());
+  const std::vector<float>& output = choice == OutputActor::kBestElite ? best_elite->params : rl.params;
+  if (Status s = nn::SaveActor(out_dir_ + "/final_actor.pb", shape_, output.data()); !s.ok()) return s;
+  OutputRecord out;
+  out.output = OutputActorName(choice);
+  out.rl_return_mean = rl_eval.fitness();
+  out.rl_return_std = rl_eval.return_std();
+  out.has_best_elite = best_elite != nullptr;
+  if (best_elite) {
+    out.best_elite_id = best_elite->id;
+    out.best_elite_return_mean = elite_eval.fitness();
+    out.best_elite_return_std = elite_eval.return_std();
+  }
+  out.counted_steps = counted_;
+  out.total_env_steps = counted_ + fitness_steps_;
+  out.generations = generation_;
+  out.counting = config::StepCounting_Name(config_.budget().counting());
+  out.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+  {
+    std::ofstream text(out_dir_ + "/output.json", std::ios::trunc);
+    text << OutputJson(out);
+    if (!text) return Status::IOError(out_dir_ + "/output.json: cannot write");
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    phase_ = "done";
+    last_status_ = Clock::time_point();
+    PublishStatusLocked();
+  }
+  spdlog::info("done in {:.1f} s: {} generations, {} counted / {} total env steps, output {} (rl {:.1f})",
+               out.wall_seconds, generation_, counted_, out.total_env_steps, out.output, out.rl_return_mean);
+  msg::RunControl stop;
+  stop.run_id(role_.run_id());
+  stop.command_id(1);
+  stop.command(std::string(dds::control::kStop));
+  stop.issuer("coordinator " + role_.process_id());
+  control_->Write(stop);
+  control_->WaitForAcknowledgments(std::chrono::seconds(2));
+  return Status::OK();
+}
+
+}  // namespace lcerl::coordinator

@@ -1,0 +1,33 @@
+// CoordinatorService: the coordinator of the distributed service (docs/service.md), lockstep mode. Drives
+// Algorithm 1 in the reference runner's order: a LearnerCommand per RL episode; after the late-start gate, each
+// generation's f_before, children (state samples and SGD children from the learner; MUTATE and EVALUATE tasks on
+// workers), archive insertion and clustering selection (generation_selection.h), ELITE tasks whose transitions the
+// learner applies in order, and curve rows (the learner's RL-actor measurements plus MEASURE tasks for the best
+// archive actor). Owns the archive, the step counts and the run's files: curve.csv, generations.jsonl,
+// output.json, final_actor.pb and config.pbtxt in output_dir. Tasks go to workers seen on lcerl/status/worker, at
+// most service.tasks_per_worker each; a worker silent for service.worker_lease_seconds is dead and its tasks are
+// re-issued (same task id). Publishes STOP on lcerl/control when the run is done.
+// Thread safety: Run() once, from one thread; the DDS callbacks only record arrivals.
+#pragma once
+
+#include <memory>
+
+#include "common/dds/role_process.h"
+#include "common/util/status.h"
+
+namespace lcerl::coordinator {
+
+class CoordinatorService {
+ public:
+  explicit CoordinatorService(dds::RoleProcess& role);
+  ~CoordinatorService();
+  // The whole run; InvalidArgument for configs the service does not run, IOError for output files, Unavailable
+  // when stopped early.
+  Status Run();
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lcerl::coordinator

@@ -1,0 +1,392 @@
+#include "learner/learner_service.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "common/dds/actor_message.h"
+#include "common/dds/vocabulary.h"
+#include "common/env/registry.h"
+#include "common/episode/episode_runner.h"
+#include "common/episode/evaluation.h"
+#include "common/episode/task_options.h"
+#include "learner/rl_trainer.h"
+#include "learner/sgd_mutation.h"
+#include "learner/state_sampling.h"
+
+namespace lcerl::learner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The transitions of one ELITE task received so far, in step order.
+struct TaskTransitions {
+  std::vector<float> obs, actions, rewards, next_obs;
+  std::vector<uint8_t> terminated;
+  bool episode_end = false;
+  int64_t steps() const { return static_cast<int64_t>(rewards.size()); }
+};
+
+template <typename Writer, typename Msg>
+bool WriteRetrying(Writer& writer, const Msg& m, const dds::RoleProcess& role) {
+  writer.WaitForReaders(1, std::chrono::seconds(10));
+  while (!writer.Write(m).ok()) {
+    if (role.stop_requested()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+}  // namespace
+
+class LearnerService::Impl {
+ public:
+  explicit Impl(dds::RoleProcess& role) : role_(role), config_(role.config()) {}
+  Status Run();
+
+ private:
+  using Request = std::variant<msg::LearnerCommand, msg::SgdChildRequest, msg::StateSampleRequest>;
+  void Enqueue(Request r);
+  void OnTransitions(const msg::TransitionBatch& b);
+  void Execute(const msg::LearnerCommand& c);
+  void Answer(const msg::SgdChildRequest& r);
+  void Answer(const msg::StateSampleRequest& r);
+  void MaybeEvaluate(msg::LearnerReport* report);
+  void Measure(int64_t label, msg::LearnerReport* report);
+  // One stored transition of the RL actor or an elite, then its update; false once the budget is reached.
+  bool OnStep(const float* obs, const float* action, float reward, const float* next_obs, bool terminated, bool rl);
+  void PublishActor();
+  void PublishStatus();
+
+  dds::RoleProcess& role_;
+  const config::RunConfig& config_;
+  int64_t budget_ = 0;
+  std::unique_ptr<env::Env> rl_env_, eval_env_;
+  std::unique_ptr<RlTrainer> trainer_;
+  int64_t counted_ = 0, next_eval_ = 0, last_row_ = -1;
+  uint64_t next_version_ = 0, published_version_ = 0;
+
+  std::unique_ptr<dds::TopicWriter<msg::ActorWeights>> weights_, actors_;
+  std::unique_ptr<dds::TopicWriter<msg::StateSampleReply>> state_replies_;
+  std::unique_ptr<dds::TopicWriter<msg::LearnerReport>> reports_;
+  std::unique_ptr<dds::TopicWriter<msg::LearnerStatus>> status_;
+  std::unique_ptr<dds::TopicReader<msg::LearnerCommand>> commands_;
+  std::unique_ptr<dds::TopicReader<msg::SgdChildRequest>> sgd_requests_;
+  std::unique_ptr<dds::TopicReader<msg::StateSampleRequest>> state_requests_;
+  std::unique_ptr<dds::TopicReader<msg::TransitionBatch>> transitions_;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<Request> inbox_;                    // bounded by the command topics' history (64 each)
+  std::map<uint64_t, TaskTransitions> pending_;  // ELITE tasks not applied yet, at most kMaxPendingTasks
+  std::set<uint64_t> applied_;                   // ELITE tasks already applied: later copies are duplicates
+  uint64_t duplicates_ = 0, rejected_ = 0;
+  Clock::time_point last_status_ = Clock::now(), rate_since_ = Clock::now();
+  int64_t rate_updates_ = 0;
+  static constexpr size_t kMaxPendingTasks = 256;
+};
+
+LearnerService::LearnerService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
+LearnerService::~LearnerService() = default;
+Status LearnerService::Run() { return impl_->Run(); }
+
+void LearnerService::Impl::Enqueue(Request r) {
+  std::lock_guard<std::mutex> lock(mu_);
+  inbox_.push_back(std::move(r));
+  cv_.notify_all();
+}
+
+void LearnerService::Impl::OnTransitions(const msg::TransitionBatch& b) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const int obs_dim = rl_env_->spec().obs_dim, act_dim = rl_env_->spec().action_dim;
+  if (b.obs_dim() != static_cast<uint32_t>(obs_dim) || b.act_dim() != static_cast<uint32_t>(act_dim)) {
+    if (rejected_++ % 100 == 0) spdlog::error("transitions of task {} have the wrong dimensions", b.task_id());
+    return;
+  }
+  if (applied_.count(b.task_id())) {
+    duplicates_ += b.count();
+    return;
+  }
+  auto it = pending_.find(b.task_id());
+  if (it == pending_.end()) {
+    if (pending_.size() >= kMaxPendingTasks) {
+      if (rejected_++ % 100 == 0) spdlog::error("too many unapplied tasks: dropping transitions of {}", b.task_id());
+      return;
+    }
+    it = pending_.emplace(b.task_id(), TaskTransitions{}).first;
+  }
+  TaskTransitions& t = it->second;
+  // Exactly once: a re-issued task repeats steps from 0; only the steps not held yet are taken.
+  const int64_t first = b.first_step(), have = t.steps();
+  if (first > have) {
+    if (rejected_++ % 100 == 0) spdlog::error("task {}: gap in transitions (step {} after {})", b.task_id(), first, have);
+    return;
+  }
+  const int64_t skip = have - first;
+  duplicates_ += static_cast<uint64_t>(std::min<int64_t>(skip, b.count()));
+  for (int64_t i = skip; i < static_cast<int64_t>(b.count()); ++i) {
+    t.obs.insert(t.obs.end(), b.obs().begin() + i * obs_dim, b.obs().begin() + (i + 1) * obs_dim);
+    t.actions.insert(t.actions.end(), b.actions().begin() + i * act_dim, b.actions().begin() + (i + 1) * act_dim);
+    t.rewards.push_back(b.rewards()[i]);
+    t.next_obs.insert(t.next_obs.end(), b.next_obs().begin() + i * obs_dim, b.next_obs().begin() + (i + 1) * obs_dim);
+    t.terminated.push_back(b.terminated()[i] ? 1 : 0);
+  }
+  if (skip < static_cast<int64_t>(b.count()) && b.episode_end()) t.episode_end = true;
+  cv_.notify_all();
+}
+
+Status LearnerService::Impl::Run() {
+  if (config_.algorithm() != config::LCERL) return Status::InvalidArgument("the service runs LCERL configs only");
+  if (config_.budget().counting() != config::PAPER_LITERAL)
+    return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
+  budget_ = config_.budget().counted_steps();
+  const env::TaskOptions options = episode::TaskOptionsFromConfig(config_.task());
+  for (auto* e : {&rl_env_, &eval_env_}) {
+    auto made = env::MakeEnv(config_.task().name(), options);
+    if (!made.ok()) return made.status();
+    *e = std::move(*made);
+  }
+  auto trainer = RlTrainer::Create(config_, rl_env_->spec());
+  if (!trainer.ok()) return trainer.status();
+  trainer_ = std::move(*trainer);
+
+  auto& part = role_.participant();
+  const std::string& run = role_.run_id();
+#define LCERL_MAKE(member, Type, topic)                                \
+  {                                                                    \
+    auto made = dds::TopicWriter<Type>::Create(part, dds::TopicId::topic); \
+    if (!made.ok()) return made.status();                              \
+    member = std::move(*made);                                         \
+  }
+  LCERL_MAKE(weights_, msg::ActorWeights, kWeights)
+  LCERL_MAKE(actors_, msg::ActorWeights, kActors)
+  LCERL_MAKE(state_replies_, msg::StateSampleReply, kStateReplies)
+  LCERL_MAKE(reports_, msg::LearnerReport, kLearnerReports)
+  LCERL_MAKE(status_, msg::LearnerStatus, kLearnerStatus)
+#undef LCERL_MAKE
+  auto commands = dds::TopicReader<msg::LearnerCommand>::Create(part, dds::TopicId::kLearnerCommands, run,
+                                                                [this](const msg::LearnerCommand& m) { Enqueue(m); });
+  if (!commands.ok()) return commands.status();
+  commands_ = std::move(*commands);
+  auto sgd = dds::TopicReader<msg::SgdChildRequest>::Create(part, dds::TopicId::kSgdRequests, run,
+                                                            [this](const msg::SgdChildRequest& m) { Enqueue(m); });
+  if (!sgd.ok()) return sgd.status();
+  sgd_requests_ = std::move(*sgd);
+  auto states = dds::TopicReader<msg::StateSampleRequest>::Create(
+      part, dds::TopicId::kStateRequests, run, [this](const msg::StateSampleRequest& m) { Enqueue(m); });
+  if (!states.ok()) return states.status();
+  state_requests_ = std::move(*states);
+  auto transitions = dds::TopicReader<msg::TransitionBatch>::Create(
+      part, dds::TopicId::kTransitions, run, [this](const msg::TransitionBatch& m) { OnTransitions(m); });
+  if (!transitions.ok()) return transitions.status();
+  transitions_ = std::move(*transitions);
+  PublishActor();  // version 0: the initial actor, for late joiners and monitors
+  spdlog::info("learner ready: {} (obs {}, act {}), budget {} counted steps", config_.task().name(),
+               rl_env_->spec().obs_dim, rl_env_->spec().action_dim, budget_);
+
+  uint64_t next_command = 1;
+  std::deque<msg::LearnerCommand> early;  // commands that overtook an earlier one (never expected; kept in order)
+  while (!role_.stop_requested()) {
+    Request request;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return !inbox_.empty(); });
+      if (inbox_.empty()) {
+        lock.unlock();
+        PublishStatus();
+        continue;
+      }
+      request = std::move(inbox_.front());
+      inbox_.pop_front();
+    }
+    if (auto* c = std::get_if<msg::LearnerCommand>(&request)) {
+      if (c->command_id() < next_command) continue;  // a repeat
+      if (c->command_id() > next_command) {
+        spdlog::warn("command {} arrived before {}", c->command_id(), next_command);
+        continue;
+      }
+      Execute(*c);
+      ++next_command;
+    } else if (auto* s = std::get_if<msg::SgdChildRequest>(&request)) {
+      Answer(*s);
+    } else {
+      Answer(std::get<msg::StateSampleRequest>(request));
+    }
+    PublishStatus();
+  }
+  transitions_.reset();
+  state_requests_.reset();
+  sgd_requests_.reset();
+  commands_.reset();
+  spdlog::info("stopped at {} counted steps, {} updates", counted_, trainer_->td3().updates());
+  return Status::OK();
+}
+
+void LearnerService::Impl::Measure(int64_t label, msg::LearnerReport* report) {
+  const uint64_t eval_seed = config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset());
+  Td3& td3 = trainer_->td3();
+  const episode::EvalResult eval = episode::EvaluatePolicy(
+      *eval_env_, [&td3](const float* obs, float* action) { td3.Act(obs, action); }, eval_seed,
+      config_.eval().episodes());
+  report->eval_steps().push_back(static_cast<uint64_t>(label));
+  report->eval_return_mean().push_back(eval.return_mean);
+  report->eval_return_std().push_back(eval.return_std);
+  last_row_ = label;
+}
+
+void LearnerService::Impl::MaybeEvaluate(msg::LearnerReport* report) {
+  while (counted_ >= next_eval_ && next_eval_ <= budget_) {
+    Measure(next_eval_, report);
+    next_eval_ += config_.eval().interval_steps();
+  }
+}
+
+bool LearnerService::Impl::OnStep(const float* obs, const float* action, float reward, const float* next_obs,
+                                  bool terminated, bool rl) {
+  ++counted_;
+  trainer_->Train(obs, action, reward, next_obs, terminated, rl, counted_);
+  return counted_ < budget_;
+}
+
+void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
+  msg::LearnerReport report;
+  report.run_id(role_.run_id());
+  report.command_id(c.command_id());
+  MaybeEvaluate(&report);
+  if (c.kind() == dds::learner_command::kRlEpisode && counted_ < budget_) {
+    episode::RunEpisode(
+        *rl_env_, trainer_->rl_reset_rng(),
+        [this](const float* obs, float* action) { trainer_->RlAction(counted_, obs, action); },
+        [&](const episode::StepRecord& s) {
+          const bool more = OnStep(s.obs, s.action, s.reward, s.next_obs, s.terminated, /*rl=*/true);
+          MaybeEvaluate(&report);
+          if ((counted_ & 255) == 0) PublishStatus();
+          return more;
+        });
+  } else if (c.kind() == dds::learner_command::kElites) {
+    const int obs_dim = rl_env_->spec().obs_dim, act_dim = rl_env_->spec().action_dim;
+    for (uint64_t task : c.elite_task_ids()) {
+      if (counted_ >= budget_) break;
+      int64_t applied = 0;
+      for (bool more = true; more;) {
+        TaskTransitions* t = nullptr;
+        {
+          std::unique_lock<std::mutex> lock(mu_);
+          // Lockstep: transition k of this elite is applied only when it is here (workers may run ahead).
+          cv_.wait_for(lock, std::chrono::milliseconds(200), [&] {
+            auto it = pending_.find(task);
+            return it != pending_.end() && (it->second.steps() > applied || it->second.episode_end);
+          });
+          if (role_.stop_requested()) return;
+          auto it = pending_.find(task);
+          if (it == pending_.end() || (it->second.steps() <= applied && !it->second.episode_end)) continue;
+          t = &it->second;
+          if (t->steps() <= applied) break;  // episode complete
+        }
+        // The entry is only appended to (under mu_) while we read rows below `applied`; vectors may reallocate,
+        // so each row is read under the lock.
+        std::vector<float> o(obs_dim), a(act_dim), n(obs_dim);
+        float r;
+        bool term;
+        {
+          std::lock_guard<std::mutex> lock(mu_);
+          std::copy_n(t->obs.begin() + applied * obs_dim, obs_dim, o.begin());
+          std::copy_n(t->actions.begin() + applied * act_dim, act_dim, a.begin());
+          std::copy_n(t->next_obs.begin() + applied * obs_dim, obs_dim, n.begin());
+          r = t->rewards[applied];
+          term = t->terminated[applied] != 0;
+        }
+        ++applied;
+        more = OnStep(o.data(), a.data(), r, n.data(), term, /*rl=*/false);
+        MaybeEvaluate(&report);
+        if ((counted_ & 255) == 0) PublishStatus();
+      }
+      report.elite_steps().push_back(static_cast<uint64_t>(applied));
+    }
+    std::lock_guard<std::mutex> lock(mu_);
+    for (uint64_t task : c.elite_task_ids()) {
+      pending_.erase(task);
+      applied_.insert(task);
+    }
+  } else if (c.kind() == dds::learner_command::kFinish) {
+    if (last_row_ != budget_) Measure(budget_, &report);
+  }
+  PublishActor();
+  report.counted_steps(static_cast<uint64_t>(counted_));
+  report.updates(static_cast<uint64_t>(trainer_->td3().updates()));
+  report.actor_version(published_version_);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    report.duplicates_dropped(duplicates_);
+  }
+  WriteRetrying(*reports_, report, role_);
+}
+
+void LearnerService::Impl::Answer(const msg::SgdChildRequest& r) {
+  Td3& td3 = trainer_->td3();
+  SgdMutationOptions options = SgdMutationOptionsFromConfig(config_.lcerl());
+  if (r.steps() > 0) options.steps = static_cast<int>(r.steps());
+  dds::WireActor child{r.child_actor_id(), 0, std::string(dds::origin::kSgd), -1, td3.actor_shape(), td3.actor()};
+  if (trainer_->replay().size() > 0) {
+    Rng rng = Rng::Stream(config_.seed(), "sgd-mutation", r.seed());
+    SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), trainer_->replay(), options, rng, &child.params);
+  }
+  msg::ActorWeights m = dds::ToMessage(role_.run_id(), child);
+  m.request_id(r.request_id());
+  WriteRetrying(*actors_, m, role_);
+}
+
+void LearnerService::Impl::Answer(const msg::StateSampleRequest& r) {
+  Rng rng = Rng::Stream(config_.seed(), r.stream(), r.seed());
+  const bool with_replacement = !r.without_replacement();
+  const std::vector<float> states =
+      r.source() == dds::state_source::kPersonal
+          ? SampleStates(trainer_->personal(), r.count(), with_replacement, rng)
+          : SampleStates(trainer_->replay(), r.count(), with_replacement, rng);
+  msg::StateSampleReply m;
+  m.run_id(role_.run_id());
+  m.request_id(r.request_id());
+  m.obs_dim(static_cast<uint32_t>(rl_env_->spec().obs_dim));
+  m.count(static_cast<uint32_t>(states.size() / rl_env_->spec().obs_dim));
+  m.states(states);
+  WriteRetrying(*state_replies_, m, role_);
+}
+
+void LearnerService::Impl::PublishActor() {
+  Td3& td3 = trainer_->td3();
+  published_version_ = next_version_++;
+  dds::WireActor actor{0, published_version_, std::string(dds::origin::kRl), -1, td3.actor_shape(), td3.actor()};
+  weights_->Write(dds::ToMessage(role_.run_id(), actor));
+}
+
+void LearnerService::Impl::PublishStatus() {
+  const auto now = Clock::now();
+  if (now - last_status_ < std::chrono::seconds(1)) return;
+  const double dt = std::chrono::duration<double>(now - rate_since_).count();
+  const int64_t updates = trainer_->td3().updates();
+  msg::LearnerStatus s;
+  s.run_id(role_.run_id());
+  s.process_id(role_.process_id());
+  s.updates(static_cast<uint64_t>(updates));
+  s.env_steps(static_cast<uint64_t>(counted_));
+  s.buffer_size(static_cast<uint64_t>(trainer_->replay().size()));
+  s.actor_version(published_version_);
+  s.updates_per_second(dt > 0 ? (updates - rate_updates_) / dt : 0);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    s.transitions_rejected(rejected_);
+  }
+  status_->Write(s);
+  last_status_ = rate_since_ = now;
+  rate_updates_ = updates;
+}
+
+}  // namespace lcerl::learner

@@ -1,0 +1,279 @@
+#include "rollout_worker/worker_service.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "common/dds/actor_message.h"
+#include "common/dds/vocabulary.h"
+#include "common/env/registry.h"
+#include "common/episode/evaluation.h"
+#include "common/episode/task_options.h"
+#include "rollout_worker/episode_runner.h"
+#include "rollout_worker/generation_tasks.h"
+
+namespace lcerl::rollout_worker {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int64_t RealtimeNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Writes until accepted: Unavailable is back-pressure (and, in Fast DDS 2.9, sometimes reported although the
+// history just emptied), so it means "retry", never "drop". false only when the process is stopping.
+template <typename Writer, typename Msg>
+bool WriteRetrying(Writer& writer, const Msg& m, const dds::RoleProcess& role) {
+  while (!writer.Write(m).ok()) {
+    if (role.stop_requested()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+}  // namespace
+
+class WorkerService::Impl {
+ public:
+  explicit Impl(dds::RoleProcess& role) : role_(role), config_(role.config()) {}
+  Status Run();
+
+ private:
+  void TaskLoop();
+  msg::TaskResult Execute(const msg::Task& task, env::Env& env);
+  void RunElite(const msg::Task& task, const dds::WireActor& actor, env::Env& env, msg::TaskResult* result);
+  void OnTask(const msg::Task& task);
+
+  dds::RoleProcess& role_;
+  const config::RunConfig& config_;
+  std::string worker_id_;
+  std::unique_ptr<dds::TopicWriter<msg::TaskResult>> results_;
+  std::unique_ptr<dds::TopicWriter<msg::TransitionBatch>> transitions_;
+  std::unique_ptr<dds::TopicWriter<msg::WorkerStatus>> status_;
+  std::unique_ptr<dds::TopicReader<msg::Task>> tasks_;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<msg::Task> queue_;  // bounded: the coordinator assigns at most tasks_per_worker at a time
+  size_t queue_limit_ = 1;
+  int running_ = 0;
+  uint64_t done_ = 0, env_steps_ = 0, dropped_ = 0;
+  std::mutex transitions_mu_;  // sequence numbers are per writer: assign and write under one lock
+  uint64_t next_sequence_ = 0;
+};
+
+WorkerService::WorkerService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
+WorkerService::~WorkerService() = default;
+Status WorkerService::Run() { return impl_->Run(); }
+
+void WorkerService::Impl::OnTask(const msg::Task& task) {
+  if (task.worker_id() != worker_id_) return;  // assigned to another worker
+  std::lock_guard<std::mutex> lock(mu_);
+  if (queue_.size() >= queue_limit_) {
+    if (dropped_++ % 100 == 0) spdlog::error("task queue full ({}): dropping task {}", queue_limit_, task.task_id());
+    return;
+  }
+  queue_.push_back(task);
+  cv_.notify_one();
+}
+
+Status WorkerService::Impl::Run() {
+  worker_id_ = role_.process_id();
+  const int slots = std::max(1, config_.service().tasks_per_worker());
+  queue_limit_ = static_cast<size_t>(4 * slots);
+  auto& part = role_.participant();
+  auto results = dds::TopicWriter<msg::TaskResult>::Create(part, dds::TopicId::kTaskResults);
+  if (!results.ok()) return results.status();
+  results_ = std::move(*results);
+  auto transitions = dds::TopicWriter<msg::TransitionBatch>::Create(part, dds::TopicId::kTransitions);
+  if (!transitions.ok()) return transitions.status();
+  transitions_ = std::move(*transitions);
+  auto status = dds::TopicWriter<msg::WorkerStatus>::Create(part, dds::TopicId::kWorkerStatus);
+  if (!status.ok()) return status.status();
+  status_ = std::move(*status);
+  // Checked before the threads start so that a bad task name fails the process at once.
+  if (auto probe = env::MakeEnv(config_.task().name(), episode::TaskOptionsFromConfig(config_.task())); !probe.ok()) return probe.status();
+  auto tasks = dds::TopicReader<msg::Task>::Create(part, dds::TopicId::kTasks, role_.run_id(),
+                                                    [this](const msg::Task& t) { OnTask(t); });
+  if (!tasks.ok()) return tasks.status();
+  tasks_ = std::move(*tasks);
+
+  std::vector<std::thread> threads;
+  for (int i = 0; i < slots; ++i) threads.emplace_back([this] { TaskLoop(); });
+  char host[256] = {0};
+  gethostname(host, sizeof(host) - 1);
+  msg::WorkerStatus heartbeat;
+  heartbeat.run_id(role_.run_id());
+  heartbeat.worker_id(worker_id_);
+  heartbeat.host(host);
+  uint64_t last_steps = 0;
+  auto last = Clock::now();
+  spdlog::info("worker {} ready: {} task slot(s) on {}", worker_id_, slots, config_.task().name());
+  do {
+    std::lock_guard<std::mutex> lock(mu_);
+    const auto now = Clock::now();
+    const double dt = std::chrono::duration<double>(now - last).count();
+    heartbeat.env_steps(env_steps_);
+    heartbeat.tasks_running(static_cast<uint32_t>(running_));
+    heartbeat.tasks_done(done_);
+    heartbeat.env_steps_per_second(dt > 0 ? (env_steps_ - last_steps) / dt : 0);
+    last_steps = env_steps_;
+    last = now;
+    status_->Write(heartbeat);
+  } while (role_.SleepFor(std::chrono::milliseconds(500)));
+  cv_.notify_all();
+  for (auto& t : threads) t.join();
+  tasks_.reset();
+  spdlog::info("stopped after {} tasks", done_);
+  return Status::OK();
+}
+
+void WorkerService::Impl::TaskLoop() {
+  auto made = env::MakeEnv(config_.task().name(), episode::TaskOptionsFromConfig(config_.task()));
+  if (!made.ok()) return spdlog::error("{}", made.status().ToString());
+  std::unique_ptr<env::Env> env = std::move(*made);
+  for (;;) {
+    msg::Task task;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty() || role_.stop_requested(); });
+      if (role_.stop_requested()) return;
+      if (queue_.empty()) continue;
+      task = std::move(queue_.front());
+      queue_.pop_front();
+      ++running_;
+    }
+    msg::TaskResult result = Execute(task, *env);
+    results_->WaitForReaders(1, std::chrono::seconds(10));
+    if (!WriteRetrying(*results_, result, role_)) return;
+    std::lock_guard<std::mutex> lock(mu_);
+    --running_;
+    ++done_;
+    env_steps_ += result.env_steps();
+  }
+}
+
+msg::TaskResult WorkerService::Impl::Execute(const msg::Task& task, env::Env& env) {
+  msg::TaskResult result;
+  result.run_id(role_.run_id());
+  result.task_id(task.task_id());
+  result.worker_id(worker_id_);
+  auto actor = dds::ActorOfTask(task);
+  if (!actor.ok() || actor->shape.input_dim() != env.spec().obs_dim ||
+      actor->shape.output_dim() != env.spec().action_dim) {
+    result.ok(false);
+    result.error(actor.ok() ? "actor does not fit task " + env.spec().name : actor.status().message());
+    return result;
+  }
+  const uint64_t seed = config_.seed();
+  const nn::MlpShape& shape = actor->shape;
+  int64_t env_steps = 0;
+  if (task.kind() == dds::task_kind::kEvaluate) {
+    result.fitness(GenerationFitness(env, shape, actor->params.data(), seed, task.generation(),
+                                     static_cast<int>(task.episodes()), &env_steps));
+    result.evaluations(1);
+  } else if (task.kind() == dds::task_kind::kMutate) {
+    MutationOptions options = MutationOptionsFromConfig(config_.lcerl());
+    options.mutation = task.mutation() == dds::mutation::kProximal ? config::PROXIMAL : config::DOPM;
+    options.sigma = task.sigma();
+    const int episodes = static_cast<int>(std::max<uint32_t>(1, task.episodes()));
+    const MutationResult child = MutateChild(
+        shape, actor->params, task.states(), task.f_before(), options, seed, task.seed(),
+        [&](const std::vector<float>& params) {
+          return GenerationFitness(env, shape, params.data(), seed, task.generation(), episodes, &env_steps);
+        });
+    result.fitness(child.fitness);
+    result.mutation_winner(MutationWinnerName(child.winner));
+    for (const MutationRound& r : child.rounds) {
+      result.round_sigma().push_back(r.sigma);
+      result.round_alpha().push_back(r.alpha);
+      result.round_f_plus().push_back(r.f_plus);
+      result.round_f_minus().push_back(r.f_minus);
+    }
+    result.evaluations(static_cast<uint32_t>(2 * child.rounds.size()));
+    dds::WireActor adopted = *actor;
+    adopted.params = child.params;
+    adopted.origin = std::string(task.mutation() == dds::mutation::kProximal ? dds::origin::kProximal
+                                                                              : dds::origin::kDopm);
+    dds::SetResultActor(adopted, &result);
+  } else if (task.kind() == dds::task_kind::kElite) {
+    RunElite(task, *actor, env, &result);
+    env_steps = static_cast<int64_t>(result.step_returns().size());
+  } else {  // MEASURE
+    ActorPolicy policy(shape, actor->params.data(), env.spec());
+    const episode::EvalResult eval = episode::EvaluatePolicy(
+        env, [&policy](const float* obs, float* action) { policy(obs, action); }, task.seed(),
+        static_cast<int>(task.episodes()));
+    result.fitness(eval.return_mean);
+    result.return_std(eval.return_std);
+    env_steps = eval.env_steps;
+  }
+  result.env_steps(static_cast<uint64_t>(env_steps));
+  result.ok(std::isfinite(result.fitness()));
+  if (!result.ok()) result.error("non-finite return");
+  return result;
+}
+
+void WorkerService::Impl::RunElite(const msg::Task& task, const dds::WireActor& actor, env::Env& env,
+                                   msg::TaskResult* result) {
+  const env::TaskSpec& spec = env.spec();
+  const uint32_t batch_size = static_cast<uint32_t>(std::max(1, config_.service().transition_batch()));
+  msg::TransitionBatch batch;
+  batch.run_id(role_.run_id());
+  batch.worker_id(worker_id_);
+  batch.actor_id(actor.id);
+  batch.task_id(task.task_id());
+  batch.obs_dim(static_cast<uint32_t>(spec.obs_dim));
+  batch.act_dim(static_cast<uint32_t>(spec.action_dim));
+  uint32_t step = 0;
+  bool stopped = false;
+  auto flush = [&](bool episode_end) {
+    batch.episode_end(episode_end);
+    batch.publish_time_ns(RealtimeNs());
+    std::lock_guard<std::mutex> lock(transitions_mu_);
+    batch.sequence_number(next_sequence_++);
+    transitions_->WaitForReaders(1, std::chrono::seconds(10));
+    if (!WriteRetrying(*transitions_, batch, role_)) stopped = true;
+    batch.first_step(step);
+    batch.count(0);
+    batch.obs().clear();
+    batch.actions().clear();
+    batch.rewards().clear();
+    batch.next_obs().clear();
+    batch.terminated().clear();
+    batch.truncated().clear();
+  };
+  batch.first_step(0);
+  batch.count(0);
+  ActorPolicy policy(actor.shape, actor.params.data(), spec);
+  Rng reset_rng = Rng::Stream(config_.seed(), "elite-reset", task.seed());
+  const EpisodeResult episode = RunEpisode(
+      env, reset_rng, [&policy](const float* obs, float* action) { policy(obs, action); },
+      [&](const StepRecord& s) {
+        batch.obs().insert(batch.obs().end(), s.obs, s.obs + spec.obs_dim);
+        batch.actions().insert(batch.actions().end(), s.action, s.action + spec.action_dim);
+        batch.rewards().push_back(s.reward);
+        batch.next_obs().insert(batch.next_obs().end(), s.next_obs, s.next_obs + spec.obs_dim);
+        batch.terminated().push_back(s.terminated);
+        batch.truncated().push_back(s.truncated);
+        batch.count(batch.count() + 1);
+        result->step_returns().push_back(s.episode_return);
+        ++step;
+        const bool end = s.terminated || s.truncated;
+        if (batch.count() == batch_size || end) flush(end);
+        return !stopped;
+      });
+  result->fitness(episode.episode_return);
+  result->episode_returns({episode.episode_return});
+  result->evaluations(1);
+}
+
+}  // namespace lcerl::rollout_worker

@@ -1,0 +1,29 @@
+// WorkerService: a rollout worker of the distributed service (docs/service.md). Takes the tasks addressed to it
+// on lcerl/tasks (EVALUATE, MUTATE, ELITE, MEASURE), runs up to service.tasks_per_worker at once, each on its own
+// env instance, and answers each on lcerl/task_results; an ELITE task's transitions go to lcerl/transitions in
+// batches of service.transition_batch, before its result. Every draw comes from the stream the task names, so a
+// task gives the same result on any worker. Heartbeat on lcerl/status/worker once a second (the coordinator's
+// liveliness signal). Malformed or foreign tasks are dropped by the reader; a task that fails is answered ok=false.
+// Thread safety: Run() once, from one thread; the DDS callbacks only enqueue.
+#pragma once
+
+#include <memory>
+
+#include "common/dds/role_process.h"
+#include "common/util/status.h"
+
+namespace lcerl::rollout_worker {
+
+class WorkerService {
+ public:
+  explicit WorkerService(dds::RoleProcess& role);
+  ~WorkerService();
+  // Until STOP, SIGINT or SIGTERM. An error if the task's env cannot be made or DDS endpoints fail.
+  Status Run();
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lcerl::rollout_worker
