@@ -29,7 +29,7 @@ std::string TickLabel(double v, double step, double largest) {
   const int decimals = scaled_step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(scaled_step) - 1e-9));
   char buf[64];
   double shown = v / scale;
-  if (std::fabs(shown) < scaled_step * 1e-9) shown = 0;  // no "-0"
+  if (std::fabs(shown) < scaled_step * 1e-9) return "0";  // not "-0" or "0.0M"
   std::snprintf(buf, sizeof(buf), "%.*f%s", decimals, shown, suffix);
   return buf;
 }
