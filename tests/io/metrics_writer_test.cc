@@ -1,0 +1,66 @@
+#include "common/io/metrics_writer.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/io/event_file_reader.h"
+
+namespace lcerl::io {
+namespace {
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(MetricsWriter, WritesCsvAndEventsPerRole) {
+  const std::string run = testing::TempDir() + "/lcerl_metrics_" + std::to_string(getpid());
+  std::filesystem::remove_all(run);
+  auto w = MetricsWriter::Open(run, "learner");
+  ASSERT_TRUE(w.ok()) << w.status().ToString();
+  EXPECT_EQ((*w)->csv_path(), run + "/metrics/learner.csv");
+  EXPECT_EQ(std::filesystem::path((*w)->event_path()).parent_path().string(), run + "/metrics/learner");
+  ASSERT_TRUE((*w)->Write(5000, 100.5, {{"learner/critic_loss", 0.1}, {"learner/mean_q", 2.0 / 3}}).ok());
+  ASSERT_TRUE((*w)->Write(10000, 101.0, {{"learner/critic_loss", 0.05}}).ok());
+
+  EXPECT_EQ(Slurp((*w)->csv_path()),
+            "wall_time,step,tag,value\n"
+            "100.5,5000,learner/critic_loss,0.10000000000000001\n"
+            "100.5,5000,learner/mean_q,0.66666666666666663\n"
+            "101,10000,learner/critic_loss,0.050000000000000003\n");
+  auto events = ReadEventFile((*w)->event_path());
+  ASSERT_TRUE(events.ok()) << events.status().ToString();
+  ASSERT_EQ(events->scalars.size(), 3u);
+  EXPECT_EQ(events->scalars[1].tag, "learner/mean_q");
+  EXPECT_EQ(events->scalars[1].value, 2.0f / 3);
+  EXPECT_EQ(events->scalars[2].step, 10000);
+
+  // Reopened (a resumed run): the CSV continues without a second header; a new event file starts.
+  const std::string first_events = (*w)->event_path();
+  w->reset();
+  auto again = MetricsWriter::Open(run, "learner");
+  ASSERT_TRUE(again.ok());
+  ASSERT_TRUE((*again)->Write(15000, 102.0, {{"learner/critic_loss", 0.25}}).ok());
+  const std::string csv = Slurp((*again)->csv_path());
+  EXPECT_EQ(csv.find("wall_time", 1), std::string::npos);
+  EXPECT_NE(csv.find("102,15000,learner/critic_loss,0.25\n"), std::string::npos);
+  EXPECT_NE((*again)->event_path(), first_events);
+}
+
+TEST(MetricsWriter, RejectsTagsThatWouldBreakTheCsv) {
+  const std::string run = testing::TempDir() + "/lcerl_metrics_tags_" + std::to_string(getpid());
+  auto w = MetricsWriter::Open(run, "coordinator");
+  ASSERT_TRUE(w.ok());
+  EXPECT_EQ((*w)->Write(0, {{"a,b", 1}}).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ((*w)->Write(0, {{"", 1}}).code(), Status::Code::kInvalidArgument);
+  EXPECT_FALSE(MetricsWriter::Open(run, "../x").ok());
+}
+
+}  // namespace
+}  // namespace lcerl::io
