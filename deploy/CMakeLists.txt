@@ -3,5 +3,5 @@ add_executable(lcerl-topics cli/lcerl_topics_main.cc)
 target_link_libraries(lcerl-topics PRIVATE lcerl_dds lcerl_util)
 add_subdirectory(reference)
 
-add_executable(lcerl cli/lcerl_main.cc)
-target_link_libraries(lcerl PRIVATE lcerl_reference lcerl_learner lcerl_config lcerl_env lcerl_nn lcerl_util)
+add_executable(lcerl cli/lcerl_main.cc cli/report.cc cli/rank_sum.cc)
+target_link_libraries(lcerl PRIVATE lcerl_reference lcerl_learner lcerl_config lcerl_env lcerl_nn lcerl_io lcerl_util)
