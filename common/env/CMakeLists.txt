@@ -1,7 +1,8 @@
 # lcerl_env: the Gymnasium-v4 MuJoCo tasks (docs/envs.md) and the lcerl-env command.
 add_library(lcerl_env STATIC
   model_store.cc mujoco_env.cc registry.cc vector_env.cc
-  tasks/ant.cc tasks/half_cheetah.cc tasks/hopper.cc tasks/humanoid.cc tasks/swimmer.cc tasks/walker2d.cc)
+  tasks/ant.cc tasks/half_cheetah.cc tasks/hopper.cc tasks/humanoid.cc tasks/swimmer.cc tasks/walker2d.cc
+  memg/memg_spec.cc memg/memg_data.cc memg/memg_env.cc memg/memg_eval.cc memg/memg_baseline.cc)
 target_link_libraries(lcerl_env PUBLIC mujoco::mujoco lcerl_rng lcerl_util)
 # Rewards must round as Gymnasium's numpy code does: no fused multiply-adds under -march=native.
 target_compile_options(lcerl_env PRIVATE -ffp-contract=off)

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 
+#include "common/env/memg/memg_env.h"
 #include "common/env/model_store.h"
 #include "common/env/mujoco_env.h"
 
@@ -23,6 +24,7 @@ const TaskDefinition* Find(std::string_view name) {
 Status UnknownTask(std::string_view name) {
   std::string known;
   for (const TaskDefinition* t : kTasks) known += (known.empty() ? "" : ", ") + t->defaults->name;
+  known += std::string(", ") + memg::kMemgTaskName;
   return Status::NotFound("unknown task '" + std::string(name) + "'; known tasks: " + known);
 }
 
@@ -78,8 +80,20 @@ struct Prepared {
   SharedModel model;
 };
 
+// MEMG-v0 is not a MuJoCo task: it takes only options.memg (max_episode_steps is ignored: an episode is a day).
+StatusOr<std::unique_ptr<memg::MemgEnv>> MakeMemg(const TaskOptions& o) {
+  if (o.terminate_when_unhealthy || o.exclude_current_positions_from_observation || o.reset_noise_scale ||
+      o.ctrl_cost_weight || o.forward_reward_weight || o.healthy_reward || o.use_contact_forces ||
+      o.contact_cost_weight || o.contact_force_range || o.healthy_z_range || o.healthy_state_range ||
+      o.healthy_angle_range || !o.model_file.empty())
+    return Status::InvalidArgument(std::string(memg::kMemgTaskName) + " takes only the microgrid options (task.memg)");
+  return memg::MemgEnv::Make(o.memg.value_or(memg::kDefaultMemgParams));
+}
+
 StatusOr<Prepared> Prepare(std::string_view name, const TaskOptions& options) {
   const TaskDefinition* task = Find(name);
+  if (task != nullptr && options.memg.has_value())
+    return Status::InvalidArgument(std::string(name) + " has no microgrid options (task.memg is for MEMG-v0)");
   if (task == nullptr) return UnknownTask(name);
   StatusOr<TaskParams> params = Resolve(*task, options);
   if (!params.ok()) return params.status();
@@ -99,12 +113,18 @@ StatusOr<Prepared> Prepare(std::string_view name, const TaskOptions& options) {
 std::vector<std::string> RegisteredTaskNames() {
   std::vector<std::string> names;
   for (const TaskDefinition* t : kTasks) names.push_back(t->defaults->name);
+  names.push_back(memg::kMemgTaskName);
   return names;
 }
 
-bool IsRegisteredTask(std::string_view name) { return Find(name) != nullptr; }
+bool IsRegisteredTask(std::string_view name) { return Find(name) != nullptr || name == memg::kMemgTaskName; }
 
 StatusOr<TaskSpec> DescribeTask(std::string_view name, const TaskOptions& options) {
+  if (name == memg::kMemgTaskName) {
+    StatusOr<std::unique_ptr<memg::MemgEnv>> env = MakeMemg(options);
+    if (!env.ok()) return env.status();
+    return (*env)->spec();
+  }
   StatusOr<Prepared> prepared = Prepare(name, options);
   if (!prepared.ok()) return prepared.status();
   const mjModel& m = *prepared->model;
@@ -127,6 +147,11 @@ StatusOr<TaskSpec> DescribeTask(std::string_view name, const TaskOptions& option
 }
 
 StatusOr<std::unique_ptr<Env>> MakeEnv(std::string_view name, const TaskOptions& options) {
+  if (name == memg::kMemgTaskName) {
+    StatusOr<std::unique_ptr<memg::MemgEnv>> env = MakeMemg(options);
+    if (!env.ok()) return env.status();
+    return std::unique_ptr<Env>(std::move(*env));
+  }
   StatusOr<Prepared> prepared = Prepare(name, options);
   if (!prepared.ok()) return prepared.status();
   std::unique_ptr<MujocoEnv> env = prepared->task->make(prepared->model, prepared->params);

@@ -1,4 +1,5 @@
-// The task registry: every environment by its Gymnasium name ("Hopper-v4", ...), with the v4 keyword options.
+// The task registry: every environment by its Gymnasium name ("Hopper-v4", ...), with the v4 keyword options, and
+// the multi-energy microgrid MEMG-v0 (docs/memg.md) with its own option set.
 // Each task's defaults are one table (docs/envs.md); an option the v4 task does not have is an InvalidArgument.
 // Models are loaded once per process per file (serially, under a lock) and shared read-only by all instances.
 // Thread safety: every function here may be called concurrently.
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "common/env/env.h"
+#include "common/env/memg/memg_spec.h"
 #include "common/util/status.h"
 
 namespace lcerl::env {
@@ -31,8 +33,11 @@ struct TaskOptions {
   std::optional<std::pair<double, double>> healthy_state_range;    // Hopper
   std::optional<std::pair<double, double>> healthy_angle_range;    // Hopper, Walker2d
   std::optional<int> max_episode_steps;                            // all (gym.make's max_episode_steps)
+                                                                   // but MEMG-v0 (always one day; ignored)
   // An MJCF file to use instead of the shipped model (e.g. to compare against a reference). Empty = shipped.
   std::string model_file;
+  // MEMG-v0 only, which takes none of the options above: its whole parameter set. Unset = the spec's defaults.
+  std::optional<memg::MemgParams> memg;
 };
 
 std::vector<std::string> RegisteredTaskNames();

@@ -5,3 +5,9 @@ lcerl_add_test(env_test
   TIMEOUT 120)
 target_compile_definitions(env_test PRIVATE LCERL_TEST_MODEL_DIR="${CMAKE_BINARY_DIR}/share/lcerl/models")
 add_dependencies(env_test lcerl_env_models)
+
+# MEMG-v0 (common/env/memg): balances, projection, cost formulas, CSV loader, generator, test-split evaluation.
+lcerl_add_test(memg_test
+  SOURCES memg_test.cc
+  LIBS lcerl_env
+  TIMEOUT 60)
