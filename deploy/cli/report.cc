@@ -231,9 +231,13 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count,
         "total env steps | wall time (s) |\n";
   md += "|---|---|---|---:|---:|---:|---:|---:|---:|\n";
   for (const Group& g : groups) {
-    std::vector<double> counted = FinalValues(g, [](const CurveRow& r) { return double(r.counted_steps); });
+    // Unequal budgets (an unfinished run) show as a range rather than a mean nobody ran.
+    const std::vector<double> counted = FinalValues(g, [](const CurveRow& r) { return double(r.counted_steps); });
+    const auto [fewest, most] = std::minmax_element(counted.begin(), counted.end());
+    const std::string counted_cell =
+        Format("%.0f", *fewest) + (*fewest == *most ? "" : "–" + Format("%.0f", *most));
     md += "| " + g.task + " | " + g.algorithm + " | " + g.counting + " | " + std::to_string(g.runs.size()) +
-          " | " + Format("%.0f", Mean(counted)) + " | " +
+          " | " + counted_cell + " | " +
           MeanStd(FinalValues(g, [](const CurveRow& r) { return r.best(); })) + " | " +
           MeanStd(FinalValues(g, [](const CurveRow& r) { return r.rl_return; })) + " | " +
           Format("%.0f", Mean(FinalValues(g, [](const CurveRow& r) { return double(r.total_env_steps); }))) +
@@ -317,7 +321,16 @@ int RunReportCommand(int argc, char** argv) {
     g.runs.push_back(&r);
   }
   std::vector<Group> groups;
-  for (auto& [key, g] : by_key) groups.push_back(std::move(g));
+  for (auto& [key, g] : by_key) {
+    for (const Run* r : g.runs)
+      if (r->curve.back().counted_steps != g.runs.front()->curve.back().counted_steps)
+        std::fprintf(stderr, "%s: warning: runs of %s on %s end at different counted steps (%s: %lld, %s: %lld); "
+                     "the final returns compare different budgets and the curves stop at the shortest\n",
+                     kProgram, g.algorithm.c_str(), g.task.c_str(), g.runs.front()->dir.c_str(),
+                     static_cast<long long>(g.runs.front()->curve.back().counted_steps), r->dir.c_str(),
+                     static_cast<long long>(r->curve.back().counted_steps));
+    groups.push_back(std::move(g));
+  }
 
   std::error_code ec;
   fs::create_directories(out_dir, ec);
