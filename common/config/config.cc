@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/config/memg_config.h"
 #include "common/env/registry.h"
 #include "common/rng/rng.h"
 
@@ -222,6 +223,10 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
     check.Require(c.task().ctrl_cost_weight() >= 0, "task.ctrl_cost_weight", "must be >= 0");
   if (c.task().has_use_contact_forces() || c.task().has_contact_cost_weight())
     check.Require(task == "Ant-v4", "task.use_contact_forces", "only Ant-v4 has contact forces, task is " + task);
+  if (task == env::memg::kMemgTaskName) {
+    const Status memg = ValidateMemgTaskConfig(c.task());
+    check.Require(memg.ok(), "task.memg", memg.message());
+  }
 
   const Td3Config& t = c.td3();
   check.Positive(t.hidden_width(), "td3.hidden_width");

@@ -1,5 +1,7 @@
 #include "common/episode/task_options.h"
 
+#include "common/config/memg_config.h"
+
 namespace lcerl::episode {
 
 env::TaskOptions TaskOptionsFromConfig(const config::TaskConfig& task) {
@@ -15,6 +17,7 @@ env::TaskOptions TaskOptionsFromConfig(const config::TaskConfig& task) {
   if (task.has_use_contact_forces()) o.use_contact_forces = task.use_contact_forces();
   if (task.has_contact_cost_weight()) o.contact_cost_weight = task.contact_cost_weight();
   o.max_episode_steps = task.max_episode_steps();
+  if (task.name() == env::memg::kMemgTaskName) o.memg = config::MemgParamsFromConfig(task.memg());
   return o;
 }
 
