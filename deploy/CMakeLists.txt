@@ -1,7 +1,8 @@
-# Front commands that are not one role: the DDS monitor (and, later, the `lcerl` launcher).
+# Front commands that are not one role: the DDS monitor and `lcerl` (train, with the one-host launcher; config;
+# eval; report).
 add_executable(lcerl-topics cli/lcerl_topics_main.cc)
 target_link_libraries(lcerl-topics PRIVATE lcerl_dds lcerl_util)
 add_subdirectory(reference)
 
-add_executable(lcerl cli/lcerl_main.cc cli/report.cc cli/rank_sum.cc)
-target_link_libraries(lcerl PRIVATE lcerl_reference lcerl_learner lcerl_config lcerl_env lcerl_nn lcerl_io lcerl_util)
+add_executable(lcerl cli/lcerl_main.cc cli/launcher.cc cli/report.cc cli/rank_sum.cc)
+target_link_libraries(lcerl PRIVATE lcerl_reference lcerl_learner lcerl_dds lcerl_config lcerl_env lcerl_nn lcerl_io lcerl_util)

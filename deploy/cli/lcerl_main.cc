@@ -13,6 +13,8 @@
 #include "common/nn/mlp.h"
 #include "common/util/args.h"
 #include "common/util/log.h"
+#include "deploy/cli/launcher.h"
+#include "deploy/cli/report.h"
 #include "deploy/reference/reference_runner.h"
 #include "learner/evaluation.h"
 
@@ -33,50 +35,76 @@ int ConfigPrint(int argc, char** argv) {
   return 0;
 }
 
-// TD3 and DDPG configs delegate to the embedded trainer inside RunReference, so one call runs every algorithm.
+// The reference runner delegates TD3 and DDPG configs to the embedded trainer, so it runs every algorithm.
 int Train(int argc, char** argv) {
   ConfigFlags cf;
-  std::string out_dir, mode, runner = "reference", resume, log_level = "info";
+  CommonFlags common;
+  std::string out_dir, mode, runner, resume, bin_dir;
   int64_t workers = -1;
   ArgParser p("lcerl train",
-              "A whole run on this host. TD3 and DDPG run the embedded single-process trainer; LCERL runs the\n"
-              "sequential reference of Algorithm 1 (--runner reference; the distributed service runner comes\n"
-              "with the service). Writes config.pbtxt, curve.csv, generations.jsonl, final_actor.pb (and for\n"
-              "LCERL output.json) into --out (default: output_dir of the config).");
+              "A whole run on this host. Runners: service (LCERL's default): a coordinator, a learner and N\n"
+              "workers as processes over DDS (docs/service.md); reference: the sequential reference of\n"
+              "Algorithm 1 in this process (TD3 and DDPG always run the embedded single-process trainer).\n"
+              "Writes config.pbtxt, curve.csv, generations.jsonl, final_actor.pb (and for LCERL output.json)\n"
+              "into --out (default: output_dir of the config). Exit 130 after Ctrl-C.");
   cf.AddTo(p);
+  AddCommonFlags(p, &common);
   p.AddString("out", &out_dir, "output directory");
   p.AddInt("workers", &workers, "rollout workers (service runner; default service.workers)");
   p.AddString("mode", &mode, "lockstep|async (service runner; default service.mode)");
-  p.AddString("runner", &runner, "service|reference");
+  p.AddString("runner", &runner, "service|reference (default: service for LCERL, reference for TD3/DDPG)");
   p.AddString("resume", &resume, "continue the run in this directory from its last checkpoint");
-  p.AddString("log-level", &log_level, "trace|debug|info|warn|error");
+  p.AddString("bin-dir", &bin_dir, "where lcerl-coordinator, -learner and -worker are (default: next to lcerl)");
   if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl train", s);
   if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
-  if (Status s = InitLogging("train", log_level); !s.ok()) return UsageError("lcerl train", s);
+  if (Status s = InitLogging("train", common.log_level); !s.ok()) return UsageError("lcerl train", s);
   std::vector<std::string> extra;
   if (workers >= 0) extra.push_back("service.workers=" + std::to_string(workers));
   if (mode == "lockstep" || mode == "async") extra.push_back(std::string("service.mode=") + (mode == "async" ? "ASYNC" : "LOCKSTEP"));
   else if (!mode.empty()) return UsageError("lcerl train", Status::InvalidArgument("--mode must be lockstep or async"));
-  if (runner != "reference" && runner != "service")
+  if (!runner.empty() && runner != "reference" && runner != "service")
     return UsageError("lcerl train", Status::InvalidArgument("--runner must be service or reference"));
   if (!resume.empty())
     return UsageError("lcerl train", Status::InvalidArgument("--resume: checkpoints are not implemented yet"));
   auto config = cf.Load(extra);
   if (!config.ok()) return UsageError("lcerl train", config.status());
   if (out_dir.empty()) out_dir = config->output_dir();
-  if (runner == "service")
-    return UsageError("lcerl train", Status::InvalidArgument(
-                                         "--runner service: the distributed service is not built yet; "
-                                         "use --runner reference"));
+  const bool lcerl = config->algorithm() == config::LCERL;
+  if (runner.empty()) runner = lcerl ? "service" : "reference";
+  if (runner == "service" && !lcerl)
+    return UsageError("lcerl train", Status::InvalidArgument("--runner service runs LCERL configs; " +
+                                                             config::Algorithm_Name(config->algorithm()) +
+                                                             " runs in the embedded trainer (--runner reference)"));
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return spdlog::error("{}: cannot create: {}", out_dir, ec.message()), 1;
-  nn::TuneMallocForTraining();
-  spdlog::info("{} on {} for {} counted steps (seed {}), writing {}", config::Algorithm_Name(config->algorithm()),
-               config->task().name(), config->budget().counted_steps(), config->seed(), out_dir);
+  spdlog::info("{} on {} for {} counted steps (seed {}, {} runner), writing {}",
+               config::Algorithm_Name(config->algorithm()), config->task().name(), config->budget().counted_steps(),
+               config->seed(), runner, out_dir);
   const auto start = std::chrono::steady_clock::now();
-  if (Status s = reference::RunReference(*config, out_dir); !s.ok()) return spdlog::error("{}", s.ToString()), 1;
+  if (runner == "service") {
+    launcher::LaunchOptions options;
+    if (!cf.path.empty()) options.config_args = {"--config", cf.path};
+    for (const std::string& set : cf.overrides) options.config_args.insert(options.config_args.end(), {"--set", set});
+    if (!cf.task.empty()) options.config_args.insert(options.config_args.end(), {"--task", cf.task});
+    for (const std::string& set : extra) options.config_args.insert(options.config_args.end(), {"--set", set});
+    options.config = *config;
+    options.out_dir = out_dir;
+    options.domain = static_cast<int>(common.domain);
+    options.discovery_server = common.discovery_server;
+    options.log_level = common.log_level;
+    options.bin_dir = bin_dir;
+    std::string failure;
+    switch (launcher::Launch(options, &failure)) {
+      case launcher::Outcome::kCompleted: break;
+      case launcher::Outcome::kInterrupted: return spdlog::warn("interrupted; every child stopped"), 130;
+      case launcher::Outcome::kFailed: return spdlog::error("{}", failure), 1;
+    }
+  } else {
+    nn::TuneMallocForTraining();
+    if (Status s = reference::RunReference(*config, out_dir); !s.ok()) return spdlog::error("{}", s.ToString()), 1;
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   spdlog::info("done in {:.0f} s; learning curve in {}/curve.csv", seconds, out_dir);
   return 0;
@@ -127,15 +155,17 @@ int Eval(int argc, char** argv) {
 
 int Main(int argc, char** argv) {
   const char* usage =
-      "usage: lcerl train --config FILE [--set a.b=V ...] [--out DIR] [--runner reference]\n"
+      "usage: lcerl train --config FILE [--set a.b=V ...] [--out DIR] [--workers N] [--runner service|reference]\n"
       "       lcerl config print --config FILE [--set a.b=V ...]\n"
       "       lcerl eval --actor FILE --task T --episodes E [--seed S]\n"
+      "       lcerl report DIR... [--out DIR]\n"
       "LCERL (late-start clustering evolutionary RL) and its TD3/DDPG baselines. --help on each command.\n";
   if (argc < 2) return std::fprintf(stderr, "%s", usage), 2;
   const std::string command = argv[1];
   if (command == "--help" || command == "-h" || command == "help") return std::printf("%s", usage), 0;
   if (command == "train") return Train(argc, argv);
   if (command == "eval") return Eval(argc, argv);
+  if (command == "report") return RunReportCommand(argc, argv);
   if (command == "config" && argc >= 3 && std::string(argv[2]) == "print") return ConfigPrint(argc, argv);
   std::fprintf(stderr, "lcerl: unknown command '%s'\n%s", command.c_str(), usage);
   return 2;
