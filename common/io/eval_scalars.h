@@ -1,0 +1,27 @@
+// The scalars of one learning-curve evaluation (a curve.csv row), under the tags every runner writes, so that
+// TensorBoard shows the same charts for the reference runner, the embedded trainer and the service:
+//   eval/rl_return, eval/rl_return_std          the RL actor's noise-free evaluation
+//   eval/best_archive_return, ..._std           the best archive actor's (left out when there is none)
+//   eval/max_return                             the better of the two: the run's output candidate
+//   progress/total_env_steps, progress/wall_seconds
+// Pure function; safe to call from any thread.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "common/io/scalar.h"
+
+namespace lcerl::io {
+
+struct EvalPoint {
+  double rl_return_mean = 0, rl_return_std = 0;
+  double best_archive_return_mean = NAN, best_archive_return_std = NAN;  // NaN: no archive actor (yet)
+  int64_t total_env_steps = 0;
+  double wall_seconds = 0;  // since the run started
+};
+
+std::vector<Scalar> EvalScalars(const EvalPoint& point);
+
+}  // namespace lcerl::io
