@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/io/eval_scalars.h"
 #include "common/io/event_file_reader.h"
 
 namespace lcerl::io {
@@ -60,6 +61,20 @@ TEST(MetricsWriter, RejectsTagsThatWouldBreakTheCsv) {
   EXPECT_EQ((*w)->Write(0, {{"a,b", 1}}).code(), Status::Code::kInvalidArgument);
   EXPECT_EQ((*w)->Write(0, {{"", 1}}).code(), Status::Code::kInvalidArgument);
   EXPECT_FALSE(MetricsWriter::Open(run, "../x").ok());
+}
+
+TEST(EvalScalars, TagsAndTheMaxOfBothActors) {
+  std::vector<Scalar> td3 = EvalScalars({.rl_return_mean = 10, .rl_return_std = 1, .total_env_steps = 5000});
+  ASSERT_EQ(td3.size(), 5u);  // no archive columns
+  EXPECT_EQ(td3[0].tag, "eval/rl_return");
+  EXPECT_EQ(td3[2].tag, "eval/max_return");
+  EXPECT_EQ(td3[2].value, 10);
+  std::vector<Scalar> lcerl = EvalScalars({10, 1, 30, 3, 7000, 2.5});
+  ASSERT_EQ(lcerl.size(), 7u);
+  EXPECT_EQ(lcerl[2].tag, "eval/best_archive_return");
+  EXPECT_EQ(lcerl[4].tag, "eval/max_return");
+  EXPECT_EQ(lcerl[4].value, 30);
+  EXPECT_EQ(lcerl[5].value, 7000);
 }
 
 }  // namespace
