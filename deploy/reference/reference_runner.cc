@@ -15,6 +15,8 @@
 
 #include "common/config/config.h"
 #include "common/env/registry.h"
+#include "common/io/eval_scalars.h"
+#include "common/io/metrics_writer.h"
 #include "common/nn/actor_file.h"
 #include "common/rng/rng.h"
 #include "coordinator/archive.h"
@@ -112,6 +114,7 @@ class ReferenceRun {
   std::unique_ptr<coordinator::Archive> archive_;
   std::FILE* curve_ = nullptr;
   std::FILE* generations_ = nullptr;
+  std::unique_ptr<io::MetricsWriter> metrics_;  // curve rows again, for TensorBoard
   int64_t next_eval_ = 0;
   int64_t last_row_ = -1;
   double last_rl_eval_ = std::nan("");
@@ -144,6 +147,9 @@ Status ReferenceRun::Setup() {
   generations_ = std::fopen((out_dir_ + "/generations.jsonl").c_str(), "w");
   if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
   std::fputs(coordinator::CurveHeader().c_str(), curve_);
+  auto metrics = io::MetricsWriter::Open(out_dir_, "reference");
+  if (!metrics.ok()) return metrics.status();
+  metrics_ = std::move(*metrics);
   return Status::OK();
 }
 
@@ -170,6 +176,12 @@ void ReferenceRun::WriteCurveRow(int64_t counted_label) {
   }
   std::fputs(coordinator::CurveLine(row).c_str(), curve_);
   std::fflush(curve_);
+  const io::EvalPoint point{row.rl_return_mean, row.rl_return_std,
+                            row.has_best_archive ? row.best_archive_return_mean : NAN,
+                            row.has_best_archive ? row.best_archive_return_std : NAN, row.total_env_steps,
+                            row.wall_seconds};
+  // Metrics are for watching; a full disk shows in curve.csv's own writes, so a failure here only warns.
+  if (Status s = metrics_->Write(counted_label, io::EvalScalars(point)); !s.ok()) spdlog::warn("{}", s.ToString());
   last_row_ = counted_label;
 }
 
