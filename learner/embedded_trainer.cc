@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "common/io/eval_scalars.h"
+#include "common/io/metrics_writer.h"
 #include "common/nn/actor_file.h"
 #include "common/rng/rng.h"
 #include "learner/replay_buffer.h"
@@ -86,6 +88,11 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   std::fprintf(curve,
                "counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,best_archive_return_mean,"
                "best_archive_return_std\n");
+  auto metrics = io::MetricsWriter::Open(out_dir, "trainer");  // curve rows again, for TensorBoard
+  if (!metrics.ok()) {
+    std::fclose(curve);
+    return metrics.status();
+  }
 
   Td3 td3(td3_options);
   ReplayBuffer buffer(std::min(options.replay_capacity, std::max<int64_t>(options.total_steps, 1)), obs_dim, act_dim);
@@ -104,6 +111,13 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     std::fprintf(curve, "%lld,%lld,%.17g,%.17g,%.17g,,\n", static_cast<long long>(counted),
                  static_cast<long long>(counted), seconds_since_start(), last_eval.return_mean, last_eval.return_std);
     std::fflush(curve);
+    io::EvalPoint point;
+    point.rl_return_mean = last_eval.return_mean;
+    point.rl_return_std = last_eval.return_std;
+    point.total_env_steps = counted;
+    point.wall_seconds = seconds_since_start();
+    // Metrics are for watching; a full disk shows in curve.csv's own writes, so a failure here only warns.
+    if (Status s = (*metrics)->Write(counted, io::EvalScalars(point)); !s.ok()) spdlog::warn("{}", s.ToString());
   };
 
   std::vector<double> obs(obs_dim), next_obs(obs_dim), action(act_dim);
