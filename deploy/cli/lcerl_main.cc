@@ -15,6 +15,7 @@
 #include "common/util/log.h"
 #include "deploy/cli/launcher.h"
 #include "deploy/cli/report.h"
+#include "deploy/cli/memg_eval_command.h"
 #include "deploy/reference/reference_runner.h"
 #include "learner/evaluation.h"
 
@@ -120,12 +121,24 @@ int Eval(int argc, char** argv) {
   p.AddInt("seed", &seed, "seed of the evaluation env's resets");
   p.AddString("split", &split, "data split for tasks that have one (e.g. test for the microgrid)");
   p.AddString("log-level", &log_level, "trace|debug|info|warn|error");
+  // MEMG-v0's test split (docs/memg.md): the run's task options, an output directory, the rule-based baseline.
+  MemgEvalArgs memg;
+  p.AddString("config", &memg.config_path, "with --split: the run's config.pbtxt (its task.memg options)");
+  p.AddRepeated("set", &memg.overrides, "with --split: override one config field, a.b.c=VALUE");
+  p.AddString("out", &memg.out_dir, "with --split: write the per-day CSV and cumulative-cost SVG here");
+  p.AddString("baseline", &memg.baseline, "with --split, instead of --actor: rule (the rule-based dispatcher)");
   if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl eval", s);
   if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (!split.empty() || !memg.baseline.empty()) {
+    memg.actor_path = actor_path;
+    memg.task = task;
+    memg.split = split.empty() ? "test" : split;
+    if (Status s = InitLogging("eval", log_level); !s.ok()) return UsageError("lcerl eval", s);
+    return RunMemgSplitEval(memg);
+  }
   if (actor_path.empty() || task.empty())
     return UsageError("lcerl eval", Status::InvalidArgument("--actor and --task are required"));
   if (episodes <= 0) return UsageError("lcerl eval", Status::InvalidArgument("--episodes must be > 0"));
-  if (!split.empty()) return UsageError("lcerl eval", Status::InvalidArgument("--split: task " + task + " has no splits"));
   if (Status s = InitLogging("eval", log_level); !s.ok()) return UsageError("lcerl eval", s);
   auto env = env::MakeEnv(task);
   if (!env.ok()) return UsageError("lcerl eval", env.status());
@@ -158,6 +171,7 @@ int Main(int argc, char** argv) {
       "usage: lcerl train --config FILE [--set a.b=V ...] [--out DIR] [--workers N] [--runner service|reference]\n"
       "       lcerl config print --config FILE [--set a.b=V ...]\n"
       "       lcerl eval --actor FILE --task T --episodes E [--seed S]\n"
+      "       lcerl eval --actor FILE|--baseline rule --task MEMG-v0 --split test [--config RUN/config.pbtxt] [--out DIR]\n"
       "       lcerl report DIR... [--out DIR]\n"
       "LCERL (late-start clustering evolutionary RL) and its TD3/DDPG baselines. --help on each command.\n";
   if (argc < 2) return std::fprintf(stderr, "%s", usage), 2;
