@@ -21,12 +21,14 @@ namespace lcerl::testing {
 
 class Subprocess {
  public:
-  explicit Subprocess(std::vector<std::string> argv) {
+  // merge_stderr: the child's stderr goes to the same pipe as its stdout (ReadLine sees both).
+  explicit Subprocess(std::vector<std::string> argv, bool merge_stderr = false) {
     int fds[2];
     if (pipe(fds) != 0) return;
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+    if (merge_stderr) posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
     posix_spawn_file_actions_addclose(&actions, fds[0]);
     std::vector<char*> args;
     for (auto& a : argv) args.push_back(a.data());
@@ -45,6 +47,7 @@ class Subprocess {
     if (out_fd_ >= 0) close(out_fd_);
   }
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
 
   // The next line of the child's stdout (without '\n'), or nullopt on EOF or timeout.
   std::optional<std::string> ReadLine(std::chrono::milliseconds timeout) {

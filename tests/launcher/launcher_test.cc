@@ -1,0 +1,120 @@
+// `lcerl train --runner service` on one host: the launcher's run equals the reference runner's, a failing child
+// is named with a non-zero exit, and SIGINT stops every child.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tests/support/paths.h"
+#include "tests/support/subprocess.h"
+
+namespace lcerl {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::BinPath;
+using testing::SourcePath;
+using testing::Subprocess;
+
+std::string TempDir(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("lcerl-launcher-" + name + "-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// curve.csv without the wall_seconds column (the only one that may differ between runs).
+std::string CurveWithoutWallTime(const std::string& path) {
+  std::istringstream in(ReadFile(path));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    for (size_t i = 0; i < cells.size(); ++i)
+      if (i != 2) out += cells[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+// Drains the child's output until a line contains `needle`; returns that line ("" on EOF or timeout).
+std::string WaitForLine(Subprocess& child, const std::string& needle, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto line = child.ReadLine(1s);
+    if (line && line->find(needle) != std::string::npos) return *line;
+  }
+  return "";
+}
+
+// Processes whose command line mentions text (the launcher passes run_id=<id> to every child).
+int ProcessesMentioning(const std::string& text) {
+  int found = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string cmdline = ReadFile(entry.path().string() + "/cmdline");
+    if (cmdline.find(text) != std::string::npos) ++found;
+  }
+  return found;
+}
+
+TEST(LauncherTest, ServiceRunEqualsTheReferenceRun) {
+  const std::string config = SourcePath("tests/service/tiny_lockstep.pbtxt");
+  const std::string service_out = TempDir("service"), reference_out = TempDir("reference");
+  Subprocess service({BinPath("lcerl"), "train", "--config", config, "--out", service_out, "--domain", "175",
+                      "--log-level", "warn"});
+  ASSERT_EQ(service.Wait(), 0);
+  Subprocess reference({BinPath("lcerl"), "train", "--config", config, "--runner", "reference", "--out",
+                        reference_out, "--log-level", "warn"});
+  ASSERT_EQ(reference.Wait(), 0);
+  EXPECT_EQ(CurveWithoutWallTime(service_out + "/curve.csv"), CurveWithoutWallTime(reference_out + "/curve.csv"));
+  EXPECT_EQ(ReadFile(service_out + "/generations.jsonl"), ReadFile(reference_out + "/generations.jsonl"));
+  EXPECT_EQ(ReadFile(service_out + "/final_actor.pb"), ReadFile(reference_out + "/final_actor.pb"));
+  EXPECT_FALSE(ReadFile(service_out + "/curve.csv").empty());
+}
+
+TEST(LauncherTest, FailingChildIsNamedAndTheExitIsNonZero) {
+  // A bin dir with the real coordinator and learner, and a worker that dies at once.
+  const std::string bin = TempDir("bin");
+  std::filesystem::create_symlink(BinPath("lcerl-coordinator"), bin + "/lcerl-coordinator");
+  std::filesystem::create_symlink(BinPath("lcerl-learner"), bin + "/lcerl-learner");
+  { std::ofstream(bin + "/lcerl-worker") << "#!/bin/sh\necho 'worker: simulated crash' >&2\nexit 3\n"; }
+  chmod((bin + "/lcerl-worker").c_str(), 0755);
+  Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--out",
+                    TempDir("failing"), "--domain", "176", "--bin-dir", bin, "--workers", "1"},
+                   /*merge_stderr=*/true);
+  const std::string named = WaitForLine(train, "worker-0 (exit 3)", 60s);
+  EXPECT_NE(named, "") << "the failing child was not named";
+  EXPECT_EQ(train.Wait(), 1);
+}
+
+TEST(LauncherTest, SigintStopsEveryChild) {
+  Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--set",
+                    "budget.counted_steps=1000000", "--out", TempDir("sigint"), "--domain", "177"},
+                   /*merge_stderr=*/true);
+  // "run <run id> on domain 177: ..." once every child is started.
+  const std::string started = WaitForLine(train, " on domain 177", 60s);
+  ASSERT_NE(started, "");
+  const size_t at = started.find("] run ") + 6;
+  const std::string run_id = started.substr(at, started.find(' ', at) - at);
+  ASSERT_GT(ProcessesMentioning("run_id=" + run_id), 0);
+  WaitForLine(train, "generation", 60s);  // the run is under way
+  kill(train.pid(), SIGINT);
+  EXPECT_EQ(train.Wait(), 130);
+  EXPECT_EQ(ProcessesMentioning("run_id=" + run_id), 0) << "a child outlived the launcher";
+}
+
+}  // namespace
+}  // namespace lcerl
