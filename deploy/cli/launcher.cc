@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -150,7 +151,9 @@ void PrintProgress(RunView& view, Clock::time_point start, int64_t* last_counted
   }
   const auto now = Clock::now();
   const auto& c = view.coordinator;
-  const int64_t counted = static_cast<int64_t>(c.counted_steps());
+  // The learner counts every stored step as it happens; the coordinator only once per generation.
+  const int64_t counted = static_cast<int64_t>(
+      view.have_learner ? std::max(view.learner.env_steps(), c.counted_steps()) : c.counted_steps());
   const double dt = std::chrono::duration<double>(now - *last_time).count();
   const double rate = dt > 0 ? (counted - *last_counted) / dt : 0;
   const double elapsed = std::chrono::duration<double>(now - start).count();
