@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Set-up (deploy/setup.sh), then the main job: a short LCERL run on Hopper-v4 (deploy/configs/quickstart.pbtxt),
-# a few minutes on a 2-core machine. Prints the learning curve at the end; everything is in runs/quickstart/.
+# Set-up (deploy/setup.sh), then the main job: a short LCERL run on Hopper-v4 (deploy/configs/quickstart.pbtxt)
+# through the distributed service on this host (coordinator, learner, 2 workers as processes over DDS), about
+# 5 minutes on a 2-core machine. Prints the learning curve at the end; everything is in runs/quickstart/.
 #   deploy/quickstart.sh [extra lcerl train flags, e.g. --set seed=3 --out runs/mine]
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
