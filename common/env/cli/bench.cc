@@ -116,6 +116,8 @@ int Bench(int argc, char** argv) {
     return 1;
   }
   auto* env = dynamic_cast<MujocoEnv*>(made->get());
+  if (env == nullptr)  // MEMG-v0: no physics, so no raw limit to compare with
+    return UsageError(kProgram, Status::InvalidArgument("--task " + task + ": bench measures MuJoCo tasks only"));
   const TaskSpec& spec = env->spec();
   const mjModel* m = env->model();
   mjData* raw = mj_makeData(m);
