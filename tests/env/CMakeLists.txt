@@ -9,5 +9,5 @@ add_dependencies(env_test lcerl_env_models)
 # MEMG-v0 (common/env/memg): balances, projection, cost formulas, CSV loader, generator, test-split evaluation.
 lcerl_add_test(memg_test
   SOURCES memg_test.cc
-  LIBS lcerl_env
+  LIBS lcerl_env lcerl_config
   TIMEOUT 60)

@@ -1,6 +1,7 @@
 // Tests of MEMG-v0 (common/env/memg): registry entry and options, energy balance and SOC bounds under random
 // actions, storage projection at both bounds, cost and carbon of hand-made hours, the CSV loader's errors, the
-// synthetic year's determinism and shape, the day split, and the reproducible test-split evaluation.
+// synthetic year's determinism and shape, the day split, the reproducible test-split evaluation, and the run
+// config's task.memg defaults and checks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "common/config/config.h"
+#include "common/config/memg_config.h"
 #include "common/env/memg/memg_baseline.h"
 #include "common/env/memg/memg_data.h"
 #include "common/env/memg/memg_env.h"
@@ -472,6 +475,58 @@ TEST(MemgEval, TestSplitIsReproducibleAndCarriesStorage) {
   EXPECT_NE(json.find("\"days\":125"), std::string::npos);
   std::filesystem::remove(csv);
   std::filesystem::remove(svg);
+}
+
+// The run config's defaults (lcerl_config.proto) are the spec's table (memg_spec.h), field by field.
+TEST(MemgConfig, ProtoDefaultsAreTheSpecsAndBadOptionsAreRejected) {
+  const MemgParams c = config::MemgParamsFromConfig(config::MemgTaskConfig());
+  const MemgParams& d = kDefaultMemgParams;
+  auto same_storage = [](const StorageParams& a, const StorageParams& b) {
+    return a.capacity_kwh == b.capacity_kwh && a.power_kw == b.power_kw && a.efficiency == b.efficiency &&
+           a.soc_min == b.soc_min && a.soc_max == b.soc_max && a.loss_per_hour == b.loss_per_hour;
+  };
+  EXPECT_EQ(c.data_csv, d.data_csv);
+  EXPECT_EQ(c.synthetic_seed, d.synthetic_seed);
+  EXPECT_EQ(c.train_days, d.train_days);
+  EXPECT_EQ(c.test_days, d.test_days);
+  EXPECT_EQ(c.reset_soc_low, d.reset_soc_low);
+  EXPECT_EQ(c.reset_soc_high, d.reset_soc_high);
+  EXPECT_EQ(c.pv_capacity_kw, d.pv_capacity_kw);
+  EXPECT_EQ(c.chp_max_kw, d.chp_max_kw);
+  EXPECT_EQ(c.chp_electric_efficiency, d.chp_electric_efficiency);
+  EXPECT_EQ(c.chp_thermal_efficiency, d.chp_thermal_efficiency);
+  EXPECT_EQ(c.boiler_max_kw, d.boiler_max_kw);
+  EXPECT_EQ(c.boiler_efficiency, d.boiler_efficiency);
+  EXPECT_TRUE(same_storage(c.battery, d.battery));
+  EXPECT_TRUE(same_storage(c.thermal, d.thermal));
+  EXPECT_EQ(c.grid_import_max_kw, d.grid_import_max_kw);
+  EXPECT_EQ(c.grid_export_max_kw, d.grid_export_max_kw);
+  EXPECT_EQ(c.gas_price, d.gas_price);
+  EXPECT_EQ(c.chp_om_cost, d.chp_om_cost);
+  EXPECT_EQ(c.boiler_om_cost, d.boiler_om_cost);
+  EXPECT_EQ(c.battery_wear_cost, d.battery_wear_cost);
+  EXPECT_EQ(c.tariff_bands, d.tariff_bands);
+  EXPECT_EQ(c.price_offpeak, d.price_offpeak);
+  EXPECT_EQ(c.price_shoulder, d.price_shoulder);
+  EXPECT_EQ(c.price_peak, d.price_peak);
+  EXPECT_EQ(c.sell_price_ratio, d.sell_price_ratio);
+  EXPECT_EQ(c.grid_co2_kg_per_kwh, d.grid_co2_kg_per_kwh);
+  EXPECT_EQ(c.gas_co2_kg_per_kwh, d.gas_co2_kg_per_kwh);
+  EXPECT_EQ(c.carbon_price_per_kg, d.carbon_price_per_kg);
+  EXPECT_EQ(c.unmet_penalty_per_kwh, d.unmet_penalty_per_kwh);
+  EXPECT_EQ(c.reward_scale, d.reward_scale);
+
+  EXPECT_TRUE(config::LoadRunConfig("", {"task.name=MEMG-v0"}).ok());
+  auto bad = config::LoadRunConfig("", {"task.name=MEMG-v0", "task.memg.battery_efficiency=1.5"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("battery_efficiency"), std::string::npos) << bad.status().message();
+  bad = config::LoadRunConfig("", {"task.name=MEMG-v0", "task.memg.data_csv=/nonexistent/year.csv"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("/nonexistent/year.csv"), std::string::npos) << bad.status().message();
+  bad = config::LoadRunConfig("", {"task.name=MEMG-v0", "task.ctrl_cost_weight=0.1"});
+  EXPECT_FALSE(bad.ok());
+  // The microgrid options do not disturb the MuJoCo tasks.
+  EXPECT_TRUE(config::LoadRunConfig("", {"task.name=Hopper-v4", "task.memg.train_days=10"}).ok());
 }
 
 }  // namespace
