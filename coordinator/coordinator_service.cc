@@ -53,6 +53,20 @@ struct WorkerInfo {
   Clock::time_point last_seen;
   int in_flight = 0;
   bool dead = false;
+  uint64_t results = 0;  // task results accepted from this worker
+  // Lost-assignment detection: a live worker that holds nothing and finishes nothing while we count tasks on it
+  // for two heartbeats never got them (a volatile sample can miss a reader that was matching just then).
+  Clock::time_point last_assigned;
+  uint64_t last_done = 0;
+  int idle_beats = 0;
+};
+
+// What the service did to keep its counts exact, written to service.json at the end (the tests read it).
+struct ServiceCounters {
+  uint64_t tasks_reissued = 0, workers_lost = 0, assignments_lost = 0;
+  int64_t elite_transitions_expected = 0;  // the elites' episode steps within the budget, from their results
+  int64_t elite_transitions_applied = 0;   // what the learner reports it applied of them
+  msg::LearnerReport last_report;          // the learner's FINISH report: its j, updates, duplicates dropped
 };
 
 struct TaskState {
@@ -80,10 +94,13 @@ class CoordinatorService::Impl {
   uint64_t Submit(msg::Task task, const Actor& actor, std::string_view origin);
   Status TakeResult(uint64_t task_id, msg::TaskResult* result);
   Status Finish();
+  Status WriteServiceJson();
   // Waits until done() (called under mu_) holds; Unavailable when stopped or failed.
   Status WaitFor(const std::function<bool()>& done);
   void Housekeep();  // under mu_: liveness, dispatch, status
   void DispatchLocked();
+  // Puts the unfinished tasks assigned to `worker` back at the queue's front (same task ids); returns how many.
+  int RequeueLocked(const std::string& worker);
   void PublishStatusLocked();
 
   dds::RoleProcess& role_;
@@ -131,6 +148,7 @@ class CoordinatorService::Impl {
   std::optional<msg::ActorWeights> weights_;
   std::string failure_;
   Clock::time_point last_status_;
+  ServiceCounters counters_;
 };
 
 CoordinatorService::CoordinatorService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
@@ -173,6 +191,7 @@ Status CoordinatorService::Impl::Setup() {
     it->second.result = m;
     auto w = workers_.find(it->second.worker);
     if (w != workers_.end() && w->second.in_flight > 0) --w->second.in_flight;
+    if (auto from = workers_.find(m.worker_id()); from != workers_.end()) ++from->second.results;
   })
   LCERL_READER(replies_reader_, msg::StateSampleReply, kStateReplies, { replies_[m.request_id()] = m; })
   LCERL_READER(actors_reader_, msg::ActorWeights, kActors, {
@@ -185,6 +204,17 @@ Status CoordinatorService::Impl::Setup() {
     if (w.last_seen == Clock::time_point()) spdlog::info("worker {} on {} joined", m.worker_id(), m.host());
     w.last_seen = Clock::now();
     w.dead = false;
+    const bool idle = m.tasks_running() == 0 && m.tasks_done() == w.last_done && w.in_flight > 0 &&
+                      w.last_seen - w.last_assigned > std::chrono::seconds(1);
+    w.idle_beats = idle ? w.idle_beats + 1 : 0;
+    w.last_done = m.tasks_done();
+    if (w.idle_beats >= 2) {
+      const int n = RequeueLocked(m.worker_id());
+      counters_.assignments_lost += static_cast<uint64_t>(n);
+      w.idle_beats = 0;
+      spdlog::warn("worker {} never received {} task(s): re-issued", m.worker_id(), n);
+      DispatchLocked();
+    }
   })
 #undef LCERL_READER
 
@@ -252,8 +282,22 @@ void CoordinatorService::Impl::DispatchLocked() {
     t.worker = chosen;
     t.task.worker_id(chosen);
     ++workers_[chosen].in_flight;
+    workers_[chosen].last_assigned = Clock::now();
     while (!tasks_->Write(t.task).ok() && !role_.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+}
+
+int CoordinatorService::Impl::RequeueLocked(const std::string& worker) {
+  int n = 0;
+  for (auto it = task_states_.rbegin(); it != task_states_.rend(); ++it) {  // oldest ends up first
+    TaskState& t = it->second;
+    if (t.done || t.worker != worker) continue;
+    t.worker.clear();
+    queue_.push_front(it->first);  // same task id: the learner accepts its transitions once
+    ++n;
+  }
+  workers_[worker].in_flight = 0;
+  return n;
 }
 
 void CoordinatorService::Impl::Housekeep() {
@@ -262,14 +306,9 @@ void CoordinatorService::Impl::Housekeep() {
   for (auto& [id, w] : workers_) {
     if (w.dead || now - w.last_seen < lease) continue;
     w.dead = true;
-    w.in_flight = 0;
-    int reissued = 0;
-    for (auto& [task_id, t] : task_states_) {
-      if (t.done || t.worker != id) continue;
-      t.worker.clear();
-      queue_.push_front(task_id);  // same task id: the learner accepts its transitions once
-      ++reissued;
-    }
+    ++counters_.workers_lost;
+    const int reissued = RequeueLocked(id);
+    counters_.tasks_reissued += static_cast<uint64_t>(reissued);
     spdlog::warn("worker {} silent for {:.1f} s: dead; {} task(s) re-issued", id, lease.count(), reissued);
   }
   DispatchLocked();
@@ -585,6 +624,14 @@ Status CoordinatorService::Impl::Generation() {
     elite_returns.push_back(steps > 0 ? r.step_returns()[steps - 1] : 0.0);
     elite_steps.push_back(steps);
     j += steps;
+    // Exactly once: the learner applied as many of this elite's transitions as its episode had within the
+    // budget, whichever workers (one that died, the one that re-ran it) delivered them.
+    const int64_t applied = e < report.elite_steps().size() ? static_cast<int64_t>(report.elite_steps()[e]) : 0;
+    if (applied != steps)
+      return Status::Internal("learner applied " + std::to_string(applied) + " transitions of elite task " +
+                              std::to_string(elite_tasks[e]) + ", its episode has " + std::to_string(steps));
+    counters_.elite_transitions_expected += steps;
+    counters_.elite_transitions_applied += applied;
   }
   if (j != counted_)
     return Status::Internal("learner counted " + std::to_string(counted_) + " after the elites, expected " +
@@ -631,6 +678,7 @@ Status CoordinatorService::Impl::Finish() {
   phase_ = "final-eval";
   msg::LearnerReport report;
   if (Status s = Command(dds::learner_command::kFinish, {}, &report); !s.ok()) return s;
+  counters_.last_report = report;
   AddRows(report);
   if (Status s = FlushRows(true); !s.ok()) return s;
   std::fclose(curve_);
@@ -676,6 +724,7 @@ Status CoordinatorService::Impl::Finish() {
     text << OutputJson(out);
     if (!text) return Status::IOError(out_dir_ + "/output.json: cannot write");
   }
+  if (Status s = WriteServiceJson(); !s.ok()) return s;
   {
     std::lock_guard<std::mutex> lock(mu_);
     phase_ = "done";
@@ -691,6 +740,33 @@ Status CoordinatorService::Impl::Finish() {
   stop.issuer("coordinator " + role_.process_id());
   control_->Write(stop);
   control_->WaitForAcknowledgments(std::chrono::seconds(2));
+  return Status::OK();
+}
+
+Status CoordinatorService::Impl::WriteServiceJson() {
+  std::lock_guard<std::mutex> lock(mu_);
+  const msg::LearnerReport& l = counters_.last_report;
+  std::string json = "{\"mode\":\"" + config::ServiceMode_Name(config_.service().mode()) + "\"";
+  auto field = [&json](const char* name, int64_t value) { json += ",\"" + std::string(name) + "\":" + std::to_string(value); };
+  field("budget_steps", budget_);
+  field("learner_counted_steps", static_cast<int64_t>(l.counted_steps()));
+  field("learner_updates", static_cast<int64_t>(l.updates()));
+  field("duplicates_dropped", static_cast<int64_t>(l.duplicates_dropped()));
+  field("elite_transitions_expected", counters_.elite_transitions_expected);
+  field("elite_transitions_applied", counters_.elite_transitions_applied);
+  field("tasks_reissued", static_cast<int64_t>(counters_.tasks_reissued));
+  field("workers_lost", static_cast<int64_t>(counters_.workers_lost));
+  field("assignments_lost", static_cast<int64_t>(counters_.assignments_lost));
+  json += ",\"worker_results\":{";
+  bool first = true;
+  for (const auto& [id, w] : workers_) {
+    json += (first ? "\"" : ",\"") + id + "\":" + std::to_string(w.results);
+    first = false;
+  }
+  json += "}}\n";
+  std::ofstream text(out_dir_ + "/service.json", std::ios::trunc);
+  text << json;
+  if (!text) return Status::IOError(out_dir_ + "/service.json: cannot write");
   return Status::OK();
 }
 

@@ -6,7 +6,9 @@
 // archive actor). Owns the archive, the step counts and the run's files: curve.csv, generations.jsonl,
 // output.json, final_actor.pb and config.pbtxt in output_dir. Tasks go to workers seen on lcerl/status/worker, at
 // most service.tasks_per_worker each; a worker silent for service.worker_lease_seconds is dead and its tasks are
-// re-issued (same task id). Publishes STOP on lcerl/control when the run is done.
+// re-issued (same task id), as are tasks a live worker never received (it holds none, finishes none, for two
+// heartbeats). Checks that the learner applied every elite's transitions exactly once; writes service.json
+// (learner counts, duplicates dropped, re-issues, results per worker). Publishes STOP on lcerl/control at the end.
 // Thread safety: Run() once, from one thread; the DDS callbacks only record arrivals.
 #pragma once
 

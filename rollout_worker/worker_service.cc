@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <csignal>
+#include <cstdlib>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -68,6 +70,9 @@ class WorkerService::Impl {
   uint64_t done_ = 0, env_steps_ = 0, dropped_ = 0;
   std::mutex transitions_mu_;  // sequence numbers are per writer: assign and write under one lock
   uint64_t next_sequence_ = 0;
+  // Test hook (LCERL_TEST_WORKER_KILL_IN_ELITE set): SIGKILL itself in its first ELITE task, once the learner
+  // acknowledged the first batch, so that the re-issued task repeats transitions the learner already holds.
+  bool kill_in_elite_ = false;
 };
 
 WorkerService::WorkerService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
@@ -87,6 +92,7 @@ void WorkerService::Impl::OnTask(const msg::Task& task) {
 
 Status WorkerService::Impl::Run() {
   worker_id_ = role_.process_id();
+  kill_in_elite_ = std::getenv("LCERL_TEST_WORKER_KILL_IN_ELITE") != nullptr;
   const int slots = std::max(1, config_.service().tasks_per_worker());
   queue_limit_ = static_cast<size_t>(4 * slots);
   auto& part = role_.participant();
@@ -117,12 +123,19 @@ Status WorkerService::Impl::Run() {
   uint64_t last_steps = 0;
   auto last = Clock::now();
   spdlog::info("worker {} ready: {} task slot(s) on {}", worker_id_, slots, config_.task().name());
+  // The first heartbeat (the coordinator's cue to assign tasks) waits until our task reader has matched a
+  // coordinator, plus one period for the coordinator's side of the match: a task written to a volatile topic
+  // before the writer matched this reader would be lost.
+  while (tasks_->matched_writers() == 0 && role_.SleepFor(std::chrono::milliseconds(50))) {
+  }
+  role_.SleepFor(std::chrono::milliseconds(500));
   do {
     std::lock_guard<std::mutex> lock(mu_);
     const auto now = Clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();
     heartbeat.env_steps(env_steps_);
-    heartbeat.tasks_running(static_cast<uint32_t>(running_));
+    // Held = running + queued: the coordinator reads "holds nothing, finished nothing" as a lost assignment.
+    heartbeat.tasks_running(static_cast<uint32_t>(running_ + queue_.size()));
     heartbeat.tasks_done(done_);
     heartbeat.env_steps_per_second(dt > 0 ? (env_steps_ - last_steps) / dt : 0);
     last_steps = env_steps_;
@@ -242,6 +255,11 @@ void WorkerService::Impl::RunElite(const msg::Task& task, const dds::WireActor& 
     batch.sequence_number(next_sequence_++);
     transitions_->WaitForReaders(1, std::chrono::seconds(10));
     if (!WriteRetrying(*transitions_, batch, role_)) stopped = true;
+    if (kill_in_elite_) {
+      transitions_->WaitForAcknowledgments(std::chrono::seconds(5));
+      spdlog::warn("test hook: killing this worker in task {} after {} transition(s)", task.task_id(), step);
+      std::raise(SIGKILL);
+    }
     batch.first_step(step);
     batch.count(0);
     batch.obs().clear();

@@ -2,6 +2,8 @@
 // column but wall_seconds), generations.jsonl and final_actor.pb, byte for byte, with 2 and with 3 workers.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -64,23 +66,59 @@ const std::string& ReferenceDir() {
   return dir;
 }
 
-// Runs coordinator, learner and `workers` workers as separate processes; returns the coordinator's exit code.
-int RunService(int workers, int domain, const std::string& out) {
-  const std::string config = SourcePath("tests/service/tiny_lockstep.pbtxt");
-  const std::string run = "service-test-" + std::to_string(getpid()) + "-" + std::to_string(domain);
-  auto args = [&](const std::string& bin) {
-    return std::vector<std::string>{BinPath(bin), "--config", config, "--domain", std::to_string(domain),
-                                    "--set", "run_id=" + run, "--set", "output_dir=" + out, "--log-level", "warn"};
-  };
-  Subprocess learner(args("lcerl-learner"));
+struct ServiceRun {
+  int workers = 2;
+  int domain = 0;
+  std::string out;
+  std::vector<std::string> sets;  // extra --set overrides for every role
+  // Worker death: the first worker gets LCERL_TEST_WORKER_KILL_IN_ELITE (it SIGKILLs itself in its first ELITE
+  // task, after the learner acknowledged its first transition batch); when it is gone, a late worker starts.
+  bool kill_one = false;
+};
+
+std::vector<std::string> RoleArgs(const ServiceRun& run, const std::string& bin) {
+  const std::string run_id = "service-test-" + std::to_string(getpid()) + "-" + std::to_string(run.domain);
+  std::vector<std::string> args{BinPath(bin), "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"),
+                                "--domain", std::to_string(run.domain), "--set", "run_id=" + run_id,
+                                "--set", "output_dir=" + run.out, "--log-level", "warn"};
+  for (const std::string& s : run.sets) args.insert(args.end(), {"--set", s});
+  return args;
+}
+
+// Runs coordinator, learner and workers as separate processes; returns the coordinator's exit code.
+int RunService(const ServiceRun& run) {
+  Subprocess learner(RoleArgs(run, "lcerl-learner"));
   std::vector<std::unique_ptr<Subprocess>> pool;
-  for (int i = 0; i < workers; ++i) pool.push_back(std::make_unique<Subprocess>(args("lcerl-worker")));
-  Subprocess coordinator(args("lcerl-coordinator"));
+  for (int i = 0; i < run.workers; ++i) {
+    if (run.kill_one && i == 0) setenv("LCERL_TEST_WORKER_KILL_IN_ELITE", "1", 1);
+    pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker")));
+    unsetenv("LCERL_TEST_WORKER_KILL_IN_ELITE");
+  }
+  Subprocess coordinator(RoleArgs(run, "lcerl-coordinator"));
+  if (run.kill_one) {
+    EXPECT_EQ(pool[0]->Wait(), 128 + SIGKILL);  // died in the middle of an EA generation (its first elite)
+    pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker")));  // joins the running run
+  }
   const int code = coordinator.Wait();
   // The coordinator's STOP ends the others with 0.
   EXPECT_EQ(learner.Wait(), 0);
-  for (auto& w : pool) EXPECT_EQ(w->Wait(), 0);
+  for (size_t i = run.kill_one ? 1 : 0; i < pool.size(); ++i) EXPECT_EQ(pool[i]->Wait(), 0);
   return code;
+}
+
+int RunService(int workers, int domain, const std::string& out) {
+  ServiceRun run;
+  run.workers = workers;
+  run.domain = domain;
+  run.out = out;
+  return RunService(run);
+}
+
+// An integer field of the flat service.json the coordinator writes; -1 if missing.
+int64_t JsonInt(const std::string& json, const std::string& key) {
+  const size_t at = json.find("\"" + key + "\":");
+  if (at == std::string::npos) return -1;
+  return std::stoll(json.substr(at + key.size() + 3));
 }
 
 void ExpectSameAsReference(const std::string& out) {
@@ -105,6 +143,31 @@ TEST(ServiceLockstep, ThreeWorkersMatchReferenceBitForBit) {
   const std::string out = TempDir("three");
   ASSERT_EQ(RunService(3, 172, out), 0);
   ExpectSameAsReference(out);
+}
+
+// Item 5 of issue 6: a worker killed (SIGKILL) in the middle of an EA generation, after the learner holds part of
+// its elite episode. The coordinator notices (heartbeat lease), re-issues its task under the same id, the learner
+// drops the repeated transitions, a worker that joins late takes tasks, and the outputs still match the reference.
+TEST(ServiceWorkers, KilledWorkerTasksReissuedExactlyOnceAndLateJoinerServes) {
+  ServiceRun run;
+  run.domain = 180;
+  run.out = TempDir("killed");
+  run.kill_one = true;
+  ASSERT_EQ(RunService(run), 0);
+  ExpectSameAsReference(run.out);
+  const std::string json = ReadFile(run.out + "/service.json");
+  EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
+  EXPECT_EQ(JsonInt(json, "workers_lost"), 1) << json;
+  EXPECT_GE(JsonInt(json, "tasks_reissued"), 1) << json;
+  // The dead worker's first batch reached the learner before it died; the re-run repeated it: dropped, not counted.
+  EXPECT_GT(JsonInt(json, "duplicates_dropped"), 0) << json;
+  EXPECT_GT(JsonInt(json, "elite_transitions_expected"), 0) << json;
+  EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
+  // Three workers served: the killed one (its MUTATE/EVALUATE results), the survivor, and the late joiner.
+  const std::string key = "\"worker_results\":{";
+  const std::string results = json.substr(json.find(key) + key.size());
+  EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 3) << json;
+  EXPECT_EQ(results.find(":0"), std::string::npos) << "a worker took no task: " << json;
 }
 
 }  // namespace
