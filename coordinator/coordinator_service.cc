@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "common/config/config.h"
@@ -88,6 +89,15 @@ class CoordinatorService::Impl {
   Status Setup();
   Status Generation();
   Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report);
+  uint64_t SendCommand(std::string_view kind, const std::vector<uint64_t>& elites);
+  Status LockstepLoop();
+  Status LockstepElites(const std::vector<uint64_t>& elite_tasks, std::vector<double>* elite_returns,
+                        std::vector<int64_t>* elite_steps);
+  // Async mode: RUN_ASYNC, then generations back to back once the gate is open while the learner trains on
+  // whatever has arrived; ends when the learner reports the budget reached.
+  Status AsyncLoop();
+  // Async: rows from the learner's progress reports, its j, and the exactly-once check of completed elites.
+  void TakeProgress();
   void AddRows(const msg::LearnerReport& report);
   Status FlushRows(bool all);
   Status RlActor(uint64_t version, Actor* actor);
@@ -149,6 +159,14 @@ class CoordinatorService::Impl {
   std::string failure_;
   Clock::time_point last_status_;
   ServiceCounters counters_;
+  bool async_ = false;
+  // Async mode, under mu_: the learner's progress reports merged (measurements, j); elite tasks submitted and not
+  // yet applied by the learner (the lag bound: at most one generation's); applied steps per completed elite and
+  // episode steps per elite result, compared and erased once both are in.
+  msg::LearnerReport progress_;
+  bool progress_news_ = false;
+  std::set<uint64_t> unapplied_elites_;
+  std::map<uint64_t, int64_t> elite_applied_, elite_episode_;
 };
 
 CoordinatorService::CoordinatorService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
@@ -198,7 +216,24 @@ Status CoordinatorService::Impl::Setup() {
     if (m.request_id() != 0) sgd_children_[m.request_id()] = m;
   })
   LCERL_READER(weights_reader_, msg::ActorWeights, kWeights, { weights_ = m; })
-  LCERL_READER(reports_reader_, msg::LearnerReport, kLearnerReports, { reports_[m.command_id()] = m; })
+  LCERL_READER(reports_reader_, msg::LearnerReport, kLearnerReports, {
+    if (m.command_id() != 0) {
+      reports_[m.command_id()] = m;
+    } else {  // async progress
+      for (size_t i = 0; i < m.eval_steps().size(); ++i) {
+        progress_.eval_steps().push_back(m.eval_steps()[i]);
+        progress_.eval_return_mean().push_back(m.eval_return_mean()[i]);
+        progress_.eval_return_std().push_back(m.eval_return_std()[i]);
+      }
+      for (size_t i = 0; i < m.completed_task_ids().size(); ++i) {
+        unapplied_elites_.erase(m.completed_task_ids()[i]);
+        elite_applied_[m.completed_task_ids()[i]] = static_cast<int64_t>(m.completed_task_steps()[i]);
+      }
+      progress_.counted_steps(std::max(progress_.counted_steps(), m.counted_steps()));
+      progress_.duplicates_dropped(m.duplicates_dropped());
+      progress_news_ = true;
+    }
+  })
   LCERL_READER(workers_reader_, msg::WorkerStatus, kWorkerStatus, {
     WorkerInfo& w = workers_[m.worker_id()];
     if (w.last_seen == Clock::time_point()) spdlog::info("worker {} on {} joined", m.worker_id(), m.host());
@@ -350,6 +385,17 @@ Status CoordinatorService::Impl::TakeResult(uint64_t task_id, msg::TaskResult* r
 
 Status CoordinatorService::Impl::Command(std::string_view kind, const std::vector<uint64_t>& elites,
                                          msg::LearnerReport* report) {
+  const uint64_t id = SendCommand(kind, elites);
+  if (Status s = WaitFor([&] { return reports_.count(id) > 0; }); !s.ok()) return s;
+  std::lock_guard<std::mutex> lock(mu_);
+  *report = std::move(reports_[id]);
+  reports_.erase(id);
+  counted_ = static_cast<int64_t>(report->counted_steps());
+  rl_version_ = report->actor_version();
+  return Status::OK();
+}
+
+uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std::vector<uint64_t>& elites) {
   msg::LearnerCommand c;
   c.run_id(role_.run_id());
   const uint64_t id = next_command_++;
@@ -358,13 +404,7 @@ Status CoordinatorService::Impl::Command(std::string_view kind, const std::vecto
   c.generation(static_cast<uint32_t>(generation_));
   c.elite_task_ids(elites);
   while (!commands_->Write(c).ok() && !role_.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  if (Status s = WaitFor([&] { return reports_.count(id) > 0; }); !s.ok()) return s;
-  std::lock_guard<std::mutex> lock(mu_);
-  *report = std::move(reports_[id]);
-  reports_.erase(id);
-  counted_ = static_cast<int64_t>(report->counted_steps());
-  rl_version_ = report->actor_version();
-  return Status::OK();
+  return id;
 }
 
 void CoordinatorService::Impl::AddRows(const msg::LearnerReport& report) {
@@ -421,7 +461,8 @@ Status CoordinatorService::Impl::FlushRows(bool all) {
 Status CoordinatorService::Impl::RlActor(uint64_t version, Actor* actor) {
   if (Status s = WaitFor([&] { return weights_ && weights_->version() >= version; }); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
-  if (weights_->version() != version) return Status::Internal("missed RL actor version " + std::to_string(version));
+  // Async: any version at least this one is the current parent.
+  if (!async_ && weights_->version() != version) return Status::Internal("missed RL actor version " + std::to_string(version));
   auto wire = dds::FromMessage(*weights_);
   if (!wire.ok()) return wire.status();
   shape_ = wire->shape;
@@ -434,8 +475,7 @@ Status CoordinatorService::Impl::Run() {
   if (config_.algorithm() != config::LCERL) return Status::InvalidArgument("the service runs LCERL configs only");
   if (config_.budget().counting() != config::PAPER_LITERAL)
     return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
-  if (config_.service().mode() != config::LOCKSTEP)
-    return Status::InvalidArgument("service.mode ASYNC is not built yet: use LOCKSTEP");
+  async_ = config_.service().mode() == config::ASYNC;
   budget_ = config_.budget().counted_steps();
   if (Status s = Setup(); !s.ok()) return s;
   spdlog::info("waiting for the learner and a worker");
@@ -449,7 +489,13 @@ Status CoordinatorService::Impl::Run() {
       !s.ok())
     return s;
   start_ = Clock::now();
-  spdlog::info("run {}: {} counted steps, EA from j = {}", role_.run_id(), budget_, gate_.late_start_step());
+  spdlog::info("run {}: {} counted steps, EA from j = {} ({})", role_.run_id(), budget_, gate_.late_start_step(),
+               async_ ? "async" : "lockstep");
+  if (Status s = async_ ? AsyncLoop() : LockstepLoop(); !s.ok()) return s;
+  return Finish();
+}
+
+Status CoordinatorService::Impl::LockstepLoop() {
   while (counted_ < budget_) {
     phase_ = counted_ < config_.td3().start_steps() ? "warmup" : "rl-only";
     msg::LearnerReport report;
@@ -461,7 +507,66 @@ Status CoordinatorService::Impl::Run() {
       if (Status s = Generation(); !s.ok()) return s;
     }
   }
-  return Finish();
+  return Status::OK();
+}
+
+void CoordinatorService::Impl::TakeProgress() {
+  msg::LearnerReport p;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    p = std::move(progress_);
+    progress_ = msg::LearnerReport();
+    progress_.counted_steps(p.counted_steps());
+    progress_news_ = false;
+    for (auto it = elite_applied_.begin(); it != elite_applied_.end();) {
+      auto episode = elite_episode_.find(it->first);
+      if (episode == elite_episode_.end()) {
+        ++it;
+        continue;
+      }
+      if (it->second != episode->second && failure_.empty())
+        failure_ = "learner applied " + std::to_string(it->second) + " transitions of elite task " +
+                   std::to_string(it->first) + ", its episode has " + std::to_string(episode->second);
+      counters_.elite_transitions_expected += episode->second;
+      counters_.elite_transitions_applied += it->second;
+      elite_episode_.erase(episode);
+      it = elite_applied_.erase(it);
+    }
+  }
+  counted_ = std::max<int64_t>(counted_, static_cast<int64_t>(p.counted_steps()));
+  AddRows(p);
+}
+
+Status CoordinatorService::Impl::AsyncLoop() {
+  const uint64_t run = SendCommand(dds::learner_command::kRunAsync, {});
+  for (;;) {
+    TakeProgress();
+    if (Status s = FlushRows(false); !s.ok()) return s;
+    bool finished;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      finished = reports_.count(run) > 0;
+    }
+    if (finished) break;
+    if (gate_.IsOpen(counted_)) {
+      phase_ = "evolution";
+      if (Status s = Generation(); !s.ok()) return s;
+      continue;
+    }
+    phase_ = counted_ < config_.td3().start_steps() ? "warmup" : "rl-only";
+    if (Status s = WaitFor([&] { return progress_news_ || reports_.count(run) > 0; }); !s.ok()) return s;
+  }
+  msg::LearnerReport report;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    report = std::move(reports_[run]);
+    reports_.erase(run);
+  }
+  TakeProgress();  // progress written before the final report
+  counted_ = static_cast<int64_t>(report.counted_steps());
+  rl_version_ = report.actor_version();
+  AddRows(report);
+  return FlushRows(false);
 }
 
 Status CoordinatorService::Impl::Generation() {
@@ -469,7 +574,7 @@ Status CoordinatorService::Impl::Generation() {
   const int n = lcerl_.population_size();
   const int64_t counted_start = counted_, total_start = counted_ + fitness_steps_;
   Actor parent;
-  if (Status s = RlActor(rl_version_, &parent); !s.ok()) return s;
+  if (Status s = RlActor(rl_version_, &parent); !s.ok()) return s;  // async: the latest published
 
   // Step 1: f_before.
   msg::Task fitness_task;
@@ -590,6 +695,15 @@ Status CoordinatorService::Impl::Generation() {
   // Step 5: the elites' episodes on workers; the learner applies their transitions in E's order.
   last_elites_.clear();
   std::vector<uint64_t> elite_tasks;
+  if (async_) {
+    // Bounded lag: this generation's elites wait until the learner applied the previous generation's (or
+    // reached the budget); meanwhile it trains on those, and this generation's children ran on the workers.
+    if (Status s = WaitFor([&] {
+          return unapplied_elites_.empty() || progress_.counted_steps() >= static_cast<uint64_t>(budget_);
+        });
+        !s.ok())
+      return s;
+  }
   for (size_t e = 0; e < selection.elites.size(); ++e) {
     const int64_t id = selection.elites[e];
     Actor actor;
@@ -607,35 +721,30 @@ Status CoordinatorService::Impl::Generation() {
     t.generation(static_cast<uint32_t>(g));
     t.seed(g * static_cast<uint64_t>(n) + e);
     t.episodes(1);
-    elite_tasks.push_back(Submit(t, actor, dds::origin::kDopm));
+    const uint64_t task_id = Submit(t, actor, dds::origin::kDopm);
+    elite_tasks.push_back(task_id);
     last_elites_.push_back(std::move(actor));
+    if (async_) {
+      std::lock_guard<std::mutex> lock(mu_);
+      unapplied_elites_.insert(task_id);
+    }
   }
-  const int64_t counted_before_elites = counted_;
-  msg::LearnerReport report;
-  if (Status s = Command(dds::learner_command::kElites, elite_tasks, &report); !s.ok()) return s;
-  AddRows(report);
   std::vector<double> elite_returns;
   std::vector<int64_t> elite_steps;
-  int64_t j = counted_before_elites;
-  for (size_t e = 0; e < elite_tasks.size(); ++e) {
-    if (Status s = TakeResult(elite_tasks[e], &r); !s.ok()) return s;
-    if (j >= budget_) continue;  // the budget ended E before this elite (its result is dropped)
-    const int64_t steps = std::min<int64_t>(static_cast<int64_t>(r.step_returns().size()), budget_ - j);
-    elite_returns.push_back(steps > 0 ? r.step_returns()[steps - 1] : 0.0);
-    elite_steps.push_back(steps);
-    j += steps;
-    // Exactly once: the learner applied as many of this elite's transitions as its episode had within the
-    // budget, whichever workers (one that died, the one that re-ran it) delivered them.
-    const int64_t applied = e < report.elite_steps().size() ? static_cast<int64_t>(report.elite_steps()[e]) : 0;
-    if (applied != steps)
-      return Status::Internal("learner applied " + std::to_string(applied) + " transitions of elite task " +
-                              std::to_string(elite_tasks[e]) + ", its episode has " + std::to_string(steps));
-    counters_.elite_transitions_expected += steps;
-    counters_.elite_transitions_applied += applied;
+  if (async_) {
+    // The learner takes the transitions as they come; the record keeps each elite's whole episode.
+    for (uint64_t task_id : elite_tasks) {
+      if (Status s = TakeResult(task_id, &r); !s.ok()) return s;
+      const int64_t steps = static_cast<int64_t>(r.step_returns().size());
+      elite_returns.push_back(steps > 0 ? r.step_returns()[steps - 1] : 0.0);
+      elite_steps.push_back(steps);
+      std::lock_guard<std::mutex> lock(mu_);
+      elite_episode_[task_id] = steps;
+    }
+    TakeProgress();
+  } else if (Status s = LockstepElites(elite_tasks, &elite_returns, &elite_steps); !s.ok()) {
+    return s;
   }
-  if (j != counted_)
-    return Status::Internal("learner counted " + std::to_string(counted_) + " after the elites, expected " +
-                            std::to_string(j));
 
   if (lcerl_.clustering()) {
     const ArchiveEntry* best = archive_->Best();
@@ -672,6 +781,39 @@ Status CoordinatorService::Impl::Generation() {
   spdlog::info("generation {} done: j = {}, f_before {:.1f}, archive {}", generation_ - 1, counted_, f_before,
                archive_->size());
   return FlushRows(false);
+}
+
+// Lockstep step 5: the learner applies the elites' transitions in E's order (ELITES); the budget cut is replayed
+// on the elites' per-step returns, and the learner's counts are checked against it.
+Status CoordinatorService::Impl::LockstepElites(const std::vector<uint64_t>& elite_tasks,
+                                                std::vector<double>* elite_returns,
+                                                std::vector<int64_t>* elite_steps) {
+  const int64_t counted_before_elites = counted_;
+  msg::TaskResult r;
+  msg::LearnerReport report;
+  if (Status s = Command(dds::learner_command::kElites, elite_tasks, &report); !s.ok()) return s;
+  AddRows(report);
+  int64_t j = counted_before_elites;
+  for (size_t e = 0; e < elite_tasks.size(); ++e) {
+    if (Status s = TakeResult(elite_tasks[e], &r); !s.ok()) return s;
+    if (j >= budget_) continue;  // the budget ended E before this elite (its result is dropped)
+    const int64_t steps = std::min<int64_t>(static_cast<int64_t>(r.step_returns().size()), budget_ - j);
+    elite_returns->push_back(steps > 0 ? r.step_returns()[steps - 1] : 0.0);
+    elite_steps->push_back(steps);
+    j += steps;
+    // Exactly once: the learner applied as many of this elite's transitions as its episode had within the
+    // budget, whichever workers (one that died, the one that re-ran it) delivered them.
+    const int64_t applied = e < report.elite_steps().size() ? static_cast<int64_t>(report.elite_steps()[e]) : 0;
+    if (applied != steps)
+      return Status::Internal("learner applied " + std::to_string(applied) + " transitions of elite task " +
+                              std::to_string(elite_tasks[e]) + ", its episode has " + std::to_string(steps));
+    counters_.elite_transitions_expected += steps;
+    counters_.elite_transitions_applied += applied;
+  }
+  if (j != counted_)
+    return Status::Internal("learner counted " + std::to_string(counted_) + " after the elites, expected " +
+                            std::to_string(j));
+  return Status::OK();
 }
 
 Status CoordinatorService::Impl::Finish() {

@@ -32,6 +32,7 @@ struct TaskTransitions {
   std::vector<float> obs, actions, rewards, next_obs;
   std::vector<uint8_t> terminated;
   bool episode_end = false;
+  int64_t applied = 0;  // async mode: rows already stored
   int64_t steps() const { return static_cast<int64_t>(rewards.size()); }
 };
 
@@ -61,7 +62,17 @@ class LearnerService::Impl {
   void Answer(const msg::StateSampleRequest& r);
   void MaybeEvaluate(msg::LearnerReport* report);
   void Measure(int64_t label, msg::LearnerReport* report);
-  // One stored transition of the RL actor or an elite, then its update; false once the budget is reached.
+  // Async mode (RUN_ASYNC): the RL actor's episodes, with up to kElitesPerRlStep arrived elite transitions and the
+  // queued requests served after each of its steps, until the budget.
+  void RunAsync(msg::LearnerReport* report);
+  // Stores up to `limit` arrived elite transitions (lowest task id first); completed tasks go into report.
+  void IngestArrived(int limit, msg::LearnerReport* report);
+  void ServeRequests();  // answers queued SGD-child and state-sample requests; commands stay queued
+  // Sends report's measurements and completed tasks as a progress report (command_id 0), then clears them;
+  // with nothing to send, only when forced (after each RL episode: the coordinator's j and gate).
+  void SendProgress(msg::LearnerReport* report, bool force = false);
+  // One stored transition of the RL actor or an elite, then its update (lockstep: one; async: per
+  // service.update_to_data_ratio); false once the budget is reached.
   bool OnStep(const float* obs, const float* action, float reward, const float* next_obs, bool terminated, bool rl);
   void PublishActor();
   void PublishStatus();
@@ -72,6 +83,8 @@ class LearnerService::Impl {
   std::unique_ptr<env::Env> rl_env_, eval_env_;
   std::unique_ptr<RlTrainer> trainer_;
   int64_t counted_ = 0, next_eval_ = 0, last_row_ = -1;
+  bool async_ = false;
+  double update_to_data_ = 1, update_credit_ = 0;
   uint64_t next_version_ = 0, published_version_ = 0;
 
   std::unique_ptr<dds::TopicWriter<msg::ActorWeights>> weights_, actors_;
@@ -148,6 +161,10 @@ Status LearnerService::Impl::Run() {
   if (config_.budget().counting() != config::PAPER_LITERAL)
     return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
   budget_ = config_.budget().counted_steps();
+  async_ = config_.service().mode() == config::ASYNC;
+  update_to_data_ = config_.service().update_to_data_ratio();
+  if (!(update_to_data_ > 0 && update_to_data_ <= 1000))
+    return Status::InvalidArgument("service.update_to_data_ratio must be in (0, 1000]");
   const env::TaskOptions options = episode::TaskOptionsFromConfig(config_.task());
   for (auto* e : {&rl_env_, &eval_env_}) {
     auto made = env::MakeEnv(config_.task().name(), options);
@@ -252,8 +269,101 @@ void LearnerService::Impl::MaybeEvaluate(msg::LearnerReport* report) {
 bool LearnerService::Impl::OnStep(const float* obs, const float* action, float reward, const float* next_obs,
                                   bool terminated, bool rl) {
   ++counted_;
-  trainer_->Train(obs, action, reward, next_obs, terminated, rl, counted_);
+  if (!async_) {
+    trainer_->Train(obs, action, reward, next_obs, terminated, rl, counted_);
+    return counted_ < budget_;
+  }
+  trainer_->Store(obs, action, reward, next_obs, terminated, rl);
+  if (counted_ >= trainer_->start_steps()) {
+    update_credit_ += update_to_data_;
+    for (; update_credit_ >= 1; update_credit_ -= 1) trainer_->Update();
+  }
   return counted_ < budget_;
+}
+
+void LearnerService::Impl::RunAsync(msg::LearnerReport* report) {
+  // A generation's elites (at most N) against one RL episode: about the reference runner's mix of data.
+  const int elites_per_rl_step = std::max(1, config_.lcerl().population_size());
+  SendProgress(report);
+  while (counted_ < budget_ && !role_.stop_requested()) {
+    episode::RunEpisode(
+        *rl_env_, trainer_->rl_reset_rng(),
+        [this](const float* obs, float* action) { trainer_->RlAction(counted_, obs, action); },
+        [&](const episode::StepRecord& s) {
+          OnStep(s.obs, s.action, s.reward, s.next_obs, s.terminated, /*rl=*/true);
+          MaybeEvaluate(report);
+          IngestArrived(elites_per_rl_step, report);
+          ServeRequests();
+          SendProgress(report);
+          if ((counted_ & 255) == 0) PublishStatus();
+          return counted_ < budget_ && !role_.stop_requested();
+        });
+    PublishActor();  // the coordinator's next parent
+    SendProgress(report, /*force=*/true);
+  }
+}
+
+void LearnerService::Impl::IngestArrived(int limit, msg::LearnerReport* report) {
+  const int obs_dim = rl_env_->spec().obs_dim, act_dim = rl_env_->spec().action_dim;
+  std::vector<float> o(obs_dim), a(act_dim), n(obs_dim);
+  std::unique_lock<std::mutex> lock(mu_);
+  // Only this thread erases from pending_; the callback inserts, which keeps map iterators valid.
+  for (auto it = pending_.begin(); it != pending_.end() && limit > 0 && counted_ < budget_;) {
+    TaskTransitions& t = it->second;
+    if (t.applied < t.steps()) {
+      const int64_t row = t.applied++;
+      std::copy_n(t.obs.begin() + row * obs_dim, obs_dim, o.begin());
+      std::copy_n(t.actions.begin() + row * act_dim, act_dim, a.begin());
+      std::copy_n(t.next_obs.begin() + row * obs_dim, obs_dim, n.begin());
+      const float r = t.rewards[row];
+      const bool term = t.terminated[row] != 0;
+      lock.unlock();
+      OnStep(o.data(), a.data(), r, n.data(), term, /*rl=*/false);
+      MaybeEvaluate(report);
+      --limit;
+      lock.lock();
+    } else if (t.episode_end) {
+      report->completed_task_ids().push_back(it->first);
+      report->completed_task_steps().push_back(static_cast<uint64_t>(t.applied));
+      applied_.insert(it->first);
+      it = pending_.erase(it);
+    } else {
+      ++it;  // its next transitions are not here yet: take whatever has arrived of later tasks
+    }
+  }
+}
+
+void LearnerService::Impl::ServeRequests() {
+  for (;;) {
+    Request r;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (inbox_.empty() || std::holds_alternative<msg::LearnerCommand>(inbox_.front())) return;
+      r = std::move(inbox_.front());
+      inbox_.pop_front();
+    }
+    if (auto* s = std::get_if<msg::SgdChildRequest>(&r)) Answer(*s);
+    else Answer(std::get<msg::StateSampleRequest>(r));
+  }
+}
+
+void LearnerService::Impl::SendProgress(msg::LearnerReport* report, bool force) {
+  if (!force && report->eval_steps().empty() && report->completed_task_ids().empty()) return;
+  msg::LearnerReport p = *report;
+  p.command_id(0);
+  p.counted_steps(static_cast<uint64_t>(counted_));
+  p.updates(static_cast<uint64_t>(trainer_->td3().updates()));
+  p.actor_version(published_version_);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    p.duplicates_dropped(duplicates_);
+  }
+  WriteRetrying(*reports_, p, role_);
+  report->eval_steps().clear();
+  report->eval_return_mean().clear();
+  report->eval_return_std().clear();
+  report->completed_task_ids().clear();
+  report->completed_task_steps().clear();
 }
 
 void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
@@ -316,6 +426,8 @@ void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
       pending_.erase(task);
       applied_.insert(task);
     }
+  } else if (c.kind() == dds::learner_command::kRunAsync && async_) {
+    RunAsync(&report);
   } else if (c.kind() == dds::learner_command::kFinish) {
     if (last_row_ != budget_) Measure(budget_, &report);
   }

@@ -51,10 +51,17 @@ void RlTrainer::RlAction(int64_t counted_steps, const float* obs, float* action)
 
 void RlTrainer::Train(const float* obs, const float* action, float reward, const float* next_obs, bool terminated,
                       bool rl_step, int64_t counted_after) {
+  Store(obs, action, reward, next_obs, terminated, rl_step);
+  if (counted_after >= start_steps_) Update();
+}
+
+void RlTrainer::Store(const float* obs, const float* action, float reward, const float* next_obs, bool terminated,
+                      bool rl_step) {
   replay_->Add(obs, action, reward, next_obs, terminated);
   if (rl_step) personal_->Add(obs);
-  if (counted_after >= start_steps_) td3_->Update(*replay_);
 }
+
+void RlTrainer::Update() { td3_->Update(*replay_); }
 
 SgdMutationOptions SgdMutationOptionsFromConfig(const config::LcerlConfig& lcerl) {
   SgdMutationOptions sgd;

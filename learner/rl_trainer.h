@@ -32,6 +32,11 @@ class RlTrainer {
   // (j after counting this step), one TD3 update once j >= start_steps.
   void Train(const float* obs, const float* action, float reward, const float* next_obs, bool terminated,
              bool rl_step, int64_t counted_after);
+  // Train's two halves, for the service's async mode, whose updates follow service.update_to_data_ratio instead
+  // of one per stored step.
+  void Store(const float* obs, const float* action, float reward, const float* next_obs, bool terminated,
+             bool rl_step);
+  void Update();
 
   Td3& td3() { return *td3_; }
   const ReplayBuffer& replay() const { return *replay_; }

@@ -29,8 +29,9 @@ inline constexpr std::array kAll = {kReplay, kPersonal};
 }  // namespace state_source
 
 namespace learner_command {
-inline constexpr std::string_view kRlEpisode = "RL_EPISODE", kElites = "ELITES", kFinish = "FINISH";
-inline constexpr std::array kAll = {kRlEpisode, kElites, kFinish};
+inline constexpr std::string_view kRlEpisode = "RL_EPISODE", kElites = "ELITES", kFinish = "FINISH",
+                                  kRunAsync = "RUN_ASYNC";
+inline constexpr std::array kAll = {kRlEpisode, kElites, kFinish, kRunAsync};
 }  // namespace learner_command
 
 namespace control {

@@ -5,6 +5,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -168,6 +169,39 @@ TEST(ServiceWorkers, KilledWorkerTasksReissuedExactlyOnceAndLateJoinerServes) {
   const std::string results = json.substr(json.find(key) + key.size());
   EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 3) << json;
   EXPECT_EQ(results.find(":0"), std::string::npos) << "a worker took no task: " << json;
+}
+
+// Item 2 of issue 6: async mode (the learner trains on whatever has arrived at update_to_data_ratio, workers
+// pipeline the next generation) completes with the exact counted-step budget and a row at every interval.
+TEST(ServiceAsync, CompletesExactBudgetWithSaneCurve) {
+  ServiceRun run;
+  run.domain = 181;
+  run.out = TempDir("async");
+  run.sets = {"service.mode=ASYNC"};
+  ASSERT_EQ(RunService(run), 0);
+  const std::string json = ReadFile(run.out + "/service.json");
+  EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
+  // update_to_data_ratio 1: one update per counted step after the 1,000-step warm-up (the first at j = 1,000).
+  EXPECT_EQ(JsonInt(json, "learner_updates"), 2001) << json;
+  EXPECT_GT(JsonInt(json, "elite_transitions_applied"), 0) << json;
+  EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
+  std::istringstream curve(ReadFile(run.out + "/curve.csv"));
+  std::string line;
+  std::getline(curve, line);  // header
+  std::vector<int64_t> steps;
+  while (std::getline(curve, line)) {
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+    ASSERT_GE(cells.size(), 5u) << line;
+    steps.push_back(std::stoll(cells[0]));
+    EXPECT_TRUE(std::isfinite(std::stod(cells[3]))) << line;
+    EXPECT_TRUE(std::isfinite(std::stod(cells[4]))) << line;
+  }
+  EXPECT_EQ(steps, (std::vector<int64_t>{0, 1000, 2000, 3000}));
+  const std::string generations = ReadFile(run.out + "/generations.jsonl");
+  EXPECT_GE(std::count(generations.begin(), generations.end(), '\n'), 1);
+  EXPECT_FALSE(ReadFile(run.out + "/final_actor.pb").empty());
 }
 
 }  // namespace
