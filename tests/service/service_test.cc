@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -202,6 +204,80 @@ TEST(ServiceAsync, CompletesExactBudgetWithSaneCurve) {
   const std::string generations = ReadFile(run.out + "/generations.jsonl");
   EXPECT_GE(std::count(generations.begin(), generations.end(), '\n'), 1);
   EXPECT_FALSE(ReadFile(run.out + "/final_actor.pb").empty());
+}
+
+// A network namespace joined to the root namespace by a veth pair: a second "host" for one test. Everything it
+// made is deleted when it goes (deleting the namespace deletes the veth end inside it, and with it the pair).
+class NetnsGuard {
+ public:
+  // Empty error(): made. Addresses 10.231.<n>.1 (root side) and .2 (inside), n from our pid.
+  NetnsGuard() {
+    const int n = static_cast<int>(getpid() % 250) + 1;
+    ns_ = "lcerl-test-" + std::to_string(getpid());
+    veth_ = "lcv" + std::to_string(getpid());
+    root_ip_ = "10.231." + std::to_string(n) + ".1";
+    inner_ip_ = "10.231." + std::to_string(n) + ".2";
+    if (!Sh("ip netns add " + ns_)) {
+      error_ = "'ip netns add' failed";
+      return;
+    }
+    made_ = true;
+    const std::string in = "ip netns exec " + ns_ + " ";
+    if (!Sh("ip link add " + veth_ + "a type veth peer name " + veth_ + "b") ||
+        !Sh("ip link set " + veth_ + "b netns " + ns_) || !Sh("ip addr add " + root_ip_ + "/24 dev " + veth_ + "a") ||
+        !Sh("ip link set " + veth_ + "a up") || !Sh(in + "ip addr add " + inner_ip_ + "/24 dev " + veth_ + "b") ||
+        !Sh(in + "ip link set " + veth_ + "b up") || !Sh(in + "ip link set lo up"))
+      error_ = "could not set up the veth pair";
+  }
+  ~NetnsGuard() {
+    if (!made_) return;
+    Sh("ip netns del " + ns_);
+    Sh("ip link del " + veth_ + "a 2>/dev/null");  // normally gone with the namespace
+  }
+  const std::string& error() const { return error_; }
+  const std::string& ns() const { return ns_; }
+  const std::string& root_ip() const { return root_ip_; }
+
+ private:
+  static bool Sh(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()) == 0; }
+  std::string ns_, veth_, root_ip_, inner_ip_, error_;
+  bool made_ = false;
+};
+
+// Item 4 of issue 6: a worker on another "host" (a network namespace, UDP only: SHM would cross namespaces)
+// finds the learner and the coordinator through a Discovery Server and takes every task of a lockstep run.
+TEST(ServiceMultiHost, WorkerInOtherNetworkNamespaceJoinsThroughDiscoveryServer) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root to create network namespaces (ip netns add)";
+  if (access("/usr/bin/fast-discovery-server", X_OK) != 0)
+    GTEST_SKIP() << "no /usr/bin/fast-discovery-server (Debian: apt-get install fastdds-tools)";
+  NetnsGuard net;
+  if (!net.error().empty()) GTEST_SKIP() << "cannot create network namespaces here: " << net.error();
+  const std::string server = net.root_ip() + ":" + std::to_string(12000 + getpid() % 1000);
+  Subprocess discovery({"/usr/bin/fast-discovery-server", "-i", "0", "-l", net.root_ip(), "-p",
+                        server.substr(server.find(':') + 1)});
+  ServiceRun run;
+  run.domain = 182;
+  run.out = TempDir("multihost");
+  run.sets = {"dds.shm_transport=false"};
+  auto args = [&](const std::string& bin) {
+    std::vector<std::string> a = RoleArgs(run, bin);
+    a.insert(a.end(), {"--discovery-server", server});
+    return a;
+  };
+  Subprocess learner(args("lcerl-learner"));
+  std::vector<std::string> worker_args{"/usr/sbin/ip", "netns", "exec", net.ns()};
+  for (const std::string& a : args("lcerl-worker")) worker_args.push_back(a);
+  Subprocess worker(worker_args);
+  Subprocess coordinator(args("lcerl-coordinator"));
+  ASSERT_EQ(coordinator.Wait(), 0);
+  EXPECT_EQ(learner.Wait(), 0);
+  EXPECT_EQ(worker.Wait(), 0);
+  ExpectSameAsReference(run.out);
+  const std::string json = ReadFile(run.out + "/service.json");
+  const std::string key = "\"worker_results\":{";
+  const std::string results = json.substr(json.find(key) + key.size());
+  EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 1) << json;  // the one worker, in the namespace
+  EXPECT_EQ(results.find(":0"), std::string::npos) << json;
 }
 
 }  // namespace
