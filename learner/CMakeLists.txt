@@ -5,10 +5,6 @@ add_library(lcerl_learner STATIC
 target_link_libraries(lcerl_learner PUBLIC lcerl_episode lcerl_nn lcerl_env lcerl_config lcerl_io lcerl_rng lcerl_util Threads::Threads)
 target_compile_options(lcerl_learner PRIVATE -Wno-maybe-uninitialized)
 
-# Temporary: the trainer on its own until `lcerl train` calls TrainEmbedded.
-add_executable(lcerl-td3-train tools/lcerl_td3_train_main.cc)
-target_link_libraries(lcerl-td3-train PRIVATE lcerl_learner)
-
 # The role process (docs/architecture.md).
 add_library(lcerl_learner_service STATIC learner_service.cc)
 target_link_libraries(lcerl_learner_service PUBLIC lcerl_learner lcerl_dds)

@@ -3,6 +3,3 @@ add_library(lcerl_reference STATIC reference_runner.cc)
 target_link_libraries(lcerl_reference PUBLIC lcerl_coordinator lcerl_rollout_worker lcerl_learner lcerl_config
   lcerl_env lcerl_nn lcerl_io lcerl_util spdlog::spdlog)
 
-# Temporary: the reference run on its own until `lcerl train --runner reference` wires it in.
-add_executable(lcerl-reference lcerl_reference_main.cc)
-target_link_libraries(lcerl-reference PRIVATE lcerl_reference)
