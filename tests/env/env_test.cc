@@ -52,9 +52,9 @@ const SpecRow kSpecTable[] = {
     {"Swimmer-v4", 8, 10, 2, 1.0, 4, 0.04},       {"Walker2d-v4", 17, 18, 6, 1.0, 4, 0.008},
 };
 
-TEST(EnvRegistry, NamesAreTheSixV4Tasks) {
+TEST(EnvRegistry, NamesAreTheSixV4TasksThenTheMicrogrid) {
   EXPECT_EQ(RegisteredTaskNames(), (std::vector<std::string>{"Ant-v4", "HalfCheetah-v4", "Hopper-v4", "Humanoid-v4",
-                                                             "Swimmer-v4", "Walker2d-v4"}));
+                                                             "Swimmer-v4", "Walker2d-v4", "MEMG-v0"}));
   EXPECT_TRUE(IsRegisteredTask("Hopper-v4"));
   EXPECT_FALSE(IsRegisteredTask("Hopper-v3"));
 }
