@@ -1,4 +1,4 @@
-// CoordinatorService: the coordinator of the distributed service (docs/service.md), lockstep mode. Drives
+// CoordinatorService: the coordinator of the distributed service (docs/service.md). Lockstep mode drives
 // Algorithm 1 in the reference runner's order: a LearnerCommand per RL episode; after the late-start gate, each
 // generation's f_before, children (state samples and SGD children from the learner; MUTATE and EVALUATE tasks on
 // workers), archive insertion and clustering selection (generation_selection.h), ELITE tasks whose transitions the
@@ -8,7 +8,9 @@
 // most service.tasks_per_worker each; a worker silent for service.worker_lease_seconds is dead and its tasks are
 // re-issued (same task id), as are tasks a live worker never received (it holds none, finishes none, for two
 // heartbeats). Checks that the learner applied every elite's transitions exactly once; writes service.json
-// (learner counts, duplicates dropped, re-issues, results per worker). Publishes STOP on lcerl/control at the end.
+// (learner counts, duplicates dropped, re-issues, results per worker). Async mode: RUN_ASYNC, then generations back
+// to back on the learner's reported j, the latest actor as parent, at most one generation's elites unapplied by
+// the learner. Publishes STOP on lcerl/control at the end.
 // Thread safety: Run() once, from one thread; the DDS callbacks only record arrivals.
 #pragma once
 

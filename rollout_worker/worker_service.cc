@@ -123,12 +123,6 @@ Status WorkerService::Impl::Run() {
   uint64_t last_steps = 0;
   auto last = Clock::now();
   spdlog::info("worker {} ready: {} task slot(s) on {}", worker_id_, slots, config_.task().name());
-  // The first heartbeat (the coordinator's cue to assign tasks) waits until our task reader has matched a
-  // coordinator, plus one period for the coordinator's side of the match: a task written to a volatile topic
-  // before the writer matched this reader would be lost.
-  while (tasks_->matched_writers() == 0 && role_.SleepFor(std::chrono::milliseconds(50))) {
-  }
-  role_.SleepFor(std::chrono::milliseconds(500));
   do {
     std::lock_guard<std::mutex> lock(mu_);
     const auto now = Clock::now();

@@ -3,8 +3,8 @@
 // env instance, and answers each on lcerl/task_results; an ELITE task's transitions go to lcerl/transitions in
 // batches of service.transition_batch, before its result. Every draw comes from the stream the task names, so a
 // task gives the same result on any worker. Heartbeat on lcerl/status/worker twice a second (the coordinator's
-// liveliness signal; tasks_running counts tasks held, running or queued), from once our task reader has matched a
-// coordinator. Malformed or foreign tasks are dropped by the reader; a task that fails is answered ok=false.
+// liveliness signal; tasks_running counts tasks held, running or queued, from which the coordinator notices tasks
+// that never arrived). Malformed or foreign tasks are dropped by the reader; a task that fails is answered ok=false.
 // Test hook: with LCERL_TEST_WORKER_KILL_IN_ELITE in the environment the worker SIGKILLs itself in its first
 // ELITE task once the learner acknowledged the first transition batch (tests/service, worker death).
 // Thread safety: Run() once, from one thread; the DDS callbacks only enqueue.
