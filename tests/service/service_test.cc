@@ -77,6 +77,7 @@ struct ServiceRun {
   // Worker death: the first worker gets LCERL_TEST_WORKER_KILL_IN_ELITE (it SIGKILLs itself in its first ELITE
   // task, after the learner acknowledged its first transition batch); when it is gone, a late worker starts.
   bool kill_one = false;
+  mutable std::vector<pid_t> worker_pids;  // filled by RunService, in start order (the late joiner last)
 };
 
 std::vector<std::string> RoleArgs(const ServiceRun& run, const std::string& bin) {
@@ -95,12 +96,14 @@ int RunService(const ServiceRun& run) {
   for (int i = 0; i < run.workers; ++i) {
     if (run.kill_one && i == 0) setenv("LCERL_TEST_WORKER_KILL_IN_ELITE", "1", 1);
     pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker")));
+    run.worker_pids.push_back(pool.back()->pid());
     unsetenv("LCERL_TEST_WORKER_KILL_IN_ELITE");
   }
   Subprocess coordinator(RoleArgs(run, "lcerl-coordinator"));
   if (run.kill_one) {
     EXPECT_EQ(pool[0]->Wait(), 128 + SIGKILL);  // died in the middle of an EA generation (its first elite)
     pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker")));  // joins the running run
+    run.worker_pids.push_back(pool.back()->pid());
   }
   const int code = coordinator.Wait();
   // The coordinator's STOP ends the others with 0.
@@ -166,11 +169,19 @@ TEST(ServiceWorkers, KilledWorkerTasksReissuedExactlyOnceAndLateJoinerServes) {
   EXPECT_GT(JsonInt(json, "duplicates_dropped"), 0) << json;
   EXPECT_GT(JsonInt(json, "elite_transitions_expected"), 0) << json;
   EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
-  // Three workers served: the killed one (its MUTATE/EVALUATE results), the survivor, and the late joiner.
+  // Three workers were seen; the survivor and the late joiner both delivered results. (The killed worker may have
+  // finished nothing: it dies in its first elite, which can be its first task.)
   const std::string key = "\"worker_results\":{";
   const std::string results = json.substr(json.find(key) + key.size());
   EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 3) << json;
-  EXPECT_EQ(results.find(":0"), std::string::npos) << "a worker took no task: " << json;
+  ASSERT_EQ(run.worker_pids.size(), 3u);
+  for (size_t i : {1, 2}) {
+    const std::string id = "-" + std::to_string(run.worker_pids[i]) + "\":";  // worker ids are <host>-<pid>
+    const size_t at = results.find(id);
+    ASSERT_NE(at, std::string::npos) << "worker " << run.worker_pids[i] << " missing: " << json;
+    EXPECT_GT(std::stoll(results.substr(at + id.size())), 0) << (i == 1 ? "the survivor" : "the late joiner")
+                                                             << " took no task: " << json;
+  }
 }
 
 // Item 2 of issue 6: async mode (the learner trains on whatever has arrived at update_to_data_ratio, workers
