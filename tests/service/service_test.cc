@@ -10,11 +10,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "common/config/config.h"
+#include "common/dds/typed_topic.h"
 #include "deploy/reference/reference_runner.h"
 #include "tests/support/paths.h"
 #include "tests/support/subprocess.h"
@@ -80,13 +83,37 @@ struct ServiceRun {
   mutable std::vector<pid_t> worker_pids;  // filled by RunService, in start order (the late joiner last)
 };
 
+std::string RunId(const ServiceRun& run) {
+  return "service-test-" + std::to_string(getpid()) + "-" + std::to_string(run.domain);
+}
+
 std::vector<std::string> RoleArgs(const ServiceRun& run, const std::string& bin) {
-  const std::string run_id = "service-test-" + std::to_string(getpid()) + "-" + std::to_string(run.domain);
   std::vector<std::string> args{BinPath(bin), "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"),
-                                "--domain", std::to_string(run.domain), "--set", "run_id=" + run_id,
+                                "--domain", std::to_string(run.domain), "--set", "run_id=" + RunId(run),
                                 "--set", "output_dir=" + run.out, "--log-level", "warn"};
   for (const std::string& s : run.sets) args.insert(args.end(), {"--set", s});
   return args;
+}
+
+// Waits until `count` distinct workers of run_id have sent a heartbeat on lcerl/status/worker.
+bool WaitForWorkers(int domain, const std::string& run_id, size_t count) {
+  lcerl::dds::ParticipantOptions options;
+  options.domain = domain;
+  options.role = "test";
+  auto participant = lcerl::dds::Participant::Create(options);
+  if (!participant.ok()) return false;
+  std::mutex mu;
+  std::set<std::string> seen;
+  auto reader = lcerl::dds::TopicReader<lcerl::msg::WorkerStatus>::Create(
+      **participant, lcerl::dds::TopicId::kWorkerStatus, run_id, [&](const lcerl::msg::WorkerStatus& m) {
+        std::lock_guard<std::mutex> lock(mu);
+        seen.insert(m.worker_id());
+      });
+  if (!reader.ok()) return false;
+  return lcerl::dds::WaitUntil([&] {
+    std::lock_guard<std::mutex> lock(mu);
+    return seen.size() >= count;
+  }, std::chrono::seconds(60));
 }
 
 // Runs coordinator, learner and workers as separate processes; returns the coordinator's exit code.
@@ -99,11 +126,17 @@ int RunService(const ServiceRun& run) {
     run.worker_pids.push_back(pool.back()->pid());
     unsetenv("LCERL_TEST_WORKER_KILL_IN_ELITE");
   }
+  // The worker to be killed must be in the run before it starts, or the others may take every elite task.
+  if (run.kill_one) EXPECT_TRUE(WaitForWorkers(run.domain, RunId(run), pool.size())) << "workers did not start";
   Subprocess coordinator(RoleArgs(run, "lcerl-coordinator"));
   if (run.kill_one) {
-    EXPECT_EQ(pool[0]->Wait(), 128 + SIGKILL);  // died in the middle of an EA generation (its first elite)
-    pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker")));  // joins the running run
-    run.worker_pids.push_back(pool.back()->pid());
+    const int killed = pool[0]->Wait();
+    EXPECT_EQ(killed, 128 + SIGKILL) << "the worker to be killed was not (it ran no elite task)";
+    // A late joiner only makes sense while the run goes on: after a clean exit the run is over.
+    if (killed == 128 + SIGKILL) {
+      pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker")));  // joins the running run
+      run.worker_pids.push_back(pool.back()->pid());
+    }
   }
   const int code = coordinator.Wait();
   // The coordinator's STOP ends the others with 0.
