@@ -22,7 +22,8 @@ int RunMemgSplitEval(const MemgEvalArgs& a) {
   if (!a.task.empty() && a.task != kMemgTaskName)
     return UsageError(cmd, Status::InvalidArgument("--split/--baseline: only MEMG-v0 has splits, task is " + a.task));
   if (a.split != "test")
-    return UsageError(cmd, Status::InvalidArgument("--split must be test (MEMG-v0's held-out days), got '" + a.split + "'"));
+    return UsageError(cmd,
+                      Status::InvalidArgument("--split must be test (MEMG-v0's held-out days), got '" + a.split + "'"));
   if (a.actor_path.empty() == a.baseline.empty())
     return UsageError(cmd, Status::InvalidArgument("give exactly one of --actor FILE and --baseline rule"));
   if (!a.baseline.empty() && a.baseline != "rule")
@@ -44,10 +45,10 @@ int RunMemgSplitEval(const MemgEvalArgs& a) {
     auto actor = nn::LoadActor(a.actor_path);
     if (!actor.ok()) return spdlog::error("{}", actor.status().ToString()), 1;
     if (actor->shape.input_dim() != kObsDim || actor->shape.output_dim() != kActionDim)
-      return UsageError(cmd, Status::InvalidArgument(a.actor_path + ": actor is " +
-                                                     std::to_string(actor->shape.input_dim()) + " -> " +
-                                                     std::to_string(actor->shape.output_dim()) + ", MEMG-v0 needs " +
-                                                     std::to_string(kObsDim) + " -> " + std::to_string(kActionDim)));
+      return UsageError(
+          cmd, Status::InvalidArgument(a.actor_path + ": actor is " + std::to_string(actor->shape.input_dim()) +
+                                       " -> " + std::to_string(actor->shape.output_dim()) + ", MEMG-v0 needs " +
+                                       std::to_string(kObsDim) + " -> " + std::to_string(kActionDim)));
     nn::Mlp<float> mlp(actor->shape, 1);
     totals = EvaluateTestSplit(e, [&](const float* obs, float* action) {
       const float* out = mlp.Forward(actor->params.data(), obs, 1, kObsDim);
@@ -62,7 +63,8 @@ int RunMemgSplitEval(const MemgEvalArgs& a) {
     if (ec) return spdlog::error("{}: cannot create: {}", a.out_dir, ec.message()), 1;
     const std::string csv = a.out_dir + "/memg_test_days.csv", svg = a.out_dir + "/memg_test_cost.svg";
     if (Status s = WriteDayCsv(totals, csv); !s.ok()) return spdlog::error("{}", s.ToString()), 1;
-    std::vector<std::pair<std::string, const SplitTotals*>> series = {{a.actor_path.empty() ? "rule-based" : "actor", &totals}};
+    std::vector<std::pair<std::string, const SplitTotals*>> series = {
+        {a.actor_path.empty() ? "rule-based" : "actor", &totals}};
     if (!a.actor_path.empty()) series.push_back({"rule-based", &rule});
     if (Status s = WriteCumulativeCostSvg(series, svg); !s.ok()) return spdlog::error("{}", s.ToString()), 1;
     json.pop_back();  // the closing brace: add where the files are

@@ -14,9 +14,9 @@ struct MemgEvalArgs {
   std::string baseline;     // "rule" or empty
   std::string config_path;  // the run's config.pbtxt (task.memg options the actor was trained with); may be empty
   std::vector<std::string> overrides;  // --set a.b.c=VALUE
-  std::string task;         // must be MEMG-v0 if given
-  std::string split;        // "test" (the only split)
-  std::string out_dir;      // empty: JSON on stdout only
+  std::string task;                    // must be MEMG-v0 if given
+  std::string split;                   // "test" (the only split)
+  std::string out_dir;                 // empty: JSON on stdout only
 };
 
 // Exit code: 0 ok, 2 bad usage or config, 1 failure at run time (as every lcerl command).

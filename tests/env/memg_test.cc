@@ -194,9 +194,10 @@ TEST(MemgEnv, ProjectionAtBothBounds) {
 TEST(MemgEnv, CostAndCarbonOfHandMadeHours) {
   // Hour 0: PV 0.25 * 2000 = 500 kW, load 3000 kW, heat 1000 kW, buy 0.10, sell 0.05, grid CO2 0.5.
   // Hour 1: PV 2000 kW, load 500 kW, no heat, buy 0.06, sell 0.03.
-  std::string text = "timestamp,pv_norm,elec_load_kw,heat_load_kw,price_buy,price_sell,grid_co2\n"
-                     "2023-06-01 00:00,0.25,3000,1000,0.10,0.05,0.5\n"
-                     "2023-06-01 01:00,1,500,0,0.06,0.03,0.5\n";
+  std::string text =
+      "timestamp,pv_norm,elec_load_kw,heat_load_kw,price_buy,price_sell,grid_co2\n"
+      "2023-06-01 00:00,0.25,3000,1000,0.10,0.05,0.5\n"
+      "2023-06-01 01:00,1,500,0,0.06,0.03,0.5\n";
   for (int h = 2; h < 48; ++h) {
     char line[96];
     std::snprintf(line, sizeof line, "2023-06-%02d %02d:00,0,1000,500,0.1,0.05,0.5\n", 1 + h / 24, h % 24);
@@ -285,8 +286,8 @@ TEST(MemgData, CsvLoaderAcceptsGoodFiles) {
           [] {
             std::string rows;
             for (int h = 0; h < 24; ++h)
-              rows += "0.05,x,0.1,700,1200,0," + std::string("2023-01-01T") + (h < 10 ? "0" : "") +
-                      std::to_string(h) + ":00:00\r\n";
+              rows += "0.05,x,0.1,700,1200,0," + std::string("2023-01-01T") + (h < 10 ? "0" : "") + std::to_string(h) +
+                      ":00:00\r\n";
             return rows;
           }(),
       "y.csv");

@@ -43,10 +43,14 @@ void RuleBasedAction(const MemgEnv& env, double* action) {
   // Battery: charge when power is cheapest or PV is left over, discharge (without exporting) at the peak.
   const double residual = net_elec - chp;
   double battery = 0.0;
-  if (cheap) battery = p.battery.power_kw;
-  else if (residual < 0) battery = -residual;
-  else if (peak) battery = -residual;
-  battery = ProjectStoragePower(p.battery, env.battery_soc(), std::clamp(battery, -p.battery.power_kw, p.battery.power_kw));
+  if (cheap)
+    battery = p.battery.power_kw;
+  else if (residual < 0)
+    battery = -residual;
+  else if (peak)
+    battery = -residual;
+  battery =
+      ProjectStoragePower(p.battery, env.battery_soc(), std::clamp(battery, -p.battery.power_kw, p.battery.power_kw));
 
   action[0] = ToAction(chp, 0.0, p.chp_max_kw);
   action[1] = ToAction(boiler, 0.0, p.boiler_max_kw);

@@ -25,7 +25,8 @@ std::vector<std::string_view> SplitFields(std::string_view line) {
   size_t start = 0;
   for (;;) {
     size_t comma = line.find(',', start);
-    fields.push_back(Trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    fields.push_back(
+        Trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
     if (comma == std::string_view::npos) return fields;
     start = comma + 1;
   }
@@ -109,12 +110,12 @@ StatusOr<MemgSeries> ParseMemgCsv(std::string_view text, const std::string& sour
     for (size_t i = 0; i < header.size(); ++i)
       if (header[i] == kCsvColumns[c]) column[c] = static_cast<int>(i);
     if (column[c] < 0 && c < 6)
-      return Status::InvalidArgument(source + ":1: missing column '" + kCsvColumns[c] + "' (header: " +
-                                     std::string(Trim(lines[0])) + ")");
+      return Status::InvalidArgument(source + ":1: missing column '" + kCsvColumns[c] +
+                                     "' (header: " + std::string(Trim(lines[0])) + ")");
   }
   const bool has_co2 = column[6] >= 0;
-  std::vector<double>* series[7] = {nullptr,          &out.pv_norm,    &out.elec_load_kw, &out.heat_load_kw,
-                                    &out.price_buy,   &out.price_sell, &out.grid_co2};
+  std::vector<double>* series[7] = {nullptr,        &out.pv_norm,    &out.elec_load_kw, &out.heat_load_kw,
+                                    &out.price_buy, &out.price_sell, &out.grid_co2};
 
   int64_t first_hour = 0, previous_hour = 0;
   std::string previous_stamp;
@@ -137,8 +138,8 @@ StatusOr<MemgSeries> ParseMemgCsv(std::string_view text, const std::string& sour
                                        std::string(stamp) + "'), so that episodes are calendar days");
       first_hour = hour;
     } else if (hour != previous_hour + 1) {
-      return Status::InvalidArgument(where + "column 'timestamp': " + std::string(stamp) +
-                                     " is not one hour after " + previous_stamp + " (a gap or a duplicate)");
+      return Status::InvalidArgument(where + "column 'timestamp': " + std::string(stamp) + " is not one hour after " +
+                                     previous_stamp + " (a gap or a duplicate)");
     }
     previous_hour = hour;
     previous_stamp = std::string(stamp);
@@ -232,16 +233,18 @@ StatusOr<std::shared_ptr<const MemgSeries>> LoadMemgData(const MemgParams& p) {
 
 StatusOr<DaySplit> MakeDaySplit(int days_in_data, int train_days, int test_days) {
   if (train_days <= 0 || test_days <= 0)
-    return Status::InvalidArgument("train_days and test_days must be > 0, got " + std::to_string(train_days) +
-                                   " and " + std::to_string(test_days));
+    return Status::InvalidArgument("train_days and test_days must be > 0, got " + std::to_string(train_days) + " and " +
+                                   std::to_string(test_days));
   const int64_t n = static_cast<int64_t>(train_days) + test_days;
   if (n > days_in_data)
     return Status::InvalidArgument("train_days + test_days = " + std::to_string(n) + " but the data has only " +
                                    std::to_string(days_in_data) + " days");
   DaySplit split;
   for (int64_t d = 0; d < n; ++d) {
-    if ((d + 1) * test_days / n > d * test_days / n) split.test.push_back(static_cast<int>(d));
-    else split.train.push_back(static_cast<int>(d));
+    if ((d + 1) * test_days / n > d * test_days / n)
+      split.test.push_back(static_cast<int>(d));
+    else
+      split.train.push_back(static_cast<int>(d));
   }
   return split;
 }

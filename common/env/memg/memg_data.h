@@ -20,14 +20,14 @@ inline constexpr const char* kCsvColumns[] = {"timestamp", "pv_norm",    "elec_l
 
 // Hour t of the data is t = 24 * day + hour; every vector has 24 * days() entries (grid_co2: or none).
 struct MemgSeries {
-  std::vector<std::string> dates;     // [days] "YYYY-MM-DD" of each day
-  std::vector<double> pv_norm;        // PV available per kW of capacity, in [0, 1]
-  std::vector<double> elec_load_kw;   // >= 0
-  std::vector<double> heat_load_kw;   // >= 0
-  std::vector<double> price_buy;      // $/kWh
-  std::vector<double> price_sell;     // $/kWh
-  std::vector<double> grid_co2;       // kg/kWh, >= 0; empty = MemgParams::grid_co2_kg_per_kwh every hour
-  std::string source;                 // "synthetic (seed 0)" or the CSV's path
+  std::vector<std::string> dates;    // [days] "YYYY-MM-DD" of each day
+  std::vector<double> pv_norm;       // PV available per kW of capacity, in [0, 1]
+  std::vector<double> elec_load_kw;  // >= 0
+  std::vector<double> heat_load_kw;  // >= 0
+  std::vector<double> price_buy;     // $/kWh
+  std::vector<double> price_sell;    // $/kWh
+  std::vector<double> grid_co2;      // kg/kWh, >= 0; empty = MemgParams::grid_co2_kg_per_kwh every hour
+  std::string source;                // "synthetic (seed 0)" or the CSV's path
 
   int days() const { return static_cast<int>(dates.size()); }
 };

@@ -58,8 +58,8 @@ MemgEnv::MemgEnv(const MemgParams& p, std::shared_ptr<const MemgSeries> data, Da
   elec_scale_ = std::max(1.0, MaxOf(data_->elec_load_kw));
   heat_scale_ = std::max(1.0, MaxOf(data_->heat_load_kw));
   price_scale_ = std::max(1e-9, MaxOf(data_->price_buy));
-  co2_scale_ = data_->grid_co2.empty() ? std::max(1e-9, params_.grid_co2_kg_per_kwh)
-                                       : std::max(1e-9, MaxOf(data_->grid_co2));
+  co2_scale_ =
+      data_->grid_co2.empty() ? std::max(1e-9, params_.grid_co2_kg_per_kwh) : std::max(1e-9, MaxOf(data_->grid_co2));
 }
 
 size_t MemgEnv::Index(int hour) const {
@@ -131,8 +131,7 @@ StepResult MemgEnv::Step(const double* action, double* obs) {
   s.thermal_discharge_kw = std::max(-thermal_kw, 0.0);
 
   // The grid closes the electric balance within its limits; what the limits cut is unmet (spec "Grid").
-  const double grid_needed =
-      s.elec_load_kw + s.battery_charge_kw - s.battery_discharge_kw - s.pv_kw - s.chp_kw;
+  const double grid_needed = s.elec_load_kw + s.battery_charge_kw - s.battery_discharge_kw - s.pv_kw - s.chp_kw;
   s.grid_kw = std::clamp(grid_needed, -p.grid_export_max_kw, p.grid_import_max_kw);
   s.electricity_shortfall_kwh = std::max(grid_needed - p.grid_import_max_kw, 0.0);
   s.electricity_spill_kwh = std::max(-p.grid_export_max_kw - grid_needed, 0.0);

@@ -27,14 +27,14 @@ struct MemgStepInfo {
   double chp_kw = 0, chp_heat_kw = 0, boiler_heat_kw = 0;
   double battery_charge_kw = 0, battery_discharge_kw = 0;  // at the store's terminals
   double thermal_charge_kw = 0, thermal_discharge_kw = 0;
-  double grid_kw = 0;                  // + import, - export, within the limits
+  double grid_kw = 0;                    // + import, - export, within the limits
   double electricity_shortfall_kwh = 0;  // demand the import limit left unserved
   double electricity_spill_kwh = 0;      // surplus the export limit could not take
   double unmet_heat_kwh = 0;
   double dumped_heat_kwh = 0;
-  double gas_kwh = 0;                  // G = P_chp / eta_e + H_gb / eta_gb
-  double cost_usd = 0;                 // spec C_t
-  double carbon_kg = 0;                // spec E_t
+  double gas_kwh = 0;                       // G = P_chp / eta_e + H_gb / eta_gb
+  double cost_usd = 0;                      // spec C_t
+  double carbon_kg = 0;                     // spec E_t
   double battery_soc = 0, thermal_soc = 0;  // after the hour
 
   double unmet_electricity_kwh() const { return electricity_shortfall_kwh + electricity_spill_kwh; }

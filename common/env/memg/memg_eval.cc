@@ -27,10 +27,14 @@ std::string JsonString(const std::string& s) {
 std::string XmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -83,7 +87,9 @@ SplitTotals EvaluateDays(MemgEnv& env, const std::vector<int>& days, const Polic
   return totals;
 }
 
-SplitTotals EvaluateTestSplit(MemgEnv& env, const Policy& policy) { return EvaluateDays(env, env.split().test, policy); }
+SplitTotals EvaluateTestSplit(MemgEnv& env, const Policy& policy) {
+  return EvaluateDays(env, env.split().test, policy);
+}
 
 Status WriteDayCsv(const SplitTotals& totals, const std::string& path) {
   std::ofstream out(path);
@@ -119,10 +125,11 @@ Status WriteCumulativeCostSvg(const std::vector<std::pair<std::string, const Spl
   auto x_of = [&](double day) { return kLeft + (kWidth - kLeft - kRight) * day / static_cast<double>(days); };
   auto y_of = [&](double v) { return kHeight - kBottom - (kHeight - kTop - kBottom) * v / y_max; };
 
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + Num(kWidth) + "\" height=\"" +
-                    Num(kHeight) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + Num(kWidth) + "\" height=\"" + Num(kHeight) +
+                    "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg += "<text x=\"" + Num(kWidth / 2) + "\" y=\"18\" text-anchor=\"middle\" font-size=\"14\">"
+  svg += "<text x=\"" + Num(kWidth / 2) +
+         "\" y=\"18\" text-anchor=\"middle\" font-size=\"14\">"
          "MEMG-v0 test split: cumulative cost</text>\n";
   for (double v = 0; v <= y_max + 1e-9 * y_max; v += y_step) {
     const std::string y = Num(y_of(v));
@@ -130,8 +137,8 @@ Status WriteCumulativeCostSvg(const std::vector<std::pair<std::string, const Spl
            "\" stroke=\"#ddd\"/>\n";
     char label[32];
     std::snprintf(label, sizeof label, "%g", v);
-    svg += "<text x=\"" + Num(kLeft - 6) + "\" y=\"" + Num(y_of(v) + 4) + "\" text-anchor=\"end\">" + label +
-           "</text>\n";
+    svg +=
+        "<text x=\"" + Num(kLeft - 6) + "\" y=\"" + Num(y_of(v) + 4) + "\" text-anchor=\"end\">" + label + "</text>\n";
   }
   for (double d = 0; d <= static_cast<double>(days) + 1e-9; d += x_step) {
     char label[32];

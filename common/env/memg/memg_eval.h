@@ -21,7 +21,7 @@ struct DayTotals {
   int data_day = 0;  // index into the data's days
   std::string date;
   double cost_usd = 0, carbon_kg = 0, unmet_electricity_kwh = 0, unmet_heat_kwh = 0;
-  double episode_return = 0;               // the reward summed over the day
+  double episode_return = 0;  // the reward summed over the day
   double battery_soc_end = 0, thermal_soc_end = 0;
 };
 

@@ -10,11 +10,11 @@ class Check {
   void Require(bool ok, const std::string& what) {
     if (!ok && first_.empty()) first_ = what;
   }
-  void NonNegative(double v, const char* name) { Require(v >= 0 && std::isfinite(v), std::string(name) + " must be >= 0"); }
-  void Positive(double v, const char* name) { Require(v > 0 && std::isfinite(v), std::string(name) + " must be > 0"); }
-  void Fraction(double v, const char* name) {
-    Require(v > 0 && v <= 1, std::string(name) + " must be in (0, 1]");
+  void NonNegative(double v, const char* name) {
+    Require(v >= 0 && std::isfinite(v), std::string(name) + " must be >= 0");
   }
+  void Positive(double v, const char* name) { Require(v > 0 && std::isfinite(v), std::string(name) + " must be > 0"); }
+  void Fraction(double v, const char* name) { Require(v > 0 && v <= 1, std::string(name) + " must be in (0, 1]"); }
   void Storage(const StorageParams& s, const std::string& name) {
     Positive(s.capacity_kwh, (name + "_capacity_kwh").c_str());
     Positive(s.power_kw, (name + "_power_kw").c_str());
@@ -60,8 +60,8 @@ Status ValidateMemgParams(const MemgParams& p) {
   c.NonNegative(p.battery_wear_cost, "battery_wear_cost");
   bool bands_ok = p.tariff_bands.size() == static_cast<size_t>(kHoursPerDay);
   for (char b : p.tariff_bands) bands_ok = bands_ok && (b == 'O' || b == 'S' || b == 'P');
-  c.Require(bands_ok, "tariff_bands must be 24 letters O (off-peak), S (shoulder) or P (peak), got '" +
-                          p.tariff_bands + "'");
+  c.Require(bands_ok,
+            "tariff_bands must be 24 letters O (off-peak), S (shoulder) or P (peak), got '" + p.tariff_bands + "'");
   c.NonNegative(p.price_offpeak, "price_offpeak");
   c.NonNegative(p.price_shoulder, "price_shoulder");
   c.NonNegative(p.price_peak, "price_peak");
