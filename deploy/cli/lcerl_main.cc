@@ -171,7 +171,8 @@ int Main(int argc, char** argv) {
       "usage: lcerl train --config FILE [--set a.b=V ...] [--out DIR] [--workers N] [--runner service|reference]\n"
       "       lcerl config print --config FILE [--set a.b=V ...]\n"
       "       lcerl eval --actor FILE --task T --episodes E [--seed S]\n"
-      "       lcerl eval --actor FILE|--baseline rule --task MEMG-v0 --split test [--config RUN/config.pbtxt] [--out DIR]\n"
+      "       lcerl eval --actor FILE|--baseline rule --task MEMG-v0 --split test [--config RUN/config.pbtxt]\n"
+      "                  [--out DIR]\n"
       "       lcerl report DIR... [--out DIR]\n"
       "LCERL (late-start clustering evolutionary RL) and its TD3/DDPG baselines. --help on each command.\n";
   if (argc < 2) return std::fprintf(stderr, "%s", usage), 2;
