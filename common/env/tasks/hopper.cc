@@ -1,8 +1,7 @@
 // Hopper-v4: planar one-legged hopper (gymnasium/envs/mujoco/hopper_v4.py).
-#include <algorithm>
 #include <limits>
 
-#include "common/env/mujoco_env.h"
+#include "common/env/tasks/planar_legged.h"
 
 namespace lcerl::env {
 namespace {
@@ -26,15 +25,11 @@ const TaskParams kDefaults = {
                         kOptHealthyReward | kOptHealthyZ | kOptHealthyState | kOptHealthyAngle,
 };
 
-class Hopper final : public MujocoEnv {
+class Hopper final : public PlanarLeggedEnv {
  public:
-  Hopper(SharedModel model, const TaskParams& p, int obs_dim) : MujocoEnv(std::move(model), p, obs_dim, false) {}
+  using PlanarLeggedEnv::PlanarLeggedEnv;
 
  private:
-  void ForwardPosition(double xy[2]) const override {
-    xy[0] = data_->qpos[0];
-    xy[1] = 0.0;
-  }
   bool IsHealthy() const override {
     // Every bound is strict. The state checked is state_vector()[2:] = qpos[2:] then all of qvel.
     const Range s = params_.healthy_state_range;
@@ -42,26 +37,17 @@ class Hopper final : public MujocoEnv {
       if (!(s.low < data_->qpos[i] && data_->qpos[i] < s.high)) return false;
     for (int i = 0; i < model_->nv; ++i)
       if (!(s.low < data_->qvel[i] && data_->qvel[i] < s.high)) return false;
-    const double z = data_->qpos[1], angle = data_->qpos[2];
-    const Range zr = params_.healthy_z_range, ar = params_.healthy_angle_range;
-    return zr.low < z && z < zr.high && ar.low < angle && angle < ar.high;
-  }
-  void WriteObservation(double* obs) const override {
-    const int skip = params_.exclude_current_positions ? 1 : 0;
-    for (int i = skip; i < model_->nq; ++i) *obs++ = data_->qpos[i];
-    for (int i = 0; i < model_->nv; ++i) *obs++ = std::clamp(data_->qvel[i], -10.0, 10.0);
+    return IsUpright();
   }
 };
 
-int ObsDim(const mjModel& m, const TaskParams& p) { return m.nq - (p.exclude_current_positions ? 1 : 0) + m.nv; }
-
 std::unique_ptr<MujocoEnv> Make(SharedModel model, const TaskParams& p) {
-  int dim = ObsDim(*model, p);
+  const int dim = PlanarLeggedEnv::ObsDim(*model, p);  // before model is moved from
   return std::make_unique<Hopper>(std::move(model), p, dim);
 }
 
 }  // namespace
 
-const TaskDefinition kHopperTask = {&kDefaults, &ObsDim, &Make};
+const TaskDefinition kHopperTask = {&kDefaults, &PlanarLeggedEnv::ObsDim, &Make};
 
 }  // namespace lcerl::env

@@ -1,7 +1,5 @@
 // Walker2d-v4: planar biped (gymnasium/envs/mujoco/walker2d_v4.py).
-#include <algorithm>
-
-#include "common/env/mujoco_env.h"
+#include "common/env/tasks/planar_legged.h"
 
 namespace lcerl::env {
 namespace {
@@ -24,36 +22,21 @@ const TaskParams kDefaults = {
                         kOptHealthyReward | kOptHealthyZ | kOptHealthyAngle,
 };
 
-class Walker2d final : public MujocoEnv {
+class Walker2d final : public PlanarLeggedEnv {
  public:
-  Walker2d(SharedModel model, const TaskParams& p, int obs_dim) : MujocoEnv(std::move(model), p, obs_dim, false) {}
+  using PlanarLeggedEnv::PlanarLeggedEnv;
 
  private:
-  void ForwardPosition(double xy[2]) const override {
-    xy[0] = data_->qpos[0];
-    xy[1] = 0.0;
-  }
-  bool IsHealthy() const override {  // both bounds strict; no finiteness or state-range check in v4
-    const double z = data_->qpos[1], angle = data_->qpos[2];
-    const Range zr = params_.healthy_z_range, ar = params_.healthy_angle_range;
-    return zr.low < z && z < zr.high && ar.low < angle && angle < ar.high;
-  }
-  void WriteObservation(double* obs) const override {
-    const int skip = params_.exclude_current_positions ? 1 : 0;
-    for (int i = skip; i < model_->nq; ++i) *obs++ = data_->qpos[i];
-    for (int i = 0; i < model_->nv; ++i) *obs++ = std::clamp(data_->qvel[i], -10.0, 10.0);
-  }
+  bool IsHealthy() const override { return IsUpright(); }  // no finiteness or state-range check in v4
 };
 
-int ObsDim(const mjModel& m, const TaskParams& p) { return m.nq - (p.exclude_current_positions ? 1 : 0) + m.nv; }
-
 std::unique_ptr<MujocoEnv> Make(SharedModel model, const TaskParams& p) {
-  int dim = ObsDim(*model, p);
+  const int dim = PlanarLeggedEnv::ObsDim(*model, p);  // before model is moved from
   return std::make_unique<Walker2d>(std::move(model), p, dim);
 }
 
 }  // namespace
 
-const TaskDefinition kWalker2dTask = {&kDefaults, &ObsDim, &Make};
+const TaskDefinition kWalker2dTask = {&kDefaults, &PlanarLeggedEnv::ObsDim, &Make};
 
 }  // namespace lcerl::env
