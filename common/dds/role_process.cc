@@ -22,8 +22,7 @@ std::unique_ptr<RoleProcess> RoleProcess::Start(const std::string& role, const s
   ArgParser parser(program, summary);
   config_flags.AddTo(parser);
   AddCommonFlags(parser, &common);
-  if (Status s = parser.Parse(argc, argv); !s.ok()) return *exit_code = UsageError(program, s), nullptr;
-  if (parser.help_requested()) return std::printf("%s", parser.Help().c_str()), *exit_code = 0, nullptr;
+  if (auto code = ParseCommandLine(parser, program, argc, argv)) return *exit_code = *code, nullptr;
   auto config = config_flags.Load();
   if (!config.ok()) return *exit_code = UsageError(program, config.status()), nullptr;
   if (Status s = InitLogging(role, common.log_level); !s.ok()) return *exit_code = UsageError(program, s), nullptr;

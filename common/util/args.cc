@@ -130,6 +130,16 @@ void AddCommonFlags(ArgParser& parser, CommonFlags* flags) {
   parser.AddString("log-level", &flags->log_level, "trace|debug|info|warn|error");
 }
 
+std::optional<int> ParseCommandLine(ArgParser& parser, const std::string& program, int argc, char** argv,
+                                    int first) {
+  if (Status s = parser.Parse(argc, argv, first); !s.ok()) return UsageError(program, s);
+  if (parser.help_requested()) {
+    std::fputs(parser.Help().c_str(), stdout);
+    return 0;
+  }
+  return std::nullopt;
+}
+
 int UsageError(const std::string& program, const Status& status) {
   std::fprintf(stderr, "%s: %s\n(see %s --help)\n", program.c_str(), status.message().c_str(), program.c_str());
   return 2;

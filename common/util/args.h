@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,5 +65,10 @@ void AddCommonFlags(ArgParser& parser, CommonFlags* flags);
 
 // Prints "<program>: <message>\n(see --help)" to stderr and returns 2, the exit code for bad usage.
 int UsageError(const std::string& program, const Status& status);
+
+// The start of every command: parses argv[first..argc) and returns the exit code when the command ends here
+// (0 after printing --help to stdout, 2 after a usage error on stderr), or nullopt to go on.
+std::optional<int> ParseCommandLine(ArgParser& parser, const std::string& program, int argc, char** argv,
+                                    int first = 1);
 
 }  // namespace lcerl

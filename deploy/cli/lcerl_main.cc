@@ -28,8 +28,7 @@ int ConfigPrint(int argc, char** argv) {
   ConfigFlags cf;
   ArgParser p("lcerl config print", "Prints the effective run configuration with every default filled in.");
   cf.AddTo(p);
-  if (Status s = p.Parse(argc, argv, 3); !s.ok()) return UsageError("lcerl config print", s);
-  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (auto exit_code = ParseCommandLine(p, "lcerl config print", argc, argv, 3)) return *exit_code;
   auto config = cf.Load();
   if (!config.ok()) return UsageError("lcerl config print", config.status());
   std::printf("%s", config::EffectiveConfigText(*config).c_str());
@@ -56,8 +55,7 @@ int Train(int argc, char** argv) {
   p.AddString("runner", &runner, "service|reference (default: service for LCERL, reference for TD3/DDPG)");
   p.AddString("resume", &resume, "continue the run in this directory from its last checkpoint");
   p.AddString("bin-dir", &bin_dir, "where lcerl-coordinator, -learner and -worker are (default: next to lcerl)");
-  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl train", s);
-  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (auto exit_code = ParseCommandLine(p, "lcerl train", argc, argv, 2)) return *exit_code;
   if (Status s = InitLogging("train", common.log_level); !s.ok()) return UsageError("lcerl train", s);
   std::vector<std::string> extra;
   if (workers >= 0) extra.push_back("service.workers=" + std::to_string(workers));
@@ -127,8 +125,7 @@ int Eval(int argc, char** argv) {
   p.AddRepeated("set", &memg.overrides, "with --split: override one config field, a.b.c=VALUE");
   p.AddString("out", &memg.out_dir, "with --split: write the per-day CSV and cumulative-cost SVG here");
   p.AddString("baseline", &memg.baseline, "with --split, instead of --actor: rule (the rule-based dispatcher)");
-  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl eval", s);
-  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (auto exit_code = ParseCommandLine(p, "lcerl eval", argc, argv, 2)) return *exit_code;
   if (!split.empty() || !memg.baseline.empty()) {
     memg.actor_path = actor_path;
     memg.task = task;

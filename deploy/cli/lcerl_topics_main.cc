@@ -46,8 +46,7 @@ int RunList(int argc, char** argv) {
   p.AddDouble("seconds", &seconds, "how long to listen to discovery before printing");
   p.AddBool("json", &json, "JSON lines instead of a table");
   p.AddBool("watch", &watch, "print again every --seconds until Ctrl-C");
-  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl-topics list", s);
-  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (auto exit_code = ParseCommandLine(p, "lcerl-topics list", argc, argv, 2)) return *exit_code;
   if (Status s = InitLogging("topics", flags.log_level); !s.ok()) return UsageError("lcerl-topics list", s);
   auto monitor = dds::TopicMonitor::Create(OptionsFrom(flags));
   if (!monitor.ok()) return spdlog::error("{}", monitor.status().message()), 1;
@@ -92,8 +91,7 @@ int RunHz(int argc, char** argv) {
   p.AddDouble("seconds", &seconds, "stop after this many seconds (0 = until Ctrl-C)");
   p.AddDouble("wait", &wait, "seconds to wait for a writer of the topic");
   p.AddBool("json", &json, "JSON lines");
-  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl-topics hz", s);
-  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (auto exit_code = ParseCommandLine(p, "lcerl-topics hz", argc, argv, 2)) return *exit_code;
   if (window <= 0) return UsageError("lcerl-topics hz", Status::InvalidArgument("--window must be > 0"));
   if (Status s = InitLogging("topics", flags.log_level); !s.ok()) return UsageError("lcerl-topics hz", s);
   auto monitor = dds::TopicMonitor::Create(OptionsFrom(flags));
@@ -138,8 +136,7 @@ int RunEcho(int argc, char** argv) {
   p.AddInt("count", &count, "stop after this many samples (0 = until Ctrl-C)");
   p.AddBool("full", &full, "print arrays in full");
   p.AddDouble("wait", &wait, "seconds to wait for a writer of the topic");
-  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl-topics echo", s);
-  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (auto exit_code = ParseCommandLine(p, "lcerl-topics echo", argc, argv, 2)) return *exit_code;
   if (Status s = InitLogging("topics", flags.log_level); !s.ok()) return UsageError("lcerl-topics echo", s);
   auto monitor = dds::TopicMonitor::Create(OptionsFrom(flags));
   if (!monitor.ok()) return spdlog::error("{}", monitor.status().message()), 1;
@@ -200,8 +197,7 @@ int RunDemoPublish(int argc, char** argv) {
   p.AddInt("batch", &batch, "transitions per TransitionBatch");
   p.AddInt("wait-readers", &wait_readers, "before publishing, wait until each writer has this many readers");
   p.AddDouble("wait-readers-seconds", &wait_readers_s, "give up waiting for readers after this long (0 = 30 s)");
-  if (Status s = p.Parse(argc, argv, 2); !s.ok()) return UsageError("lcerl-topics demo-publish", s);
-  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (auto exit_code = ParseCommandLine(p, "lcerl-topics demo-publish", argc, argv, 2)) return *exit_code;
   if (batch <= 0 || batch > 4096)
     return UsageError("lcerl-topics demo-publish", Status::InvalidArgument("--batch must be in [1, 4096]"));
   if (Status s = InitLogging("demo", flags.log_level); !s.ok()) return UsageError("lcerl-topics demo-publish", s);

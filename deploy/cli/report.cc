@@ -293,8 +293,7 @@ int RunReportCommand(int argc, char** argv) {
       dir_args.push_back(arg);
     }
   }
-  if (Status s = p.Parse(static_cast<int>(flags.size()), flags.data(), 2); !s.ok()) return UsageError(kProgram, s);
-  if (p.help_requested()) return std::printf("%s", p.Help().c_str()), 0;
+  if (auto exit_code = ParseCommandLine(p, kProgram, static_cast<int>(flags.size()), flags.data(), 2)) return *exit_code;
   if (dir_args.empty()) return UsageError(kProgram, Status::InvalidArgument("no run directory given"));
 
   std::vector<Run> runs;

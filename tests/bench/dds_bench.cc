@@ -433,11 +433,7 @@ int RunDdsWeightsBench(int argc, char** argv) {
   parser.AddInt("reps", &common.reps, "repetitions; the median of each figure is reported");
   parser.AddInt("domain", &common.domain, "DDS domain (non-default, not shared with tests)");
   parser.AddBool("json", &common.json, "one JSON object on stdout");
-  if (Status s = parser.Parse(argc, argv); !s.ok()) return UsageError(program, s);
-  if (parser.help_requested()) {
-    std::fputs(parser.Help().c_str(), stdout);
-    return 0;
-  }
+  if (auto exit_code = ParseCommandLine(parser, program, argc, argv)) return *exit_code;
   if (subscribers < 1 || samples < 1 || warmup < 0 || common.reps < 1 || rate_hz < 0)
     return UsageError(program, Status::InvalidArgument("subscribers, samples, reps >= 1; warmup, rate >= 0"));
   (void)InitLogging("bench", "warn");
@@ -515,11 +511,7 @@ int RunDdsTransitionsBench(int argc, char** argv) {
   parser.AddInt("reps", &common.reps, "repetitions; the median of each figure is reported");
   parser.AddInt("domain", &common.domain, "DDS domain (non-default, not shared with tests)");
   parser.AddBool("json", &common.json, "one JSON object on stdout");
-  if (Status s = parser.Parse(argc, argv); !s.ok()) return UsageError(program, s);
-  if (parser.help_requested()) {
-    std::fputs(parser.Help().c_str(), stdout);
-    return 0;
-  }
+  if (auto exit_code = ParseCommandLine(parser, program, argc, argv)) return *exit_code;
   if (batch < 1 || transitions < batch || warmup_batches < 0 || common.reps < 1 || rate_hz < 0)
     return UsageError(program, Status::InvalidArgument("batch >= 1, transitions >= batch, reps >= 1"));
   (void)InitLogging("bench", "warn");

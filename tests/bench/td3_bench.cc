@@ -66,11 +66,7 @@ int RunTd3Bench(int argc, char** argv) {
   parser.AddDouble("seconds", &seconds, "length of one repetition");
   parser.AddInt("batch", &batch, "batch size");
   parser.AddBool("json", &json, "one JSON object on stdout");
-  if (Status s = parser.Parse(argc, argv); !s.ok()) return UsageError("lcerl-bench td3", s);
-  if (parser.help_requested()) {
-    std::fputs(parser.Help().c_str(), stdout);
-    return 0;
-  }
+  if (auto exit_code = ParseCommandLine(parser, "lcerl-bench td3", argc, argv)) return *exit_code;
   if (obs <= 0 || act <= 0 || reps <= 0 || batch <= 0 || seconds <= 0 || threads < 1 || threads > 2) {
     return UsageError("lcerl-bench td3", Status::InvalidArgument("sizes, reps, seconds must be positive; threads 1 or 2"));
   }

@@ -59,3 +59,24 @@ TEST(ArgParserTest, MissingRequiredPositionalAndHelp) {
 
 }  // namespace
 }  // namespace lcerl
+
+namespace lcerl {
+namespace {
+
+TEST(ParseCommandLineTest, EndsOnHelpAndOnBadUsageGoesOnOtherwise) {
+  auto run = [](std::vector<std::string> args) {
+    ArgParser p("prog", "test");
+    int64_t steps = 0;
+    p.AddInt("steps", &steps, "steps");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    return ParseCommandLine(p, "prog", static_cast<int>(argv.size()), argv.data(), 0);
+  };
+  EXPECT_EQ(run({"--steps", "3"}), std::nullopt);
+  EXPECT_EQ(run({"--help"}), 0);
+  EXPECT_EQ(run({"--steps", "x"}), 2);
+  EXPECT_EQ(run({"--nope"}), 2);
+}
+
+}  // namespace
+}  // namespace lcerl

@@ -98,12 +98,7 @@ int Bench(int argc, char** argv) {
   parser.AddInt("repeats", &repeats, "timed runs of each kind, interleaved; the best of each is reported");
   parser.AddBool("json", &json, "print one JSON object instead of a line of text");
   parser.AddString("log-level", &log_level, "trace|debug|info|warn|error");
-  Status st = parser.Parse(argc, argv);
-  if (!st.ok()) return UsageError(kProgram, st);
-  if (parser.help_requested()) {
-    std::fputs(parser.Help().c_str(), stdout);
-    return 0;
-  }
+  if (auto exit_code = ParseCommandLine(parser, kProgram, argc, argv)) return *exit_code;
   if (task.empty()) return UsageError(kProgram, Status::InvalidArgument("--task is required"));
   if (!IsRegisteredTask(task)) return UsageError(kProgram, Status::InvalidArgument("--task: unknown task '" + task + "'"));
   if (steps <= 0) return UsageError(kProgram, Status::InvalidArgument("--steps must be positive"));

@@ -101,12 +101,7 @@ int CheckModel(int argc, char** argv) {
   parser.AddInt("seed", &seed, "seed of the reset noise and the random actions");
   parser.AddDouble("tolerance", &tolerance, "largest accepted |difference| of a compiled field");
   parser.AddString("log-level", &log_level, "trace|debug|info|warn|error");
-  Status st = parser.Parse(argc, argv);
-  if (!st.ok()) return UsageError("lcerl-env check-model", st);
-  if (parser.help_requested()) {
-    std::fputs(parser.Help().c_str(), stdout);
-    return 0;
-  }
+  if (auto exit_code = ParseCommandLine(parser, "lcerl-env check-model", argc, argv)) return *exit_code;
   if (task.empty()) return UsageError("lcerl-env check-model", Status::InvalidArgument("--task is required"));
   if (reference.empty()) return UsageError("lcerl-env check-model", Status::InvalidArgument("--reference is required"));
   if (!IsRegisteredTask(task)) return UsageError("lcerl-env check-model", Status::NotFound("unknown task " + task));

@@ -37,12 +37,7 @@ int List(int argc, char** argv) {
   ArgParser parser("lcerl-env list", "Every task with obs dim, action dim, bounds, dt and max steps.");
   parser.AddBool("json", &json, "one JSON object per task per line instead of a table");
   parser.AddString("log-level", &log_level, "trace|debug|info|warn|error");
-  Status st = parser.Parse(argc, argv);
-  if (!st.ok()) return UsageError("lcerl-env list", st);
-  if (parser.help_requested()) {
-    std::fputs(parser.Help().c_str(), stdout);
-    return 0;
-  }
+  if (auto exit_code = ParseCommandLine(parser, "lcerl-env list", argc, argv)) return *exit_code;
   if (Status s = InitLogging("env", log_level); !s.ok()) return UsageError("lcerl-env list", s);
   if (!json) std::printf("%-16s %7s %10s %-12s %6s %10s %9s\n", "task", "obs_dim", "action_dim", "bounds", "dt",
                          "frame_skip", "max_steps");

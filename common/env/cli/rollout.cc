@@ -105,12 +105,7 @@ int Rollout(int argc, char** argv) {
   parser.AddString("policy", &policy, "random (uniform in the action bounds) | zero");
   parser.AddString("format", &format, "jsonl | csv");
   parser.AddString("log-level", &log_level, "trace|debug|info|warn|error");
-  Status st = parser.Parse(argc, argv);
-  if (!st.ok()) return UsageError(kProgram, st);
-  if (parser.help_requested()) {
-    std::fputs(parser.Help().c_str(), stdout);
-    return 0;
-  }
+  if (auto exit_code = ParseCommandLine(parser, kProgram, argc, argv)) return *exit_code;
   if (task.empty()) return UsageError(kProgram, Status::InvalidArgument("--task is required"));
   if (!IsRegisteredTask(task)) {
     std::string known;
