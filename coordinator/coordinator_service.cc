@@ -19,6 +19,7 @@
 #include "common/dds/actor_message.h"
 #include "common/dds/vocabulary.h"
 #include "common/nn/actor_file.h"
+#include "common/util/latency.h"
 #include "coordinator/archive.h"
 #include "coordinator/generation_selection.h"
 #include "coordinator/late_start_gate.h"
@@ -55,6 +56,7 @@ struct WorkerInfo {
   int in_flight = 0;
   bool dead = false;
   uint64_t results = 0;  // task results accepted from this worker
+  msg::WorkerStatus last_status;  // its latest heartbeat (task delivery figures for service.json)
   // Lost-assignment detection: a live worker that holds nothing and finishes nothing while we count tasks on it
   // for two heartbeats never got them (a volatile sample can miss a reader that was matching just then).
   Clock::time_point last_assigned;
@@ -156,6 +158,7 @@ class CoordinatorService::Impl {
   std::map<uint64_t, msg::ActorWeights> sgd_children_;
   std::map<uint64_t, msg::LearnerReport> reports_;
   std::optional<msg::ActorWeights> weights_;
+  LatencyHistogram weights_latency_;  // lcerl/weights delivery to this process
   std::string failure_;
   Clock::time_point last_status_;
   ServiceCounters counters_;
@@ -215,7 +218,10 @@ Status CoordinatorService::Impl::Setup() {
   LCERL_READER(actors_reader_, msg::ActorWeights, kActors, {
     if (m.request_id() != 0) sgd_children_[m.request_id()] = m;
   })
-  LCERL_READER(weights_reader_, msg::ActorWeights, kWeights, { weights_ = m; })
+  LCERL_READER(weights_reader_, msg::ActorWeights, kWeights, {
+    weights_latency_.Add(MillisecondsSince(m.publish_time_ns()));
+    weights_ = m;
+  })
   LCERL_READER(reports_reader_, msg::LearnerReport, kLearnerReports, {
     if (m.command_id() != 0) {
       reports_[m.command_id()] = m;
@@ -239,6 +245,7 @@ Status CoordinatorService::Impl::Setup() {
     if (w.last_seen == Clock::time_point()) spdlog::info("worker {} on {} joined", m.worker_id(), m.host());
     w.last_seen = Clock::now();
     w.dead = false;
+    w.last_status = m;
     const bool idle = m.tasks_running() == 0 && m.tasks_done() == w.last_done && w.in_flight > 0 &&
                       w.last_seen - w.last_assigned > std::chrono::seconds(1);
     w.idle_beats = idle ? w.idle_beats + 1 : 0;
@@ -318,6 +325,7 @@ void CoordinatorService::Impl::DispatchLocked() {
     t.task.worker_id(chosen);
     ++workers_[chosen].in_flight;
     workers_[chosen].last_assigned = Clock::now();
+    t.task.publish_time_ns(RealtimeNs());
     while (!tasks_->Write(t.task).ok() && !role_.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
 }
@@ -861,6 +869,8 @@ Status CoordinatorService::Impl::Finish() {
   out.generations = generation_;
   out.counting = config::StepCounting_Name(config_.budget().counting());
   out.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+  out.updates = static_cast<int64_t>(counters_.last_report.updates());
+  out.update_seconds = counters_.last_report.update_seconds();
   {
     std::ofstream text(out_dir_ + "/output.json", std::ios::trunc);
     text << OutputJson(out);
@@ -899,10 +909,32 @@ Status CoordinatorService::Impl::WriteServiceJson() {
   field("tasks_reissued", static_cast<int64_t>(counters_.tasks_reissued));
   field("workers_lost", static_cast<int64_t>(counters_.workers_lost));
   field("assignments_lost", static_cast<int64_t>(counters_.assignments_lost));
+  auto real = [&json](const char* name, double value) { json += ",\"" + std::string(name) + "\":" + fmt::format("{:.6g}", value); };
+  // In-run figures: the learner's time in updates and transition ingest, weights and task delivery latency.
+  real("learner_update_seconds", l.update_seconds());
+  real("learner_run_seconds", l.run_seconds());
+  real("learner_busy_fraction", l.run_seconds() > 0 ? l.update_seconds() / l.run_seconds() : 0);
+  field("transition_batches", static_cast<int64_t>(l.transition_batches()));
+  field("transitions_received", static_cast<int64_t>(l.transitions_received()));
+  real("transition_latency_p50_ms", l.transition_latency_p50_ms());
+  real("transition_latency_p99_ms", l.transition_latency_p99_ms());
+  field("weights_received", weights_latency_.count());
+  real("weights_latency_p50_ms", weights_latency_.Percentile(0.5));
+  real("weights_latency_p99_ms", weights_latency_.Percentile(0.99));
   json += ",\"worker_results\":{";
   bool first = true;
   for (const auto& [id, w] : workers_) {
     json += (first ? "\"" : ",\"") + id + "\":" + std::to_string(w.results);
+    first = false;
+  }
+  json += "},\"workers\":{";
+  first = true;
+  for (const auto& [id, w] : workers_) {
+    const msg::WorkerStatus& st = w.last_status;
+    json += fmt::format("{}\"{}\":{{\"tasks_received\":{},\"task_latency_p50_ms\":{:.6g},\"task_latency_p99_ms\":{:.6g},"
+                        "\"task_latency_max_ms\":{:.6g},\"env_steps\":{}}}",
+                        first ? "" : ",", id, st.tasks_received(), st.task_latency_p50_ms(), st.task_latency_p99_ms(),
+                        st.task_latency_max_ms(), st.env_steps());
     first = false;
   }
   json += "}}\n";

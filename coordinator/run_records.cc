@@ -87,7 +87,8 @@ std::string OutputJson(const OutputRecord& r) {
          ",\"counted_steps\":" + std::to_string(r.counted_steps) +
          ",\"total_env_steps\":" + std::to_string(r.total_env_steps) +
          ",\"generations\":" + std::to_string(r.generations) + ",\"counting\":\"" + r.counting +
-         "\",\"wall_seconds\":" + Num(r.wall_seconds) + "}\n";
+         "\",\"wall_seconds\":" + Num(r.wall_seconds) + ",\"updates\":" + std::to_string(r.updates) +
+         ",\"update_seconds\":" + Num(r.update_seconds) + "}\n";
 }
 
 }  // namespace lcerl::coordinator

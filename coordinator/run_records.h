@@ -64,6 +64,8 @@ struct OutputRecord {
   int64_t counted_steps = 0, total_env_steps = 0, generations = 0;
   std::string counting;  // StepCounting name
   double wall_seconds = 0;
+  int64_t updates = 0;        // TD3 updates of the RL actor
+  double update_seconds = 0;  // wall time inside them (the learner's busy time)
 };
 std::string OutputJson(const OutputRecord& record);
 

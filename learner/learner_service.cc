@@ -7,6 +7,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 #include <variant>
@@ -18,6 +19,7 @@
 #include "common/episode/episode_runner.h"
 #include "common/episode/evaluation.h"
 #include "common/episode/task_options.h"
+#include "common/util/latency.h"
 #include "learner/rl_trainer.h"
 #include "learner/sgd_mutation.h"
 #include "learner/state_sampling.h"
@@ -76,6 +78,9 @@ class LearnerService::Impl {
   bool OnStep(const float* obs, const float* action, float reward, const float* next_obs, bool terminated, bool rl);
   void PublishActor();
   void PublishStatus();
+  // The report's counters and in-run figures (j, updates, actor version, duplicates, time in updates, transport).
+  void FillCounters(msg::LearnerReport* report);
+  double RunSeconds() const;
 
   dds::RoleProcess& role_;
   const config::RunConfig& config_;
@@ -102,6 +107,10 @@ class LearnerService::Impl {
   std::map<uint64_t, TaskTransitions> pending_;  // ELITE tasks not applied yet, at most kMaxPendingTasks
   std::set<uint64_t> applied_;                   // ELITE tasks already applied: later copies are duplicates
   uint64_t duplicates_ = 0, rejected_ = 0;
+  // In-run transport figures (under mu_): TransitionBatch delivery latency and volume.
+  LatencyHistogram transition_latency_;
+  uint64_t transition_batches_ = 0, transitions_received_ = 0;
+  std::optional<Clock::time_point> run_start_;  // the first command's arrival: busy fraction's denominator
   Clock::time_point last_status_ = Clock::now(), rate_since_ = Clock::now();
   int64_t rate_updates_ = 0;
   static constexpr size_t kMaxPendingTasks = 256;
@@ -119,6 +128,9 @@ void LearnerService::Impl::Enqueue(Request r) {
 
 void LearnerService::Impl::OnTransitions(const msg::TransitionBatch& b) {
   std::lock_guard<std::mutex> lock(mu_);
+  transition_latency_.Add(MillisecondsSince(b.publish_time_ns()));
+  ++transition_batches_;
+  transitions_received_ += b.count();
   const int obs_dim = rl_env_->spec().obs_dim, act_dim = rl_env_->spec().action_dim;
   if (b.obs_dim() != static_cast<uint32_t>(obs_dim) || b.act_dim() != static_cast<uint32_t>(act_dim)) {
     if (rejected_++ % 100 == 0) spdlog::error("transitions of task {} have the wrong dimensions", b.task_id());
@@ -230,6 +242,7 @@ Status LearnerService::Impl::Run() {
         spdlog::warn("command {} arrived before {}", c->command_id(), next_command);
         continue;
       }
+      if (!run_start_) run_start_ = Clock::now();
       Execute(*c);
       ++next_command;
     } else if (auto* s = std::get_if<msg::SgdChildRequest>(&request)) {
@@ -243,7 +256,10 @@ Status LearnerService::Impl::Run() {
   state_requests_.reset();
   sgd_requests_.reset();
   commands_.reset();
-  spdlog::info("stopped at {} counted steps, {} updates", counted_, trainer_->td3().updates());
+  const double run_seconds = RunSeconds();
+  spdlog::info("stopped at {} counted steps, {} updates; {:.1f} s of {:.1f} s in updates ({:.1f} % busy)", counted_,
+               trainer_->td3().updates(), trainer_->update_seconds(), run_seconds,
+               run_seconds > 0 ? 100 * trainer_->update_seconds() / run_seconds : 0.0);
   return Status::OK();
 }
 
@@ -351,13 +367,7 @@ void LearnerService::Impl::SendProgress(msg::LearnerReport* report, bool force) 
   if (!force && report->eval_steps().empty() && report->completed_task_ids().empty()) return;
   msg::LearnerReport p = *report;
   p.command_id(0);
-  p.counted_steps(static_cast<uint64_t>(counted_));
-  p.updates(static_cast<uint64_t>(trainer_->td3().updates()));
-  p.actor_version(published_version_);
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    p.duplicates_dropped(duplicates_);
-  }
+  FillCounters(&p);
   WriteRetrying(*reports_, p, role_);
   report->eval_steps().clear();
   report->eval_return_mean().clear();
@@ -432,14 +442,26 @@ void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
     if (last_row_ != budget_) Measure(budget_, &report);
   }
   PublishActor();
-  report.counted_steps(static_cast<uint64_t>(counted_));
-  report.updates(static_cast<uint64_t>(trainer_->td3().updates()));
-  report.actor_version(published_version_);
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    report.duplicates_dropped(duplicates_);
-  }
+  FillCounters(&report);
   WriteRetrying(*reports_, report, role_);
+}
+
+double LearnerService::Impl::RunSeconds() const {
+  return run_start_ ? std::chrono::duration<double>(Clock::now() - *run_start_).count() : 0.0;
+}
+
+void LearnerService::Impl::FillCounters(msg::LearnerReport* report) {
+  report->counted_steps(static_cast<uint64_t>(counted_));
+  report->updates(static_cast<uint64_t>(trainer_->td3().updates()));
+  report->actor_version(published_version_);
+  report->update_seconds(trainer_->update_seconds());
+  report->run_seconds(RunSeconds());
+  std::lock_guard<std::mutex> lock(mu_);
+  report->duplicates_dropped(duplicates_);
+  report->transition_batches(transition_batches_);
+  report->transitions_received(transitions_received_);
+  report->transition_latency_p50_ms(transition_latency_.Percentile(0.5));
+  report->transition_latency_p99_ms(transition_latency_.Percentile(0.99));
 }
 
 void LearnerService::Impl::Answer(const msg::SgdChildRequest& r) {
@@ -476,7 +498,9 @@ void LearnerService::Impl::PublishActor() {
   Td3& td3 = trainer_->td3();
   published_version_ = next_version_++;
   dds::WireActor actor{0, published_version_, std::string(dds::origin::kRl), -1, td3.actor_shape(), td3.actor()};
-  weights_->Write(dds::ToMessage(role_.run_id(), actor));
+  msg::ActorWeights m = dds::ToMessage(role_.run_id(), actor);
+  m.publish_time_ns(RealtimeNs());
+  weights_->Write(m);
 }
 
 void LearnerService::Impl::PublishStatus() {
@@ -492,6 +516,11 @@ void LearnerService::Impl::PublishStatus() {
   s.buffer_size(static_cast<uint64_t>(trainer_->replay().size()));
   s.actor_version(published_version_);
   s.updates_per_second(dt > 0 ? (updates - rate_updates_) / dt : 0);
+  s.critic_loss(trainer_->last_critic_loss());
+  s.mean_q(trainer_->last_mean_q());
+  s.actor_loss(-trainer_->last_mean_q());
+  const double run_seconds = RunSeconds();
+  s.busy_fraction(run_seconds > 0 ? trainer_->update_seconds() / run_seconds : 0);
   {
     std::lock_guard<std::mutex> lock(mu_);
     s.transitions_rejected(rejected_);

@@ -1,6 +1,7 @@
 #include "learner/rl_trainer.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "learner/trainer_config.h"
 
@@ -61,7 +62,13 @@ void RlTrainer::Store(const float* obs, const float* action, float reward, const
   if (rl_step) personal_->Add(obs);
 }
 
-void RlTrainer::Update() { td3_->Update(*replay_); }
+void RlTrainer::Update() {
+  const auto start = std::chrono::steady_clock::now();
+  const Td3UpdateStats stats = td3_->Update(*replay_);
+  update_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  last_critic_loss_ = stats.critic_loss;
+  if (stats.actor_updated) last_mean_q_ = -stats.actor_loss;
+}
 
 SgdMutationOptions SgdMutationOptionsFromConfig(const config::LcerlConfig& lcerl) {
   SgdMutationOptions sgd;

@@ -38,6 +38,12 @@ class RlTrainer {
              bool rl_step);
   void Update();
 
+  // What the updates did, for status and metrics: the latest update's critic loss, the latest actor update's
+  // mean Q1(s, pi(s)) (= -actor loss), and the wall time spent inside Update() so far.
+  double last_critic_loss() const { return last_critic_loss_; }
+  double last_mean_q() const { return last_mean_q_; }
+  double update_seconds() const { return update_seconds_; }
+
   Td3& td3() { return *td3_; }
   const ReplayBuffer& replay() const { return *replay_; }
   const PersonalBuffer& personal() const { return *personal_; }
@@ -53,6 +59,7 @@ class RlTrainer {
   int64_t start_steps_ = 0;
   double exploration_std_ = 0;
   Rng rl_reset_rng_{0}, random_action_rng_{0}, exploration_rng_{0};
+  double last_critic_loss_ = 0, last_mean_q_ = 0, update_seconds_ = 0;
 };
 
 // SGD mutation's options from lcerl.sgd_steps / sgd_batch / sgd_lr.

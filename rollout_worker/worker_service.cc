@@ -17,6 +17,7 @@
 #include "common/env/registry.h"
 #include "common/episode/evaluation.h"
 #include "common/episode/task_options.h"
+#include "common/util/latency.h"
 #include "rollout_worker/episode_runner.h"
 #include "rollout_worker/generation_tasks.h"
 
@@ -24,11 +25,6 @@ namespace lcerl::rollout_worker {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-int64_t RealtimeNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 // Writes until accepted: Unavailable is back-pressure (and, in Fast DDS 2.9, sometimes reported although the
 // history just emptied), so it means "retry", never "drop". false only when the process is stopping.
@@ -68,6 +64,8 @@ class WorkerService::Impl {
   size_t queue_limit_ = 1;
   int running_ = 0;
   uint64_t done_ = 0, env_steps_ = 0, dropped_ = 0;
+  uint64_t received_ = 0;
+  LatencyHistogram task_latency_;  // delivery of this worker's own tasks (each carries an actor)
   std::mutex transitions_mu_;  // sequence numbers are per writer: assign and write under one lock
   uint64_t next_sequence_ = 0;
   // Test hook (LCERL_TEST_WORKER_KILL_IN_ELITE set): SIGKILL itself in its first ELITE task, once the learner
@@ -82,6 +80,8 @@ Status WorkerService::Run() { return impl_->Run(); }
 void WorkerService::Impl::OnTask(const msg::Task& task) {
   if (task.worker_id() != worker_id_) return;  // assigned to another worker
   std::lock_guard<std::mutex> lock(mu_);
+  task_latency_.Add(MillisecondsSince(task.publish_time_ns()));
+  ++received_;
   if (queue_.size() >= queue_limit_) {
     if (dropped_++ % 100 == 0) spdlog::error("task queue full ({}): dropping task {}", queue_limit_, task.task_id());
     return;
@@ -132,6 +132,10 @@ Status WorkerService::Impl::Run() {
     heartbeat.tasks_running(static_cast<uint32_t>(running_ + queue_.size()));
     heartbeat.tasks_done(done_);
     heartbeat.env_steps_per_second(dt > 0 ? (env_steps_ - last_steps) / dt : 0);
+    heartbeat.tasks_received(received_);
+    heartbeat.task_latency_p50_ms(task_latency_.Percentile(0.5));
+    heartbeat.task_latency_p99_ms(task_latency_.Percentile(0.99));
+    heartbeat.task_latency_max_ms(task_latency_.max_ms());
     last_steps = env_steps_;
     last = now;
     status_->Write(heartbeat);

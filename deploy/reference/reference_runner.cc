@@ -417,6 +417,8 @@ Status ReferenceRun::Run() {
   out.generations = generation_;
   out.counting = config::StepCounting_Name(steps_.mode());
   out.wall_seconds = Seconds();
+  out.updates = trainer_->td3().updates();
+  out.update_seconds = trainer_->update_seconds();
   const std::string summary = coordinator::OutputJson(out);
   if (Status s = WriteText(out_dir_ + "/output.json", summary); !s.ok()) return s;
   spdlog::info("LCERL {} seed {}: done in {}, {} generations, {} counted / {} total env steps, output {} "

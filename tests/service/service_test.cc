@@ -160,6 +160,14 @@ int64_t JsonInt(const std::string& json, const std::string& key) {
   return std::stoll(json.substr(at + key.size() + 3));
 }
 
+// The inside of service.json's "worker_results" object: "<worker id>":<results accepted>, one per worker seen.
+std::string WorkerResults(const std::string& json) {
+  const std::string key = "\"worker_results\":{";
+  const size_t from = json.find(key);
+  if (from == std::string::npos) return "";
+  return json.substr(from + key.size(), json.find('}', from) - from - key.size());
+}
+
 void ExpectSameAsReference(const std::string& out) {
   const std::string& ref = ReferenceDir();
   EXPECT_EQ(CurveWithoutWall(out + "/curve.csv"), CurveWithoutWall(ref + "/curve.csv"));
@@ -204,8 +212,7 @@ TEST(ServiceWorkers, KilledWorkerTasksReissuedExactlyOnceAndLateJoinerServes) {
   EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
   // Three workers were seen; the survivor and the late joiner both delivered results. (The killed worker may have
   // finished nothing: it dies in its first elite, which can be its first task.)
-  const std::string key = "\"worker_results\":{";
-  const std::string results = json.substr(json.find(key) + key.size());
+  const std::string results = WorkerResults(json);
   EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 3) << json;
   ASSERT_EQ(run.worker_pids.size(), 3u);
   for (size_t i : {1, 2}) {
@@ -318,8 +325,7 @@ TEST(ServiceMultiHost, WorkerInOtherNetworkNamespaceJoinsThroughDiscoveryServer)
   EXPECT_EQ(worker.Wait(), 0);
   ExpectSameAsReference(run.out);
   const std::string json = ReadFile(run.out + "/service.json");
-  const std::string key = "\"worker_results\":{";
-  const std::string results = json.substr(json.find(key) + key.size());
+  const std::string results = WorkerResults(json);
   EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 1) << json;  // the one worker, in the namespace
   EXPECT_EQ(results.find(":0"), std::string::npos) << json;
 }

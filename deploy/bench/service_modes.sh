@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Issue #6's benchmark: the same LCERL config (deploy/configs/bench_service_hopper.pbtxt: Hopper-v4, 100,000 counted
+# steps, EA from j = 20,000) run by the sequential reference runner, the service in lockstep mode and in async mode,
+# one after the other on an otherwise idle host; then a shorter async run with 8 workers for the in-run transport
+# figures. Prints one line per run: wall time, counted steps/s, updates/s, the learner's busy fraction, the final
+# output return, and the transport figures from service.json. Each run holds /tmp/lcerl-build.lock so that no
+# build shares the cores with it.
+#   deploy/bench/service_modes.sh [OUT_ROOT]      (default runs/bench_service; about 40 minutes on 2 cores)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+out_root=${1:-runs/bench_service}
+config=deploy/configs/bench_service_hopper.pbtxt
+lcerl=build/bin/lcerl
+mkdir -p "$out_root"
+
+run() {  # name, flags...
+  local name=$1; shift
+  local out="$out_root/$name"
+  rm -rf "$out"
+  local start end
+  start=$(date +%s.%N)
+  flock /tmp/lcerl-build.lock "$lcerl" train --config "$config" --out "$out" --domain 120 "$@" >"$out_root/$name.log" 2>&1
+  end=$(date +%s.%N)
+  echo "$name $(echo "$end - $start" | bc)" >>"$out_root/wall.txt"
+}
+
+: >"$out_root/wall.txt"
+run reference --runner reference
+run lockstep --mode lockstep
+run async --mode async
+run async8 --mode async --workers 8 --set budget.counted_steps=40000
+"$(dirname "$0")/service_modes_summary.sh" "$out_root"

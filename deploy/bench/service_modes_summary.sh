@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The table of deploy/bench/service_modes.sh from its run directories: one line per run.
+#   deploy/bench/service_modes_summary.sh [OUT_ROOT]
+set -euo pipefail
+out_root=${1:-runs/bench_service}
+num() { grep -o "\"$2\":[^,}]*" "$1" 2>/dev/null | head -1 | cut -d: -f2; }
+printf '%-10s %9s %9s %10s %10s %8s %7s %10s %s\n' run wall_s counted updates upd_per_s steps/s busy% output transport
+for dir in "$out_root"/*/; do
+  name=$(basename "$dir")
+  [ -f "$dir/output.json" ] || { echo "$name: no output.json (see $out_root/$name.log)"; continue; }
+  o="$dir/output.json"
+  wall=$(awk -v n="$name" '$1 == n {print $2}' "$out_root/wall.txt" 2>/dev/null)
+  wall=${wall:-$(num "$o" wall_seconds)}
+  counted=$(num "$o" counted_steps); updates=$(num "$o" updates); busy_s=$(num "$o" update_seconds)
+  run_s=$(num "$o" wall_seconds)
+  transport=""
+  if [ -f "$dir/service.json" ]; then
+    s="$dir/service.json"
+    transport="transitions p50/p99 $(num "$s" transition_latency_p50_ms)/$(num "$s" transition_latency_p99_ms) ms"
+    transport+=" ($(num "$s" transitions_received) in $(num "$s" transition_batches) batches);"
+    transport+=" tasks p50/p99 per worker:"
+    transport+=$(grep -o '"task_latency_p50_ms":[^,]*,"task_latency_p99_ms":[^,]*' "$s" |
+                 sed 's/"task_latency_p50_ms":/ /; s/,"task_latency_p99_ms":/\//' | tr -d '\n')
+  fi
+  awk -v n="$name" -v w="$wall" -v c="$counted" -v u="$updates" -v b="$busy_s" -v r="$run_s" -v out="$(num "$o" rl_return_mean)" -v t="$transport" \
+    'BEGIN { printf "%-10s %9.1f %9d %10d %10.1f %8.1f %7.1f %10.1f %s\n", n, w, c, u, u / r, c / r, 100 * b / r, out, t }'
+done
