@@ -12,6 +12,7 @@ namespace {
 constexpr const char* kColors[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                                    "#E69F00", "#56B4E9", "#000000", "#F0E442"};
 constexpr int kLeft = 78, kRight = 190, kTop = 44, kBottom = 58;  // margins in pixels; the legend is on the right
+constexpr double kMarkerRadius = 2.6;                              // pixels, of kPoints series
 
 std::string Fmt(const char* format, double v) {
   char buf[64];
@@ -102,7 +103,11 @@ std::string RenderSvg(const LineChart& chart) {
   yr.lo = std::min(yr.lo, std::floor(yr.lo / ystep) * ystep);
   yr.hi = std::max(yr.hi, std::ceil(yr.hi / ystep) * ystep);
   yticks = NiceTicks(yr.lo, yr.hi);
-  const std::vector<double> xticks = NiceTicks(xr.lo, xr.hi);
+  std::vector<double> xticks = NiceTicks(xr.lo, xr.hi);
+  if (chart.integer_x && (xticks.size() < 2 || xticks[1] - xticks[0] < 1)) {
+    xticks.clear();
+    for (double t = std::ceil(xr.lo); t <= xr.hi; ++t) xticks.push_back(t);
+  }
   const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : 1;
 
   const double pw = chart.width - kLeft - kRight, ph = chart.height - kTop - kBottom;
@@ -170,9 +175,16 @@ std::string RenderSvg(const LineChart& chart) {
     if (!upper.empty())
       svg += "<polygon class=\"band\" points=\"" + upper + lower + "\" fill=\"" + color +
              "\" fill-opacity=\"0.18\" stroke=\"none\"/>\n";
-    if (!line.empty())
+    if (s.style == SeriesStyle::kPoints) {
+      for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+        svg += "<circle class=\"point\" cx=\"" + Fmt("%.2f", px(s.x[i])) + "\" cy=\"" + Fmt("%.2f", py(s.y[i])) +
+               "\" r=\"" + Fmt("%.1f", kMarkerRadius) + "\" fill=\"" + color + "\" fill-opacity=\"0.7\"/>\n";
+      }
+    } else if (!line.empty()) {
       svg += "<polyline class=\"line\" points=\"" + line + "\" fill=\"none\" stroke=\"" + color +
              "\" stroke-width=\"1.8\" stroke-linejoin=\"round\"/>\n";
+    }
     svg += "</g>\n";
   }
 
@@ -181,8 +193,12 @@ std::string RenderSvg(const LineChart& chart) {
   for (size_t k = 0; k < chart.series.size(); ++k) {
     const char* color = kColors[k % (sizeof(kColors) / sizeof(kColors[0]))];
     const double ly = kTop + 10 + 20.0 * k;
-    svg += "<line x1=\"" + Fmt("%.1f", lx) + "\" y1=\"" + Fmt("%.1f", ly) + "\" x2=\"" + Fmt("%.1f", lx + 22) +
-           "\" y2=\"" + Fmt("%.1f", ly) + "\" stroke=\"" + color + "\" stroke-width=\"3\"/>";
+    if (chart.series[k].style == SeriesStyle::kPoints)
+      svg += "<circle cx=\"" + Fmt("%.1f", lx + 11) + "\" cy=\"" + Fmt("%.1f", ly) + "\" r=\"" +
+             Fmt("%.1f", kMarkerRadius + 1) + "\" fill=\"" + color + "\"/>";
+    else
+      svg += "<line x1=\"" + Fmt("%.1f", lx) + "\" y1=\"" + Fmt("%.1f", ly) + "\" x2=\"" + Fmt("%.1f", lx + 22) +
+             "\" y2=\"" + Fmt("%.1f", ly) + "\" stroke=\"" + color + "\" stroke-width=\"3\"/>";
     svg += "<text x=\"" + Fmt("%.1f", lx + 28) + "\" y=\"" + Fmt("%.1f", ly + 4) + "\">" + EscapeXml(chart.series[k].label) +
            "</text>\n";
   }

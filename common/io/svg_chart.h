@@ -1,6 +1,7 @@
-// Line charts as standalone SVG (viewable in any browser, no Python): one line per series, an optional shaded
-// band (y - band, y + band) around each, e.g. mean +- std over seeds; axes with "nice" ticks and labels; a
-// title and a legend. Points with a non-finite x or y are left out (empty CSV cells read as NaN).
+// Charts as standalone SVG (viewable in any browser, no Python): one line (or one set of point markers, a scatter)
+// per series, an optional shaded band (y - band, y + band) around each, e.g. mean +- std over seeds; axes with
+// "nice" ticks and labels; a title and a legend. Points with a non-finite x or y are left out (empty CSV cells
+// read as NaN).
 // Output is well-formed XML; every text is escaped. Pure functions; safe to call from any thread.
 #pragma once
 
@@ -10,11 +11,17 @@
 
 namespace lcerl::io {
 
+enum class SeriesStyle {
+  kLine,    // a polyline through the points in order
+  kPoints,  // a marker at each point, unconnected (many values at one x, e.g. the children of a generation)
+};
+
 struct ChartSeries {
   std::string label;         // legend text
   std::vector<double> x;     // same length as y
   std::vector<double> y;
   std::vector<double> band;  // half-width around y at each point; empty = no band
+  SeriesStyle style = SeriesStyle::kLine;
 };
 
 struct LineChart {
@@ -24,6 +31,7 @@ struct LineChart {
   std::vector<ChartSeries> series;
   int width = 760;  // pixels, legend included
   int height = 460;
+  bool integer_x = false;  // x ticks at whole numbers only (x counts something, e.g. generations)
 };
 
 std::string RenderSvg(const LineChart& chart);

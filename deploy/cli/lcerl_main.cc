@@ -13,6 +13,7 @@
 #include "common/nn/mlp.h"
 #include "common/util/args.h"
 #include "common/util/log.h"
+#include "deploy/cli/eval_command.h"
 #include "deploy/cli/launcher.h"
 #include "deploy/cli/report.h"
 #include "deploy/cli/memg_eval_command.h"
@@ -109,65 +110,12 @@ int Train(int argc, char** argv) {
   return 0;
 }
 
-int Eval(int argc, char** argv) {
-  std::string actor_path, task, split, log_level = "warn";
-  int64_t episodes = 10, seed = 0;
-  ArgParser p("lcerl eval", "Returns of a saved actor (final_actor.pb), noise-free, as one JSON line.");
-  p.AddString("actor", &actor_path, "actor file");
-  p.AddString("task", &task, "task name (lcerl-env list)");
-  p.AddInt("episodes", &episodes, "episodes");
-  p.AddInt("seed", &seed, "seed of the evaluation env's resets");
-  p.AddString("split", &split, "data split for tasks that have one (e.g. test for the microgrid)");
-  p.AddString("log-level", &log_level, "trace|debug|info|warn|error");
-  // MEMG-v0's test split (docs/memg.md): the run's task options, an output directory, the rule-based baseline.
-  MemgEvalArgs memg;
-  p.AddString("config", &memg.config_path, "with --split: the run's config.pbtxt (its task.memg options)");
-  p.AddRepeated("set", &memg.overrides, "with --split: override one config field, a.b.c=VALUE");
-  p.AddString("out", &memg.out_dir, "with --split: write the per-day CSV and cumulative-cost SVG here");
-  p.AddString("baseline", &memg.baseline, "with --split, instead of --actor: rule (the rule-based dispatcher)");
-  if (auto exit_code = ParseCommandLine(p, "lcerl eval", argc, argv, 2)) return *exit_code;
-  if (!split.empty() || !memg.baseline.empty()) {
-    memg.actor_path = actor_path;
-    memg.task = task;
-    memg.split = split.empty() ? "test" : split;
-    if (Status s = InitLogging("eval", log_level); !s.ok()) return UsageError("lcerl eval", s);
-    return RunMemgSplitEval(memg);
-  }
-  if (actor_path.empty() || task.empty())
-    return UsageError("lcerl eval", Status::InvalidArgument("--actor and --task are required"));
-  if (episodes <= 0) return UsageError("lcerl eval", Status::InvalidArgument("--episodes must be > 0"));
-  if (Status s = InitLogging("eval", log_level); !s.ok()) return UsageError("lcerl eval", s);
-  auto env = env::MakeEnv(task);
-  if (!env.ok()) return UsageError("lcerl eval", env.status());
-  auto actor = nn::LoadActor(actor_path);
-  if (!actor.ok()) return spdlog::error("{}", actor.status().ToString()), 1;
-  const env::TaskSpec& spec = (*env)->spec();
-  if (actor->shape.input_dim() != spec.obs_dim || actor->shape.output_dim() != spec.action_dim)
-    return UsageError("lcerl eval", Status::InvalidArgument(
-                                        actor_path + ": actor is " + std::to_string(actor->shape.input_dim()) + " -> " +
-                                        std::to_string(actor->shape.output_dim()) + ", task " + task + " needs " +
-                                        std::to_string(spec.obs_dim) + " -> " + std::to_string(spec.action_dim)));
-  nn::Mlp<float> mlp(actor->shape, 1);
-  const int act_dim = spec.action_dim;
-  learner::EvalResult r = learner::EvaluatePolicy(
-      **env,
-      [&](const float* obs, float* action) {
-        const float* out = mlp.Forward(actor->params.data(), obs, 1, spec.obs_dim);
-        std::copy(out, out + act_dim, action);
-      },
-      static_cast<uint64_t>(seed), static_cast<int>(episodes));
-  std::printf("{\"task\":\"%s\",\"episodes\":%lld,\"seed\":%lld,\"return_mean\":%.17g,\"return_std\":%.17g,"
-              "\"env_steps\":%lld}\n",
-              task.c_str(), static_cast<long long>(episodes), static_cast<long long>(seed), r.return_mean,
-              r.return_std, static_cast<long long>(r.env_steps));
-  return 0;
-}
-
 int Main(int argc, char** argv) {
   const char* usage =
       "usage: lcerl train --config FILE [--set a.b=V ...] [--out DIR] [--workers N] [--runner service|reference]\n"
       "       lcerl config print --config FILE [--set a.b=V ...]\n"
-      "       lcerl eval --actor FILE --task T --episodes E [--seed S]\n"
+      "       lcerl eval --actor FILE --task T --episodes E [--seed S] [--config RUN/config.pbtxt]\n"
+      "                  [--record-states FILE.csv]\n"
       "       lcerl eval --actor FILE|--baseline rule --task MEMG-v0 --split test [--config RUN/config.pbtxt]\n"
       "                  [--out DIR]\n"
       "       lcerl report DIR... [--out DIR]\n"
@@ -176,7 +124,7 @@ int Main(int argc, char** argv) {
   const std::string command = argv[1];
   if (command == "--help" || command == "-h" || command == "help") return std::printf("%s", usage), 0;
   if (command == "train") return Train(argc, argv);
-  if (command == "eval") return Eval(argc, argv);
+  if (command == "eval") return RunEvalCommand(argc, argv);
   if (command == "report") return RunReportCommand(argc, argv);
   if (command == "config" && argc >= 3 && std::string(argv[2]) == "print") return ConfigPrint(argc, argv);
   std::fprintf(stderr, "lcerl: unknown command '%s'\n%s", command.c_str(), usage);

@@ -13,6 +13,9 @@
 #include <tuple>
 #include <vector>
 
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+
 #include "common/config/config.h"
 #include "common/io/svg_chart.h"
 #include "common/util/args.h"
@@ -34,6 +37,14 @@ struct CurveRow {
   double best() const { return std::isfinite(archive_return) ? std::max(rl_return, archive_return) : rl_return; }
 };
 
+// What the fitness chart shows of one generations.jsonl record (docs/lcerl.md, "Outputs").
+struct GenerationRow {
+  int64_t generation = 0;
+  double f_before = NAN;                                  // the RL actor's fitness when the generation started
+  std::vector<std::pair<std::string, double>> children;  // operator ("dopm", "proximal", "sgd"), fitness
+  double best_archive = NAN;                              // the archive's best fitness after insertion
+};
+
 struct Run {
   std::string dir;
   std::string task;
@@ -41,6 +52,7 @@ struct Run {
   std::string counting;   // PAPER_LITERAL | EVERY_STEP: results of the two are not comparable
   uint64_t seed = 0;
   std::vector<CurveRow> curve;  // at least one row
+  std::vector<GenerationRow> generations;  // LCERL's generations.jsonl; empty for TD3/DDPG or without the file
 };
 
 // The runs of one algorithm on one task: the unit of a table row, a chart line and a test sample.
@@ -120,6 +132,78 @@ StatusOr<std::vector<CurveRow>> ParseCurve(const std::string& text, const std::s
   return rows;
 }
 
+// A JSON number, or NaN for null (run_records.h writes non-finite values as null).
+bool JsonNumber(const google::protobuf::Value& v, double* out) {
+  if (v.kind_case() == google::protobuf::Value::kNullValue) return *out = NAN, true;
+  if (v.kind_case() != google::protobuf::Value::kNumberValue) return false;
+  *out = v.number_value();
+  return true;
+}
+
+// The member `name` of a JSON object, or null if v is not an object or has no such member.
+const google::protobuf::Value* Member(const google::protobuf::Value& v, const char* name) {
+  if (!v.has_struct_value()) return nullptr;
+  auto it = v.struct_value().fields().find(name);
+  return it == v.struct_value().fields().end() ? nullptr : &it->second;
+}
+
+StatusOr<GenerationRow> ParseGeneration(const std::string& line) {
+  using google::protobuf::Value;
+  Value record;
+  if (!google::protobuf::util::JsonStringToMessage(line, &record).ok() || !record.has_struct_value())
+    return Status::InvalidArgument("not a JSON object");
+  GenerationRow row;
+  double generation = NAN;
+  const Value* g = Member(record, "generation");
+  if (g == nullptr || !JsonNumber(*g, &generation) || !std::isfinite(generation))
+    return Status::InvalidArgument("no generation number");
+  row.generation = static_cast<int64_t>(generation);
+  const Value* f = Member(record, "f_before");
+  if (f == nullptr || !JsonNumber(*f, &row.f_before)) return Status::InvalidArgument("no f_before");
+  const Value* children = Member(record, "children");
+  if (children == nullptr || !children->has_list_value()) return Status::InvalidArgument("no children list");
+  for (const Value& child : children->list_value().values()) {
+    const Value* op = Member(child, "operator");
+    const Value* fitness = Member(child, "fitness");
+    double value = NAN;
+    if (op == nullptr || op->kind_case() != Value::kStringValue || fitness == nullptr || !JsonNumber(*fitness, &value))
+      return Status::InvalidArgument("a child without operator or fitness");
+    row.children.emplace_back(op->string_value(), value);
+  }
+  const Value* archive = Member(record, "archive");
+  if (archive == nullptr || !archive->has_list_value()) return Status::InvalidArgument("no archive list");
+  for (const Value& entry : archive->list_value().values()) {
+    const Value* fitness = Member(entry, "fitness");
+    double value = NAN;
+    if (fitness == nullptr || !JsonNumber(*fitness, &value))
+      return Status::InvalidArgument("an archive entry without fitness");
+    if (std::isfinite(value) && !(value <= row.best_archive)) row.best_archive = value;
+  }
+  return row;
+}
+
+// A run still being written may end in a line that is not complete yet: that line is left out, with a warning.
+StatusOr<std::vector<GenerationRow>> ParseGenerations(const std::string& text, const std::string& path) {
+  std::vector<GenerationRow> rows;
+  size_t start = 0;
+  for (int line_no = 1; start < text.size(); ++line_no) {
+    const size_t end = text.find('\n', start);
+    const bool complete = end != std::string::npos;
+    std::string line = text.substr(start, complete ? end - start : std::string::npos);
+    start = complete ? end + 1 : text.size();
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    auto row = ParseGeneration(line);
+    if (!row.ok() && !complete) {
+      std::fprintf(stderr, "%s: warning: %s:%d: incomplete last line left out\n", kProgram, path.c_str(), line_no);
+      break;
+    }
+    if (!row.ok()) return Status::InvalidArgument(path + ":" + std::to_string(line_no) + ": " + row.status().message());
+    rows.push_back(std::move(*row));
+  }
+  return rows;
+}
+
 StatusOr<Run> LoadRun(const std::string& dir) {
   const std::string config_path = dir + "/config.pbtxt", curve_path = dir + "/curve.csv";
   auto config_text = ReadFile(config_path);
@@ -137,6 +221,14 @@ StatusOr<Run> LoadRun(const std::string& dir) {
   run.counting = config::StepCounting_Name(config.budget().counting());
   run.seed = config.seed();
   run.curve = std::move(*curve);
+  const std::string generations_path = dir + "/generations.jsonl";
+  if (fs::exists(generations_path)) {
+    auto generations_text = ReadFile(generations_path);
+    if (!generations_text.ok()) return generations_text.status();
+    auto generations = ParseGenerations(*generations_text, generations_path);
+    if (!generations.ok()) return generations.status();
+    run.generations = std::move(*generations);
+  }
   return run;
 }
 
@@ -211,6 +303,65 @@ std::string ChartFileName(const std::string& task) {
   return name + ".svg";
 }
 
+// The operators' names in generations.jsonl, as the paper writes them.
+std::string OperatorLabel(const std::string& op) {
+  if (op == "dopm") return "DOPM children";
+  if (op == "sgd") return "SGD children";
+  return op + " children";
+}
+
+// One run's generations: the RL actor's fitness when each started (f_before), every child's fitness as a point
+// per operator (shifted a little left and right of the generation so the operators do not hide each other), and
+// the best fitness in the archive after insertion.
+io::LineChart FitnessChart(const Run& run) {
+  io::LineChart chart;
+  chart.title = run.task + ", " + run.algorithm + ", seed " + std::to_string(run.seed) + ": fitness per generation";
+  chart.x_label = "generation";
+  chart.y_label = "fitness (mean return)";
+  chart.integer_x = true;
+  io::ChartSeries f_before{"RL actor (f_before)", {}, {}, {}};
+  io::ChartSeries best{"best in archive", {}, {}, {}};
+  std::vector<std::string> operators;  // in order of first appearance
+  std::map<std::string, io::ChartSeries> children;
+  for (const GenerationRow& g : run.generations)
+    for (const auto& [op, fitness] : g.children)
+      if (children.emplace(op, io::ChartSeries{OperatorLabel(op), {}, {}, {}, io::SeriesStyle::kPoints}).second)
+        operators.push_back(op);
+  for (const GenerationRow& g : run.generations) {
+    const double x = static_cast<double>(g.generation);
+    f_before.x.push_back(x), f_before.y.push_back(g.f_before);
+    best.x.push_back(x), best.y.push_back(g.best_archive);
+    for (const auto& [op, fitness] : g.children) {
+      const size_t k = std::find(operators.begin(), operators.end(), op) - operators.begin();
+      const double shift = operators.size() > 1 ? 0.24 * (double(k) / (operators.size() - 1) - 0.5) : 0;
+      children[op].x.push_back(x + shift), children[op].y.push_back(fitness);
+    }
+  }
+  chart.series.push_back(std::move(f_before));
+  for (const std::string& op : operators) chart.series.push_back(std::move(children[op]));
+  chart.series.push_back(std::move(best));
+  return chart;
+}
+
+std::string FileNamePart(const std::string& text) {
+  std::string part;
+  for (char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') part += c;
+    else if (!part.empty() && part.back() != '_') part += '_';
+  }
+  while (!part.empty() && part.back() == '_') part.pop_back();
+  return part;
+}
+
+// fitness_<task>_<algorithm>_seed<seed>.svg, numbered if two runs would share it (the same seed twice).
+std::string FitnessChartFileName(const Run& run, std::set<std::string>* taken) {
+  const std::string stem =
+      "fitness_" + FileNamePart(run.task) + "_" + FileNamePart(run.algorithm) + "_seed" + std::to_string(run.seed);
+  std::string name = stem + ".svg";
+  for (int n = 2; !taken->insert(name).second; ++n) name = stem + "_" + std::to_string(n) + ".svg";
+  return name;
+}
+
 Status WriteFile(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text;
@@ -219,8 +370,14 @@ Status WriteFile(const std::string& path, const std::string& text) {
   return Status::OK();
 }
 
+// A fitness chart of one run: its Markdown caption and file name.
+struct FitnessChartLink {
+  std::string caption, file;
+};
+
 std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count,
-                           const std::map<std::string, std::string>& charts) {
+                           const std::map<std::string, std::string>& charts,
+                           const std::vector<FitnessChartLink>& fitness_charts) {
   std::string md = "# Results\n\n";
   md += std::to_string(run_count) + " runs in " + std::to_string(groups.size()) +
         " groups (task, algorithm, step counting). Final return: the last curve row's (the budget) evaluation "
@@ -267,6 +424,13 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count,
 
   md += "\n## Learning curves\n\nMean over seeds with a ±1 std band, x: counted steps.\n\n";
   for (const auto& [task, file] : charts) md += "![" + task + "](" + file + ")\n\n";
+  if (!fitness_charts.empty()) {
+    md += "## Fitness per generation\n\nPer LCERL run, from its generations.jsonl: the RL actor's fitness when the "
+          "generation started (f_before), each child's fitness by operator (DOPM or proximal mutation, SGD), and "
+          "the best fitness in the archive after insertion. Fitness: mean return of lcerl.fitness_episodes "
+          "noise-free episodes.\n\n";
+    for (const FitnessChartLink& link : fitness_charts) md += "![" + link.caption + "](" + link.file + ")\n\n";
+  }
   return md;
 }
 
@@ -276,8 +440,9 @@ int RunReportCommand(int argc, char** argv) {
   std::string out_dir = "report";
   ArgParser p(kProgram,
               "Results across runs and seeds: report.md (final returns, Wilcoxon rank-sum tests between\n"
-              "algorithms) and one SVG learning-curve chart per task, written into --out. Each DIR is a run\n"
-              "directory (config.pbtxt, curve.csv) or a directory holding run directories.");
+              "algorithms), one SVG learning-curve chart per task and one fitness-per-generation SVG per LCERL\n"
+              "run (from its generations.jsonl), written into --out. Each DIR is a run directory (config.pbtxt,\n"
+              "curve.csv, optionally generations.jsonl) or a directory holding run directories.");
   p.AddString("out", &out_dir, "output directory");
   std::string unused;  // declared for --help only: the directories are taken out of argv below
   p.AddPositional("DIR...", &unused, "run directories, or directories holding them", false);
@@ -349,12 +514,24 @@ int RunReportCommand(int argc, char** argv) {
     if (Status s = WriteFile(out_dir + "/" + file, io::RenderSvg(chart)); !s.ok())
       return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;
   }
-  const std::string md = MarkdownReport(groups, runs.size(), charts);
+  std::vector<FitnessChartLink> fitness_charts;
+  std::set<std::string> taken;
+  for (const Group& g : groups)  // in table order: task, then algorithm
+    for (const Run* r : g.runs) {
+      if (r->generations.empty()) continue;
+      fitness_charts.push_back({r->task + ", " + r->algorithm + ", seed " + std::to_string(r->seed) + " (" + r->dir +
+                                    ")",
+                                FitnessChartFileName(*r, &taken)});
+      if (Status s = WriteFile(out_dir + "/" + fitness_charts.back().file, io::RenderSvg(FitnessChart(*r)));
+          !s.ok())
+        return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;
+    }
+  const std::string md = MarkdownReport(groups, runs.size(), charts, fitness_charts);
   if (Status s = WriteFile(out_dir + "/report.md", md); !s.ok())
     return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;
   std::printf("%s", md.c_str());
-  std::fprintf(stderr, "%s: %zu runs; wrote %s/report.md and %zu chart(s)\n", kProgram, runs.size(), out_dir.c_str(),
-               charts.size());
+  std::fprintf(stderr, "%s: %zu runs; wrote %s/report.md, %zu learning-curve and %zu fitness chart(s)\n", kProgram,
+               runs.size(), out_dir.c_str(), charts.size(), fitness_charts.size());
   return 0;
 }
 

@@ -96,6 +96,71 @@ TEST_F(ReportTest, TableNumbersRankSumAndCharts) {
   EXPECT_EQ(std::count(names.begin(), names.end(), "polygon"), 2);  // a std band per algorithm
 }
 
+// Two generations as the runners write them (coordinator/run_records.cc), the second with a null fitness.
+const char* kGenerations =
+    "{\"generation\":0,\"counted_steps\":1000,\"total_env_steps\":1000,\"counted_steps_end\":1500,"
+    "\"total_env_steps_end\":1800,\"f_before\":120.5,\"children\":[{\"id\":0,\"operator\":\"dopm\","
+    "\"sigma_rounds\":1,\"winner\":\"plus\",\"rounds\":[{\"sigma\":0.01,\"alpha\":1,\"f_plus\":130,"
+    "\"f_minus\":90}],\"fitness\":130},{\"id\":1,\"operator\":\"sgd\",\"fitness\":110},{\"id\":2,"
+    "\"operator\":\"dopm\",\"sigma_rounds\":2,\"winner\":\"minus\",\"rounds\":[],\"fitness\":125}],"
+    "\"archive\":[{\"id\":0,\"fitness\":130,\"cluster\":0},{\"id\":2,\"fitness\":125,\"cluster\":1}],"
+    "\"evicted\":[],\"archive_elites\":[0],\"elites\":[0],\"elite_returns\":[131],\"elite_steps\":[500]}\n"
+    "{\"generation\":1,\"counted_steps\":2000,\"total_env_steps\":2500,\"counted_steps_end\":2500,"
+    "\"total_env_steps_end\":3100,\"f_before\":200,\"children\":[{\"id\":3,\"operator\":\"dopm\","
+    "\"fitness\":null},{\"id\":4,\"operator\":\"sgd\",\"fitness\":210}],\"archive\":[{\"id\":0,"
+    "\"fitness\":130},{\"id\":4,\"fitness\":210}],\"evicted\":[2],\"archive_elites\":[4],\"elites\":[4],"
+    "\"elite_returns\":[205],\"elite_steps\":[500]}\n";
+
+size_t Count(const std::string& haystack, const std::string& needle) {
+  size_t n = 0;
+  for (size_t at = haystack.find(needle); at != std::string::npos; at = haystack.find(needle, at + 1)) ++n;
+  return n;
+}
+
+TEST_F(ReportTest, FitnessPerGenerationChartHasOneSeriesPerOperator) {
+  std::ofstream(base_ + "/runs/lcerl_s0/generations.jsonl") << kGenerations;
+  std::ofstream(base_ + "/runs/td3_s0/generations.jsonl");  // TD3: an empty file, no chart
+  const std::string out = base_ + "/report_fitness";
+  ASSERT_EQ(Report({base_ + "/runs", "--out", out}), 0);
+  const std::string file = "fitness_Hopper-v4_LCERL_seed0.svg";
+  const std::string md = Slurp(out + "/report.md");
+  EXPECT_NE(md.find("## Fitness per generation"), std::string::npos) << md;
+  EXPECT_NE(md.find("](" + file + ")"), std::string::npos) << md;
+  EXPECT_EQ(Count(md, "](fitness_"), 1u) << "only the run with generations gets a chart";
+
+  const std::string svg = Slurp(out + "/" + file);
+  ASSERT_EQ(testing_support::XmlProblem(svg), "") << svg;
+  // f_before, one point series per operator, the archive's best.
+  EXPECT_EQ(Count(svg, "<g class=\"series\""), 4u) << svg;
+  for (const char* label : {"RL actor (f_before)", "DOPM children", "SGD children", "best in archive"})
+    EXPECT_EQ(Count(svg, std::string("data-label=\"") + label + "\""), 1u) << label;
+  // Points: 2 + 1 DOPM children with a fitness (the null is left out) and 2 SGD children.
+  const size_t dopm = svg.find("data-label=\"DOPM children\""), sgd = svg.find("data-label=\"SGD children\"");
+  const size_t after_sgd = svg.find("</g>", sgd);
+  EXPECT_EQ(Count(svg.substr(dopm, sgd - dopm), "<circle class=\"point\""), 2u);
+  EXPECT_EQ(Count(svg.substr(sgd, after_sgd - sgd), "<circle class=\"point\""), 2u);
+  // The two lines: f_before and the archive's best (130, then 210), two points each.
+  const std::vector<std::string> names = testing_support::XmlElementNames(svg);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "polyline"), 2);
+  EXPECT_NE(svg.find(">generation</text>"), std::string::npos);
+  EXPECT_EQ(svg.find(">0.5</text>"), std::string::npos) << "generation ticks are whole numbers";
+}
+
+TEST_F(ReportTest, BrokenGenerationsAreUsageErrorsButAnUnfinishedLastLineIsNot) {
+  const std::string run = base_ + "/runs/lcerl_s0";
+  const std::string first_line = std::string(kGenerations).substr(0, std::string(kGenerations).find('\n') + 1);
+  std::ofstream(run + "/generations.jsonl") << first_line << "{\"generation\":1,\"f_be";  // being written
+  ASSERT_EQ(Report({run, "--out", base_ + "/report_partial"}), 0);
+  EXPECT_TRUE(fs::exists(base_ + "/report_partial/fitness_Hopper-v4_LCERL_seed0.svg"));
+
+  std::ofstream(run + "/generations.jsonl") << first_line << "{\"generation\":1,\"children\":[]}\n";
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Report({run, "--out", base_ + "/report_broken"}), 2);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("generations.jsonl:2: no f_before"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(base_ + "/report_broken/report.md"));
+}
+
 TEST_F(ReportTest, AParentDirectoryFindsEveryRunOnce) {
   const std::string out = base_ + "/report2";
   ASSERT_EQ(Report({base_ + "/runs", base_ + "/runs/td3_s0", "--out=" + out}), 0);

@@ -64,6 +64,23 @@ TEST(SvgChart, WellFormedWithExpectedSeriesBandsAndLegend) {
   EXPECT_EQ(Count(svg.substr(td3, svg.find("/>", td3) - td3), ","), 2u);
 }
 
+TEST(SvgChart, PointSeriesDrawMarkersAndIntegerTicks) {
+  LineChart chart;
+  chart.integer_x = true;
+  chart.series.push_back({"line", {0, 1, 2}, {10, 20, 30}, {}});
+  chart.series.push_back({"points", {-0.1, -0.1, 0.9, 1.9}, {15, NAN, 25, 5}, {}, SeriesStyle::kPoints});
+  const std::string svg = RenderSvg(chart);
+  ASSERT_EQ(XmlProblem(svg), "") << svg;
+  const std::vector<std::string> names = XmlElementNames(svg);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "polyline"), 1);  // the point series has no line
+  EXPECT_EQ(Count(svg, "<circle class=\"point\""), 3u);              // the NaN point is left out
+  EXPECT_EQ(std::count(names.begin(), names.end(), "circle"), 4);     // and one marker in the legend
+  const size_t x_axis = svg.find("<g class=\"x-axis\"");
+  const std::string x_ticks = svg.substr(x_axis, svg.find("</g>", x_axis) - x_axis);
+  for (const char* tick : {">0</text>", ">1</text>", ">2</text>"}) EXPECT_EQ(Count(x_ticks, tick), 1u) << tick;
+  EXPECT_EQ(Count(x_ticks, "<text"), 4u) << "x ticks only at whole numbers (and the axis label)";
+}
+
 TEST(SvgChart, EmptyAndFlatChartsStillRender) {
   LineChart empty;
   EXPECT_EQ(XmlProblem(RenderSvg(empty)), "");
