@@ -49,7 +49,38 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 # and generated code as "idl/<Name>.h" from the build tree.
 include_directories(${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 
+# The version a run records (launches.jsonl): the project version and, in a git checkout, `git describe`.
+set(LCERL_VERSION_STRING ${PROJECT_VERSION})
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE LCERL_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(LCERL_GIT_DESCRIBE)
+    set(LCERL_VERSION_STRING "${PROJECT_VERSION}+${LCERL_GIT_DESCRIBE}")
+  endif()
+endif()
+# Given to the one source that uses it (deploy/CMakeLists.txt), so a new version rebuilds one file.
+
 enable_testing()
+
+# protoc with the repository root as import path: "common/io/checkpoint.pb.h" under the build tree, and protos may
+# import each other by repository path (protobuf_generate would put each .proto's own directory first and emit
+# bare "x.pb.h" names). Appends the generated .pb.cc files to out_var.
+function(lcerl_protoc out_var)
+  set(sources ${${out_var}})
+  foreach(proto ${ARGN})
+    file(RELATIVE_PATH rel ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${proto})
+    string(REGEX REPLACE "\\.proto$" "" stem ${rel})
+    add_custom_command(
+      OUTPUT ${CMAKE_BINARY_DIR}/${stem}.pb.cc ${CMAKE_BINARY_DIR}/${stem}.pb.h
+      COMMAND protobuf::protoc --cpp_out=${CMAKE_BINARY_DIR} -I ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/${rel}
+      DEPENDS ${CMAKE_SOURCE_DIR}/${rel} protobuf::protoc
+      COMMENT "protoc ${rel}"
+      VERBATIM)
+    list(APPEND sources ${CMAKE_BINARY_DIR}/${stem}.pb.cc)
+  endforeach()
+  set(${out_var} ${sources} PARENT_SCOPE)
+endfunction()
 
 add_subdirectory(idl)
 add_subdirectory(common)

@@ -7,7 +7,9 @@ target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_rng l
 target_compile_options(lcerl_coordinator PRIVATE -Wno-maybe-uninitialized)
 
 # The role process (docs/architecture.md).
-add_library(lcerl_coordinator_service STATIC coordinator_service.cc)
-target_link_libraries(lcerl_coordinator_service PUBLIC lcerl_coordinator lcerl_dds)
+# run_metrics.cc: the service's metrics of every role (coordinator, learner, workers), written by the coordinator.
+lcerl_protoc(LCERL_COORDINATOR_PROTO coordinator_state.proto)  # coordinator/coordinator_state.pb.h
+add_library(lcerl_coordinator_service STATIC coordinator_service.cc run_metrics.cc ${LCERL_COORDINATOR_PROTO})
+target_link_libraries(lcerl_coordinator_service PUBLIC lcerl_coordinator lcerl_dds lcerl_io)
 add_executable(lcerl-coordinator lcerl_coordinator_main.cc)
 target_link_libraries(lcerl-coordinator PRIVATE lcerl_coordinator_service)

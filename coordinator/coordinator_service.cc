@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -18,12 +20,15 @@
 #include "common/config/config.h"
 #include "common/dds/actor_message.h"
 #include "common/dds/vocabulary.h"
+#include "common/io/checkpoint_file.h"
 #include "common/nn/actor_file.h"
 #include "common/util/latency.h"
 #include "coordinator/archive.h"
+#include "coordinator/coordinator_state.pb.h"
 #include "coordinator/generation_selection.h"
 #include "coordinator/late_start_gate.h"
 #include "coordinator/output_choice.h"
+#include "coordinator/run_metrics.h"
 #include "coordinator/run_records.h"
 
 namespace lcerl::coordinator {
@@ -83,15 +88,27 @@ struct TaskState {
 
 class CoordinatorService::Impl {
  public:
-  explicit Impl(dds::RoleProcess& role)
-      : role_(role), config_(role.config()), lcerl_(config_.lcerl()), gate_(LateStartGate::FromConfig(config_)) {}
+  Impl(dds::RoleProcess& role, const CoordinatorOptions& options)
+      : role_(role), options_(options), config_(role.config()), lcerl_(config_.lcerl()),
+        gate_(LateStartGate::FromConfig(config_)) {}
   Status Run();
 
  private:
   Status Setup();
+  // curve.csv and generations.jsonl: new (header written), or cut back to a checkpoint's sizes and appended to.
+  Status OpenRunFiles(bool fresh, uint64_t curve_bytes, uint64_t generations_bytes);
+  // Lockstep checkpoints: due at every checkpoint.interval_steps and on a CHECKPOINT request; Checkpoint() takes
+  // one (a failed write is logged and the run goes on); Resume() finds the newest usable one and restores it.
+  bool CheckpointDue() const;
+  Status Checkpoint();
+  Status Resume();
+  void SaveState(CoordinatorState* state);
+  Status RestoreState(const CoordinatorState& state);
+  std::string CheckpointDir() const { return out_dir_ + "/checkpoints"; }
   Status Generation();
-  Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report);
-  uint64_t SendCommand(std::string_view kind, const std::vector<uint64_t>& elites);
+  Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report,
+                 uint64_t checkpoint_sequence = 0);
+  uint64_t SendCommand(std::string_view kind, const std::vector<uint64_t>& elites, uint64_t checkpoint_sequence = 0);
   Status LockstepLoop();
   Status LockstepElites(const std::vector<uint64_t>& elite_tasks, std::vector<double>* elite_returns,
                         std::vector<int64_t>* elite_steps);
@@ -116,6 +133,7 @@ class CoordinatorService::Impl {
   void PublishStatusLocked();
 
   dds::RoleProcess& role_;
+  const CoordinatorOptions options_;
   const config::RunConfig& config_;
   const config::LcerlConfig& lcerl_;
   LateStartGate gate_;
@@ -124,6 +142,10 @@ class CoordinatorService::Impl {
   int64_t counted_ = 0, fitness_steps_ = 0;  // PAPER_LITERAL: total env steps = counted_ + fitness_steps_
   int64_t generation_ = 0;
   uint64_t next_task_ = 1, next_request_ = 1, next_command_ = 1, rl_version_ = 0;
+  uint64_t checkpoint_sequence_ = 0, checkpoint_requests_seen_ = 0;
+  int64_t next_checkpoint_ = 0;  // counted steps of the next periodic checkpoint
+  // Test hook (LCERL_TEST_COORDINATOR_KILL_AT_STEP=j): SIGKILL itself before the first RL episode from j on.
+  int64_t kill_at_step_ = -1;
   nn::MlpShape shape_;
   std::unique_ptr<Archive> archive_;
   Actor best_archive_;
@@ -136,6 +158,7 @@ class CoordinatorService::Impl {
   Clock::time_point start_;
   std::FILE* curve_ = nullptr;
   std::FILE* generations_ = nullptr;
+  ServiceMetrics metrics_;  // every role's metrics; declared before the readers that feed it, so it outlives them
 
   std::unique_ptr<dds::TopicWriter<msg::Task>> tasks_;
   std::unique_ptr<dds::TopicWriter<msg::StateSampleRequest>> state_requests_;
@@ -148,6 +171,7 @@ class CoordinatorService::Impl {
   std::unique_ptr<dds::TopicReader<msg::ActorWeights>> actors_reader_, weights_reader_;
   std::unique_ptr<dds::TopicReader<msg::LearnerReport>> reports_reader_;
   std::unique_ptr<dds::TopicReader<msg::WorkerStatus>> workers_reader_;
+  std::unique_ptr<dds::TopicReader<msg::LearnerStatus>> learner_status_reader_;  // for metrics only
 
   std::mutex mu_;
   std::condition_variable cv_;
@@ -172,7 +196,8 @@ class CoordinatorService::Impl {
   std::map<uint64_t, int64_t> elite_applied_, elite_episode_;
 };
 
-CoordinatorService::CoordinatorService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
+CoordinatorService::CoordinatorService(dds::RoleProcess& role, const CoordinatorOptions& options)
+    : impl_(std::make_unique<Impl>(role, options)) {}
 CoordinatorService::~CoordinatorService() = default;
 Status CoordinatorService::Run() { return impl_->Run(); }
 
@@ -246,6 +271,7 @@ Status CoordinatorService::Impl::Setup() {
     w.last_seen = Clock::now();
     w.dead = false;
     w.last_status = m;
+    metrics_.Heartbeat(m);
     const bool idle = m.tasks_running() == 0 && m.tasks_done() == w.last_done && w.in_flight > 0 &&
                       w.last_seen - w.last_assigned > std::chrono::seconds(1);
     w.idle_beats = idle ? w.idle_beats + 1 : 0;
@@ -258,22 +284,41 @@ Status CoordinatorService::Impl::Setup() {
       DispatchLocked();
     }
   })
+  LCERL_READER(learner_status_reader_, msg::LearnerStatus, kLearnerStatus, { metrics_.Learner(m); })
 #undef LCERL_READER
 
   out_dir_ = config_.output_dir();
   std::error_code ec;
   std::filesystem::create_directories(out_dir_, ec);
   if (ec) return Status::IOError(out_dir_ + ": cannot create directory: " + ec.message());
+  metrics_.Open(out_dir_, config_.service().worker_lease_seconds());
   {
     std::ofstream text(out_dir_ + "/config.pbtxt", std::ios::trunc);
     text << config::EffectiveConfigText(config_);
     if (!text) return Status::IOError(out_dir_ + "/config.pbtxt: cannot write");
   }
-  curve_ = std::fopen((out_dir_ + "/curve.csv").c_str(), "w");
-  generations_ = std::fopen((out_dir_ + "/generations.jsonl").c_str(), "w");
-  if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
-  std::fputs(CurveHeader().c_str(), curve_);
   archive_ = std::make_unique<Archive>(lcerl_.archive_size());
+  return options_.resume ? Status::OK() : OpenRunFiles(/*fresh=*/true, 0, 0);
+}
+
+Status CoordinatorService::Impl::OpenRunFiles(bool fresh, uint64_t curve_bytes, uint64_t generations_bytes) {
+  const std::string curve = out_dir_ + "/curve.csv", generations = out_dir_ + "/generations.jsonl";
+  if (!fresh) {
+    // Rows written after the checkpoint are written again by the resumed run.
+    for (auto [path, bytes] : {std::pair{curve, curve_bytes}, std::pair{generations, generations_bytes}}) {
+      std::error_code ec;
+      const auto size = std::filesystem::file_size(path, ec);
+      if (ec || size < bytes)
+        return Status::Corruption(path + ": shorter than the checkpoint's " + std::to_string(bytes) + " bytes");
+      std::filesystem::resize_file(path, bytes, ec);
+      if (ec) return Status::IOError(path + ": cannot truncate: " + ec.message());
+    }
+  }
+  curve_ = std::fopen(curve.c_str(), fresh ? "w" : "a");
+  generations_ = std::fopen(generations.c_str(), fresh ? "w" : "a");
+  if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
+  if (fresh) std::fputs(CurveHeader().c_str(), curve_);
+  std::fflush(curve_);
   return Status::OK();
 }
 
@@ -302,6 +347,7 @@ void CoordinatorService::Impl::PublishStatusLocked() {
   uint32_t alive = 0;
   for (const auto& [id, w] : workers_) alive += w.dead ? 0 : 1;
   s.workers_alive(alive);
+  metrics_.Workers(counted_, static_cast<int>(alive));
   status_->Write(s);
 }
 
@@ -392,8 +438,8 @@ Status CoordinatorService::Impl::TakeResult(uint64_t task_id, msg::TaskResult* r
 }
 
 Status CoordinatorService::Impl::Command(std::string_view kind, const std::vector<uint64_t>& elites,
-                                         msg::LearnerReport* report) {
-  const uint64_t id = SendCommand(kind, elites);
+                                         msg::LearnerReport* report, uint64_t checkpoint_sequence) {
+  const uint64_t id = SendCommand(kind, elites, checkpoint_sequence);
   if (Status s = WaitFor([&] { return reports_.count(id) > 0; }); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
   *report = std::move(reports_[id]);
@@ -403,7 +449,8 @@ Status CoordinatorService::Impl::Command(std::string_view kind, const std::vecto
   return Status::OK();
 }
 
-uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std::vector<uint64_t>& elites) {
+uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std::vector<uint64_t>& elites,
+                                               uint64_t checkpoint_sequence) {
   msg::LearnerCommand c;
   c.run_id(role_.run_id());
   const uint64_t id = next_command_++;
@@ -411,6 +458,7 @@ uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std:
   c.kind(std::string(kind));
   c.generation(static_cast<uint32_t>(generation_));
   c.elite_task_ids(elites);
+  c.checkpoint_sequence(checkpoint_sequence);
   while (!commands_->Write(c).ok() && !role_.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   return id;
 }
@@ -460,6 +508,7 @@ Status CoordinatorService::Impl::FlushRows(bool all) {
     }
     p.row.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
     std::fputs(CurveLine(p.row).c_str(), curve_);
+    metrics_.Curve(p.row);
     std::fflush(curve_);
     rows_.pop_front();
   }
@@ -485,6 +534,7 @@ Status CoordinatorService::Impl::Run() {
     return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
   async_ = config_.service().mode() == config::ASYNC;
   budget_ = config_.budget().counted_steps();
+  if (const char* kill = std::getenv("LCERL_TEST_COORDINATOR_KILL_AT_STEP")) kill_at_step_ = std::atoll(kill);
   if (Status s = Setup(); !s.ok()) return s;
   spdlog::info("waiting for the learner and a worker");
   phase_ = "idle";
@@ -497,6 +547,14 @@ Status CoordinatorService::Impl::Run() {
       !s.ok())
     return s;
   start_ = Clock::now();
+  const int64_t interval = config_.checkpoint().interval_steps();
+  next_checkpoint_ = interval > 0 ? interval : -1;
+  if (options_.resume) {
+    if (async_) return Status::InvalidArgument("--resume: checkpoints are taken in lockstep mode only");
+    if (Status s = Resume(); !s.ok()) return s;
+  } else if (async_ && interval > 0) {
+    spdlog::info("async mode takes no checkpoints (checkpoint.interval_steps is for lockstep runs)");
+  }
   spdlog::info("run {}: {} counted steps, EA from j = {} ({})", role_.run_id(), budget_, gate_.late_start_step(),
                async_ ? "async" : "lockstep");
   if (Status s = async_ ? AsyncLoop() : LockstepLoop(); !s.ok()) return s;
@@ -505,6 +563,12 @@ Status CoordinatorService::Impl::Run() {
 
 Status CoordinatorService::Impl::LockstepLoop() {
   while (counted_ < budget_) {
+    if (CheckpointDue())
+      if (Status s = Checkpoint(); !s.ok()) return s;
+    if (kill_at_step_ >= 0 && counted_ >= kill_at_step_) {
+      spdlog::warn("test hook: killing this coordinator at j = {}", counted_);
+      std::raise(SIGKILL);
+    }
     phase_ = counted_ < config_.td3().start_steps() ? "warmup" : "rl-only";
     msg::LearnerReport report;
     if (Status s = Command(dds::learner_command::kRlEpisode, {}, &report); !s.ok()) return s;
@@ -581,6 +645,7 @@ Status CoordinatorService::Impl::Generation() {
   const uint64_t seed = config_.seed(), g = static_cast<uint64_t>(generation_);
   const int n = lcerl_.population_size();
   const int64_t counted_start = counted_, total_start = counted_ + fitness_steps_;
+  const Clock::time_point generation_start = Clock::now();
   Actor parent;
   if (Status s = RlActor(rl_version_, &parent); !s.ok()) return s;  // async: the latest published
 
@@ -784,6 +849,7 @@ Status CoordinatorService::Impl::Generation() {
   record.elite_returns = std::move(elite_returns);
   record.elite_steps = std::move(elite_steps);
   std::fputs(GenerationJson(record).c_str(), generations_);
+  metrics_.Generation(record, std::chrono::duration<double>(Clock::now() - generation_start).count());
   std::fflush(generations_);
   ++generation_;
   spdlog::info("generation {} done: j = {}, f_before {:.1f}, archive {}", generation_ - 1, counted_, f_before,
@@ -942,6 +1008,171 @@ Status CoordinatorService::Impl::WriteServiceJson() {
   text << json;
   if (!text) return Status::IOError(out_dir_ + "/service.json: cannot write");
   return Status::OK();
+}
+
+namespace {
+
+void SaveActorRecord(int64_t id, double fitness, const std::vector<float>& params, ActorRecord* out) {
+  out->set_id(id);
+  out->set_fitness(fitness);
+  out->mutable_params()->Assign(params.begin(), params.end());
+}
+
+Actor ActorOfRecord(const ActorRecord& r) { return Actor{r.id(), r.fitness(), {r.params().begin(), r.params().end()}}; }
+
+}  // namespace
+
+bool CoordinatorService::Impl::CheckpointDue() const {
+  return (next_checkpoint_ > 0 && counted_ >= next_checkpoint_) || role_.checkpoint_requests() > checkpoint_requests_seen_;
+}
+
+void CoordinatorService::Impl::SaveState(CoordinatorState* state) {
+  state->set_counted_steps(counted_);
+  state->set_fitness_steps(fitness_steps_);
+  state->set_generation(generation_);
+  state->set_next_task_id(next_task_);
+  state->set_next_request_id(next_request_);
+  state->set_next_command_id(next_command_);
+  state->set_rl_actor_version(rl_version_);
+  for (int size : shape_.sizes) state->add_actor_layer_sizes(size);
+  state->set_actor_max_action(shape_.max_action);
+  for (const ArchiveEntry& e : archive_->entries()) SaveActorRecord(e.id, e.fitness, e.params, state->add_archive());
+  SaveActorRecord(best_archive_.id, best_archive_.fitness, best_archive_.params, state->mutable_best_archive());
+  if (best_measure_) {
+    BestMeasureState* b = state->mutable_best_measure();
+    SaveActorRecord(best_measure_->actor.id, best_measure_->actor.fitness, best_measure_->actor.params, b->mutable_actor());
+    b->set_measured(best_measure_->done);
+    b->set_mean(best_measure_->mean);
+    b->set_std(best_measure_->std);
+  }
+  for (const Actor& a : last_elites_) SaveActorRecord(a.id, a.fitness, a.params, state->add_last_elites());
+  state->set_last_row_step(last_row_);
+  state->set_last_eval_return(last_eval_);
+  state->set_wall_seconds(std::chrono::duration<double>(Clock::now() - start_).count());
+  state->set_curve_bytes(static_cast<uint64_t>(std::ftell(curve_)));
+  state->set_generations_bytes(static_cast<uint64_t>(std::ftell(generations_)));
+  state->set_next_checkpoint_step(next_checkpoint_);
+  state->set_checkpoint_requests_seen(checkpoint_requests_seen_);
+  std::lock_guard<std::mutex> lock(mu_);
+  state->set_tasks_reissued(counters_.tasks_reissued);
+  state->set_workers_lost(counters_.workers_lost);
+  state->set_assignments_lost(counters_.assignments_lost);
+  state->set_elite_transitions_expected(counters_.elite_transitions_expected);
+  state->set_elite_transitions_applied(counters_.elite_transitions_applied);
+}
+
+Status CoordinatorService::Impl::RestoreState(const CoordinatorState& state) {
+  counted_ = state.counted_steps();
+  fitness_steps_ = state.fitness_steps();
+  generation_ = state.generation();
+  next_task_ = state.next_task_id();
+  next_request_ = state.next_request_id();
+  rl_version_ = state.rl_actor_version();
+  shape_.sizes.assign(state.actor_layer_sizes().begin(), state.actor_layer_sizes().end());
+  shape_.output = nn::OutputActivation::kTanhScaled;
+  shape_.max_action = state.actor_max_action();
+  if (Status s = shape_.Validate(); !s.ok()) return Status::Corruption("actor shape: " + s.message());
+  archive_ = std::make_unique<Archive>(lcerl_.archive_size());
+  for (const ActorRecord& r : state.archive()) archive_->Insert({r.id(), r.fitness(), {r.params().begin(), r.params().end()}});
+  if (archive_->size() != state.archive_size())
+    return Status::Corruption("archive of " + std::to_string(state.archive_size()) + " actors for capacity " +
+                              std::to_string(lcerl_.archive_size()));
+  best_archive_ = ActorOfRecord(state.best_archive());
+  best_measure_.reset();
+  if (state.has_best_measure()) {
+    best_measure_ = std::make_shared<BestMeasure>();
+    best_measure_->actor = ActorOfRecord(state.best_measure().actor());
+    best_measure_->done = state.best_measure().measured();
+    best_measure_->mean = state.best_measure().mean();
+    best_measure_->std = state.best_measure().std();
+    best_measure_->task_id = best_measure_->done ? 1 : 0;  // measured: never submitted again
+  }
+  last_elites_.clear();
+  for (const ActorRecord& r : state.last_elites()) last_elites_.push_back(ActorOfRecord(r));
+  last_row_ = state.last_row_step();
+  last_eval_ = state.last_eval_return();
+  start_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(state.wall_seconds()));
+  next_checkpoint_ = state.next_checkpoint_step();
+  checkpoint_requests_seen_ = state.checkpoint_requests_seen();
+  std::lock_guard<std::mutex> lock(mu_);
+  counters_.tasks_reissued = state.tasks_reissued();
+  counters_.workers_lost = state.workers_lost();
+  counters_.assignments_lost = state.assignments_lost();
+  counters_.elite_transitions_expected = state.elite_transitions_expected();
+  counters_.elite_transitions_applied = state.elite_transitions_applied();
+  return Status::OK();
+}
+
+Status CoordinatorService::Impl::Checkpoint() {
+  // Quiescent point: the rows still waiting for a best-archive measurement are completed first, so the
+  // checkpoint holds no task in flight.
+  if (Status s = FlushRows(true); !s.ok()) return s;
+  checkpoint_requests_seen_ = role_.checkpoint_requests();
+  const int64_t interval = config_.checkpoint().interval_steps();
+  if (interval > 0) next_checkpoint_ = (counted_ / interval + 1) * interval;
+  const uint64_t sequence = ++checkpoint_sequence_;
+  msg::LearnerReport report;
+  if (Status s = Command(dds::learner_command::kCheckpoint, {}, &report, sequence); !s.ok()) return s;
+  if (!report.error().empty()) {
+    spdlog::error("checkpoint {} not taken: the learner failed: {}", sequence, report.error());
+    return Status::OK();
+  }
+  CoordinatorState state;
+  SaveState(&state);
+  io::CheckpointHeader header;
+  header.set_role("coordinator");
+  header.set_sequence(sequence);
+  header.set_counted_steps(counted_);
+  header.set_config_text(config::DefiningConfigText(config_));
+  const std::string dir = CheckpointDir(), path = io::CheckpointPath(dir, "coordinator", sequence);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  Status s = ec ? Status::IOError(dir + ": cannot create: " + ec.message())
+                : io::WriteCheckpointFile(path, header, state, {});
+  if (!s.ok()) {
+    spdlog::error("checkpoint {} not taken: {}", sequence, s.ToString());
+    return Status::OK();
+  }
+  io::PruneCheckpoints(dir, "coordinator", 2);
+  spdlog::info("checkpoint {} at j = {}, generation {}: {}", sequence, counted_, generation_, path);
+  return Status::OK();
+}
+
+Status CoordinatorService::Impl::Resume() {
+  const std::string dir = CheckpointDir();
+  std::vector<uint64_t> sequences = io::ListCheckpoints(dir, "coordinator");
+  if (sequences.empty()) return Status::NotFound(dir + ": no coordinator checkpoint to resume from");
+  const std::string config_text = config::DefiningConfigText(config_);
+  for (auto it = sequences.rbegin(); it != sequences.rend(); ++it) {
+    const std::string path = io::CheckpointPath(dir, "coordinator", *it);
+    auto contents = io::ReadCheckpointFile(path, "coordinator", *it);
+    CoordinatorState state;
+    Status s = contents.status();
+    if (s.ok() && contents->header.config_text() != config_text)
+      s = Status::InvalidArgument(path + ": a checkpoint of another run config (seed, task, budget, ...)");
+    if (s.ok() && !state.ParseFromString(contents->state)) s = Status::Corruption(path + ": state does not parse");
+    if (!s.ok()) {
+      spdlog::error("{}; trying the previous checkpoint", s.ToString());
+      continue;
+    }
+    next_command_ = state.next_command_id();
+    msg::LearnerReport report;
+    if (Status c = Command(dds::learner_command::kRestore, {}, &report, *it); !c.ok()) return c;
+    if (!report.error().empty()) {
+      spdlog::error("the learner cannot restore checkpoint {}: {}; trying the previous checkpoint", *it, report.error());
+      continue;
+    }
+    if (report.counted_steps() != static_cast<uint64_t>(state.counted_steps()))
+      return Status::Internal("learner resumed at j = " + std::to_string(report.counted_steps()) + ", checkpoint " +
+                              std::to_string(*it) + " is at " + std::to_string(state.counted_steps()));
+    if (Status r = RestoreState(state); !r.ok()) return r.WithContext(path);
+    if (Status f = OpenRunFiles(/*fresh=*/false, state.curve_bytes(), state.generations_bytes()); !f.ok()) return f;
+    checkpoint_sequence_ = *it;
+    spdlog::info("resumed from checkpoint {}: j = {}, generation {}, archive {}", *it, counted_, generation_,
+                 archive_->size());
+    return Status::OK();
+  }
+  return Status::NotFound(dir + ": no checkpoint that both the coordinator and the learner can read");
 }
 
 }  // namespace lcerl::coordinator

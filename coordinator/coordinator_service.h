@@ -11,6 +11,11 @@
 // (learner counts, duplicates dropped, re-issues, results per worker). Async mode: RUN_ASYNC, then generations back
 // to back on the learner's reported j, the latest actor as parent, at most one generation's elites unapplied by
 // the learner. Publishes STOP on lcerl/control at the end.
+// Checkpoints (lockstep mode, docs/service.md): every checkpoint.interval_steps counted steps and on a CHECKPOINT
+// run-control request, between two RL episodes (no task in flight, every curve row written), the learner writes
+// learner-<n>.ckpt and then the coordinator coordinator-<n>.ckpt into <output_dir>/checkpoints (its newest two
+// kept); with options.resume it continues from its newest checkpoint that it and the learner can both read,
+// falling back to the previous one with an error naming the damaged file.
 // Thread safety: Run() once, from one thread; the DDS callbacks only record arrivals.
 #pragma once
 
@@ -21,9 +26,13 @@
 
 namespace lcerl::coordinator {
 
+struct CoordinatorOptions {
+  bool resume = false;  // continue the run in output_dir from its newest usable checkpoint
+};
+
 class CoordinatorService {
  public:
-  explicit CoordinatorService(dds::RoleProcess& role);
+  explicit CoordinatorService(dds::RoleProcess& role, const CoordinatorOptions& options = {});
   ~CoordinatorService();
   // The whole run; InvalidArgument for configs the service does not run, IOError for output files, Unavailable
   // when stopped early.

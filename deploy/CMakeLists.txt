@@ -4,6 +4,7 @@ add_executable(lcerl-topics cli/lcerl_topics_main.cc)
 target_link_libraries(lcerl-topics PRIVATE lcerl_dds lcerl_util)
 add_subdirectory(reference)
 
+set_source_files_properties(cli/lcerl_main.cc PROPERTIES COMPILE_DEFINITIONS "LCERL_VERSION=\"${LCERL_VERSION_STRING}\"")
 add_executable(lcerl cli/lcerl_main.cc cli/launcher.cc cli/report.cc cli/rank_sum.cc cli/memg_eval_command.cc
   cli/eval_command.cc)
 target_link_libraries(lcerl PRIVATE lcerl_reference lcerl_learner lcerl_episode lcerl_dds lcerl_config lcerl_env lcerl_nn lcerl_io lcerl_util)

@@ -3,8 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <condition_variable>
 #include <deque>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -13,13 +16,16 @@
 #include <variant>
 #include <vector>
 
+#include "common/config/config.h"
 #include "common/dds/actor_message.h"
 #include "common/dds/vocabulary.h"
 #include "common/env/registry.h"
 #include "common/episode/episode_runner.h"
 #include "common/episode/evaluation.h"
 #include "common/episode/task_options.h"
+#include "common/io/checkpoint_file.h"
 #include "common/util/latency.h"
+#include "learner/learner_state.pb.h"
 #include "learner/rl_trainer.h"
 #include "learner/sgd_mutation.h"
 #include "learner/state_sampling.h"
@@ -78,6 +84,14 @@ class LearnerService::Impl {
   bool OnStep(const float* obs, const float* action, float reward, const float* next_obs, bool terminated, bool rl);
   void PublishActor();
   void PublishStatus();
+  // Checkpoints (docs/service.md, "Checkpoints"): learner-<sequence>.ckpt in <output_dir>/checkpoints, taken
+  // between two commands; the newest three are kept (the coordinator commits a sequence after the learner wrote
+  // it, so one more than its two may be needed to fall back). Restore answers RESTORE: only a fresh learner loads
+  // a checkpoint, which must have been taken just before command c.command_id().
+  Status SaveCheckpoint(uint64_t sequence, uint64_t next_command);
+  void Restore(const msg::LearnerCommand& c);
+  Status LoadCheckpoint(uint64_t sequence, uint64_t command_id);
+  std::string CheckpointDir() const { return config_.output_dir() + "/checkpoints"; }
   // The report's counters and in-run figures (j, updates, actor version, duplicates, time in updates, transport).
   void FillCounters(msg::LearnerReport* report);
   double RunSeconds() const;
@@ -88,6 +102,9 @@ class LearnerService::Impl {
   std::unique_ptr<env::Env> rl_env_, eval_env_;
   std::unique_ptr<RlTrainer> trainer_;
   int64_t counted_ = 0, next_eval_ = 0, last_row_ = -1;
+  uint64_t next_command_ = 1;
+  // Test hook (LCERL_TEST_LEARNER_KILL_AT_STEP=j): SIGKILL itself when its j reaches this, a crash mid-run.
+  int64_t kill_at_step_ = -1;
   bool async_ = false;
   double update_to_data_ = 1, update_credit_ = 0;
   uint64_t next_version_ = 0, published_version_ = 0;
@@ -173,6 +190,7 @@ Status LearnerService::Impl::Run() {
   if (config_.budget().counting() != config::PAPER_LITERAL)
     return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
   budget_ = config_.budget().counted_steps();
+  if (const char* kill = std::getenv("LCERL_TEST_LEARNER_KILL_AT_STEP")) kill_at_step_ = std::atoll(kill);
   async_ = config_.service().mode() == config::ASYNC;
   update_to_data_ = config_.service().update_to_data_ratio();
   if (!(update_to_data_ > 0 && update_to_data_ <= 1000))
@@ -221,8 +239,6 @@ Status LearnerService::Impl::Run() {
   spdlog::info("learner ready: {} (obs {}, act {}), budget {} counted steps", config_.task().name(),
                rl_env_->spec().obs_dim, rl_env_->spec().action_dim, budget_);
 
-  uint64_t next_command = 1;
-  std::deque<msg::LearnerCommand> early;  // commands that overtook an earlier one (never expected; kept in order)
   while (!role_.stop_requested()) {
     Request request;
     {
@@ -237,14 +253,18 @@ Status LearnerService::Impl::Run() {
       inbox_.pop_front();
     }
     if (auto* c = std::get_if<msg::LearnerCommand>(&request)) {
-      if (c->command_id() < next_command) continue;  // a repeat
-      if (c->command_id() > next_command) {
-        spdlog::warn("command {} arrived before {}", c->command_id(), next_command);
+      if (c->kind() == dds::learner_command::kRestore) {
+        Restore(*c);
+        continue;
+      }
+      if (c->command_id() < next_command_) continue;  // a repeat
+      if (c->command_id() > next_command_) {
+        spdlog::warn("command {} arrived before {}", c->command_id(), next_command_);
         continue;
       }
       if (!run_start_) run_start_ = Clock::now();
       Execute(*c);
-      ++next_command;
+      ++next_command_;
     } else if (auto* s = std::get_if<msg::SgdChildRequest>(&request)) {
       Answer(*s);
     } else {
@@ -285,6 +305,10 @@ void LearnerService::Impl::MaybeEvaluate(msg::LearnerReport* report) {
 bool LearnerService::Impl::OnStep(const float* obs, const float* action, float reward, const float* next_obs,
                                   bool terminated, bool rl) {
   ++counted_;
+  if (counted_ == kill_at_step_) {
+    spdlog::warn("test hook: killing this learner at j = {}", counted_);
+    std::raise(SIGKILL);
+  }
   if (!async_) {
     trainer_->Train(obs, action, reward, next_obs, terminated, rl, counted_);
     return counted_ < budget_;
@@ -380,8 +404,14 @@ void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
   msg::LearnerReport report;
   report.run_id(role_.run_id());
   report.command_id(c.command_id());
-  MaybeEvaluate(&report);
-  if (c.kind() == dds::learner_command::kRlEpisode && counted_ < budget_) {
+  const bool checkpoint = c.kind() == dds::learner_command::kCheckpoint;
+  if (!checkpoint) MaybeEvaluate(&report);
+  if (checkpoint) {
+    if (Status s = SaveCheckpoint(c.checkpoint_sequence(), c.command_id() + 1); !s.ok()) {
+      spdlog::error("checkpoint {}: {}", c.checkpoint_sequence(), s.ToString());
+      report.error(s.ToString());
+    }
+  } else if (c.kind() == dds::learner_command::kRlEpisode && counted_ < budget_) {
     episode::RunEpisode(
         *rl_env_, trainer_->rl_reset_rng(),
         [this](const float* obs, float* action) { trainer_->RlAction(counted_, obs, action); },
@@ -441,7 +471,7 @@ void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
   } else if (c.kind() == dds::learner_command::kFinish) {
     if (last_row_ != budget_) Measure(budget_, &report);
   }
-  PublishActor();
+  if (!checkpoint) PublishActor();  // a checkpoint changes nothing: the actor's version stays
   FillCounters(&report);
   WriteRetrying(*reports_, report, role_);
 }
@@ -528,6 +558,93 @@ void LearnerService::Impl::PublishStatus() {
   status_->Write(s);
   last_status_ = rate_since_ = now;
   rate_updates_ = updates;
+}
+
+Status LearnerService::Impl::SaveCheckpoint(uint64_t sequence, uint64_t next_command) {
+  LearnerServiceState state;
+  std::vector<io::CheckpointBlob> blobs;
+  trainer_->SaveTo(state.mutable_trainer(), &blobs);
+  state.set_counted_steps(counted_);
+  state.set_next_eval_step(next_eval_);
+  state.set_last_row_step(last_row_);
+  state.set_next_actor_version(next_version_);
+  state.set_published_actor_version(published_version_);
+  state.set_next_command_id(next_command);
+  state.set_update_credit(update_credit_);
+  state.set_run_seconds(RunSeconds());
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (uint64_t id : applied_) state.add_applied_task_ids(id);
+    state.set_duplicates_dropped(duplicates_);
+    state.set_transitions_rejected(rejected_);
+  }
+  io::CheckpointHeader header;
+  header.set_role("learner");
+  header.set_sequence(sequence);
+  header.set_counted_steps(counted_);
+  header.set_config_text(config::DefiningConfigText(config_));
+  const std::string dir = CheckpointDir();
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Status::IOError(dir + ": cannot create: " + ec.message());
+  const auto start = Clock::now();
+  if (Status s = io::WriteCheckpointFile(io::CheckpointPath(dir, "learner", sequence), header, state, blobs); !s.ok())
+    return s;
+  io::PruneCheckpoints(dir, "learner", 3);
+  spdlog::info("checkpoint {} at j = {}: {} in {:.2f} s", sequence, counted_, io::CheckpointPath(dir, "learner", sequence),
+               std::chrono::duration<double>(Clock::now() - start).count());
+  return Status::OK();
+}
+
+Status LearnerService::Impl::LoadCheckpoint(uint64_t sequence, uint64_t command_id) {
+  const std::string path = io::CheckpointPath(CheckpointDir(), "learner", sequence);
+  auto contents = io::ReadCheckpointFile(path, "learner", sequence);
+  if (!contents.ok()) return contents.status();
+  if (contents->header.config_text() != config::DefiningConfigText(config_))
+    return Status::InvalidArgument(path + ": a checkpoint of another run config (seed, task, budget, ...)");
+  LearnerServiceState state;
+  if (!state.ParseFromString(contents->state)) return Status::Corruption(path + ": learner state does not parse");
+  if (state.next_command_id() != command_id)
+    return Status::InvalidArgument(path + ": taken before command " + std::to_string(state.next_command_id()) +
+                                   ", the coordinator resumes at " + std::to_string(command_id));
+  if (Status s = trainer_->RestoreFrom(state.trainer(), *contents); !s.ok())
+    return s.WithContext(path);
+  counted_ = state.counted_steps();
+  next_eval_ = state.next_eval_step();
+  last_row_ = state.last_row_step();
+  published_version_ = state.published_actor_version();
+  next_version_ = state.published_actor_version();  // PublishActor() re-publishes this version
+  update_credit_ = state.update_credit();
+  run_start_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(state.run_seconds()));
+  std::lock_guard<std::mutex> lock(mu_);
+  applied_ = std::set<uint64_t>(state.applied_task_ids().begin(), state.applied_task_ids().end());
+  duplicates_ = state.duplicates_dropped();
+  rejected_ = state.transitions_rejected();
+  pending_.clear();
+  return Status::OK();
+}
+
+void LearnerService::Impl::Restore(const msg::LearnerCommand& c) {
+  msg::LearnerReport report;
+  report.run_id(role_.run_id());
+  report.command_id(c.command_id());
+  if (next_command_ != 1 || counted_ != 0) {
+    report.error("RESTORE: this learner already ran " + std::to_string(counted_) + " steps");
+  } else if (Status s = LoadCheckpoint(c.checkpoint_sequence(), c.command_id()); !s.ok()) {
+    spdlog::error("restore of checkpoint {}: {}", c.checkpoint_sequence(), s.ToString());
+    report.error(s.ToString());
+  } else {
+    next_command_ = c.command_id() + 1;
+    spdlog::info("resumed from checkpoint {} at j = {} ({} updates)", c.checkpoint_sequence(), counted_,
+                 trainer_->td3().updates());
+    PublishActor();
+  }
+  if (!report.error().empty()) {  // stays fresh: a RESTORE of an older checkpoint may follow
+    counted_ = 0;
+    next_command_ = 1;
+  }
+  FillCounters(&report);
+  WriteRetrying(*reports_, report, role_);
 }
 
 }  // namespace lcerl::learner

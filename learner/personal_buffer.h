@@ -7,7 +7,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/util/status.h"
+
 namespace lcerl::learner {
+
+class PersonalBufferState;  // learner/learner_state.proto
 
 class PersonalBuffer {
  public:
@@ -21,6 +25,10 @@ class PersonalBuffer {
   int obs_dim() const { return obs_dim_; }
   // The state in slot `slot` (< size()); slots are reused in ring order.
   const float* obs(int64_t slot) const { return obs_.data() + slot * obs_dim_; }
+
+  // Checkpoints; RestoreFrom takes a state of the same capacity and dimension (InvalidArgument otherwise).
+  void SaveTo(PersonalBufferState* state) const;
+  Status RestoreFrom(const PersonalBufferState& state);
 
  private:
   int64_t capacity_;

@@ -1,5 +1,7 @@
 #include "learner/replay_buffer.h"
 
+#include "learner/learner_state.pb.h"
+
 #include <algorithm>
 #include <cstring>
 
@@ -51,6 +53,53 @@ void ReplayBuffer::SampleInto(Rng& rng, int rows, const BatchDestination& d) con
     }
     if (d.terminated) d.terminated[r] = terminated_[slot];
   }
+}
+
+void ReplayBuffer::SaveTo(ReplayState* state, std::vector<io::CheckpointBlob>* blobs) const {
+  state->set_capacity(capacity_);
+  state->set_obs_dim(obs_dim_);
+  state->set_act_dim(act_dim_);
+  state->set_size(size_);
+  state->set_next_slot(next_);
+  auto blob = [&](const char* name, const float* data, int64_t floats) {
+    blobs->push_back({name, std::string_view(reinterpret_cast<const char*>(data), floats * sizeof(float))});
+  };
+  blob("replay.obs", obs_.get(), size_ * obs_dim_);
+  blob("replay.act", act_.get(), size_ * act_dim_);
+  blob("replay.reward", reward_.get(), size_);
+  blob("replay.next_obs", next_obs_.get(), size_ * obs_dim_);
+  blob("replay.terminated", terminated_.get(), size_);
+}
+
+Status ReplayBuffer::RestoreFrom(const ReplayState& state, const io::CheckpointContents& contents) {
+  if (state.capacity() != capacity_ || state.obs_dim() != obs_dim_ || state.act_dim() != act_dim_)
+    return Status::InvalidArgument("replay buffer of capacity " + std::to_string(state.capacity()) + " (" +
+                                   std::to_string(state.obs_dim()) + "+" + std::to_string(state.act_dim()) +
+                                   "), this run's is " + std::to_string(capacity_) + " (" + std::to_string(obs_dim_) +
+                                   "+" + std::to_string(act_dim_) + ")");
+  if (state.size() < 0 || state.size() > capacity_ || state.next_slot() < 0 || state.next_slot() >= capacity_)
+    return Status::Corruption("replay buffer size " + std::to_string(state.size()) + ", next slot " +
+                              std::to_string(state.next_slot()) + " for capacity " + std::to_string(capacity_));
+  auto restore = [&](const char* name, float* data, int64_t floats) -> Status {
+    for (int i = 0; i < contents.header.blob_names_size(); ++i) {
+      if (contents.header.blob_names(i) != name) continue;
+      const std::string& bytes = contents.blobs[i];
+      if (bytes.size() != static_cast<size_t>(floats) * sizeof(float))
+        return Status::Corruption(std::string(name) + ": " + std::to_string(bytes.size()) + " bytes, expected " +
+                                  std::to_string(floats * sizeof(float)));
+      std::memcpy(data, bytes.data(), bytes.size());
+      return Status::OK();
+    }
+    return Status::Corruption(std::string("no array ") + name + " in the checkpoint");
+  };
+  const int64_t n = state.size();
+  for (Status s : {restore("replay.obs", obs_.get(), n * obs_dim_), restore("replay.act", act_.get(), n * act_dim_),
+                   restore("replay.reward", reward_.get(), n), restore("replay.next_obs", next_obs_.get(), n * obs_dim_),
+                   restore("replay.terminated", terminated_.get(), n)})
+    if (!s.ok()) return s;
+  size_ = n;
+  next_ = state.next_slot();
+  return Status::OK();
 }
 
 }  // namespace lcerl::learner

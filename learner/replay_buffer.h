@@ -8,9 +8,16 @@
 #include <cstdint>
 #include <memory>
 
+#include <string>
+#include <vector>
+
+#include "common/io/checkpoint_file.h"
 #include "common/rng/rng.h"
+#include "common/util/status.h"
 
 namespace lcerl::learner {
+
+class ReplayState;  // learner/learner_state.proto
 
 // Where SampleInto writes row r of a batch: obs + r * obs_stride etc.; a null pointer skips that field.
 struct BatchDestination {
@@ -50,6 +57,12 @@ class ReplayBuffer {
   bool terminated(int64_t slot) const { return terminated_[slot] != 0.0f; }
   // The slot the next Add writes.
   int64_t next_slot() const { return next_; }
+
+  // Checkpoints: the ring's position in *state and its filled slots as blobs that point into this buffer (valid
+  // until the next Add). RestoreFrom takes a buffer of the same capacity and dimensions, and the blobs by name
+  // (io::ReadCheckpointFile's); InvalidArgument or Corruption naming what does not fit.
+  void SaveTo(ReplayState* state, std::vector<io::CheckpointBlob>* blobs) const;
+  Status RestoreFrom(const ReplayState& state, const io::CheckpointContents& contents);
 
  private:
   int64_t capacity_;

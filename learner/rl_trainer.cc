@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "learner/learner_state.pb.h"
 #include "learner/trainer_config.h"
 
 namespace lcerl::learner {
@@ -68,6 +69,35 @@ void RlTrainer::Update() {
   update_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   last_critic_loss_ = stats.critic_loss;
   if (stats.actor_updated) last_mean_q_ = -stats.actor_loss;
+}
+
+void RlTrainer::SaveTo(TrainerState* state, std::vector<io::CheckpointBlob>* blobs) const {
+  td3_->SaveTo(state->mutable_td3());
+  replay_->SaveTo(state->mutable_replay(), blobs);
+  personal_->SaveTo(state->mutable_personal());
+  io::RngToProto(rl_reset_rng_, state->mutable_rl_reset_rng());
+  io::RngToProto(random_action_rng_, state->mutable_random_action_rng());
+  io::RngToProto(exploration_rng_, state->mutable_exploration_rng());
+  state->set_last_critic_loss(last_critic_loss_);
+  state->set_last_mean_q(last_mean_q_);
+  state->set_update_seconds(update_seconds_);
+}
+
+Status RlTrainer::RestoreFrom(const TrainerState& state, const io::CheckpointContents& contents) {
+  if (Status s = td3_->RestoreFrom(state.td3()); !s.ok()) return s;
+  if (Status s = replay_->RestoreFrom(state.replay(), contents); !s.ok()) return s;
+  if (Status s = personal_->RestoreFrom(state.personal()); !s.ok()) return s;
+  for (auto [proto, rng] : {std::pair{&state.rl_reset_rng(), &rl_reset_rng_},
+                            std::pair{&state.random_action_rng(), &random_action_rng_},
+                            std::pair{&state.exploration_rng(), &exploration_rng_}}) {
+    auto restored = io::RngFromProto(*proto);
+    if (!restored.ok()) return restored.status();
+    *rng = *restored;
+  }
+  last_critic_loss_ = state.last_critic_loss();
+  last_mean_q_ = state.last_mean_q();
+  update_seconds_ = state.update_seconds();
+  return Status::OK();
 }
 
 SgdMutationOptions SgdMutationOptionsFromConfig(const config::LcerlConfig& lcerl) {

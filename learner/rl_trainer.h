@@ -20,6 +20,8 @@
 
 namespace lcerl::learner {
 
+class TrainerState;  // learner/learner_state.proto
+
 class RlTrainer {
  public:
   // config must be validated; spec is the task's. InvalidArgument for asymmetric or unequal action bounds.
@@ -43,6 +45,11 @@ class RlTrainer {
   double last_critic_loss() const { return last_critic_loss_; }
   double last_mean_q() const { return last_mean_q_; }
   double update_seconds() const { return update_seconds_; }
+
+  // Checkpoints: TD3, D (its arrays as blobs pointing into it), P, the RL actor's streams and the figures above.
+  // RestoreFrom takes a state saved by a trainer of the same config; InvalidArgument or Corruption otherwise.
+  void SaveTo(TrainerState* state, std::vector<io::CheckpointBlob>* blobs) const;
+  Status RestoreFrom(const TrainerState& state, const io::CheckpointContents& contents);
 
   Td3& td3() { return *td3_; }
   const ReplayBuffer& replay() const { return *replay_; }

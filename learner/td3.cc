@@ -1,5 +1,8 @@
 #include "learner/td3.h"
 
+#include "common/io/checkpoint_file.h"
+#include "learner/learner_state.pb.h"
+
 #include <cstring>
 
 #include "common/nn/flat_params.h"
@@ -190,6 +193,72 @@ void Td3::ComputeTargets(const float* next_obs, const float* reward, const float
 void Td3::Act(const float* obs, float* action) {
   const float* out = act_mlp_->Forward(actor_.data(), obs, 1, options_.obs_dim);
   std::memcpy(action, out, sizeof(float) * options_.act_dim);
+}
+
+namespace {
+
+void SaveAdam(const nn::Adam& adam, io::AdamMoments* out) {
+  out->mutable_m()->Assign(adam.first_moment().begin(), adam.first_moment().end());
+  out->mutable_v()->Assign(adam.second_moment().begin(), adam.second_moment().end());
+  out->set_steps(adam.steps());
+}
+
+Status RestoreAdam(const io::AdamMoments& in, const std::string& what, nn::Adam* adam) {
+  Status s = adam->Restore(std::vector<float>(in.m().begin(), in.m().end()),
+                           std::vector<float>(in.v().begin(), in.v().end()), in.steps());
+  return s.ok() ? s : Status::InvalidArgument(what + ": " + s.message());
+}
+
+Status RestoreParams(const google::protobuf::RepeatedField<float>& in, const std::string& what,
+                     std::vector<float>* params) {
+  if (static_cast<size_t>(in.size()) != params->size())
+    return Status::InvalidArgument(what + ": " + std::to_string(in.size()) + " values, this network has " +
+                                   std::to_string(params->size()));
+  params->assign(in.begin(), in.end());
+  return Status::OK();
+}
+
+}  // namespace
+
+void Td3::SaveTo(Td3State* state) const {
+  state->Clear();
+  state->mutable_actor()->Assign(actor_.begin(), actor_.end());
+  state->mutable_actor_target()->Assign(actor_target_.begin(), actor_target_.end());
+  SaveAdam(*actor_adam_, state->mutable_actor_adam());
+  for (const Critic& c : critics_) {
+    CriticState* out = state->add_critics();
+    out->mutable_params()->Assign(c.params.begin(), c.params.end());
+    out->mutable_target()->Assign(c.target.begin(), c.target.end());
+    SaveAdam(*c.adam, out->mutable_adam());
+  }
+  io::RngToProto(sample_rng_, state->mutable_sample_rng());
+  for (const Rng& r : noise_rng_) io::RngToProto(r, state->add_noise_rng());
+  state->set_updates(updates_);
+}
+
+Status Td3::RestoreFrom(const Td3State& state) {
+  if (state.critics_size() != static_cast<int>(critics_.size()) || state.noise_rng_size() != 2)
+    return Status::InvalidArgument("TD3 state has " + std::to_string(state.critics_size()) + " critics, this TD3 " +
+                                   std::to_string(critics_.size()));
+  if (Status s = RestoreParams(state.actor(), "actor", &actor_); !s.ok()) return s;
+  if (Status s = RestoreParams(state.actor_target(), "actor target", &actor_target_); !s.ok()) return s;
+  if (Status s = RestoreAdam(state.actor_adam(), "actor Adam", actor_adam_.get()); !s.ok()) return s;
+  for (size_t k = 0; k < critics_.size(); ++k) {
+    const std::string name = "critic " + std::to_string(k + 1);
+    if (Status s = RestoreParams(state.critics(k).params(), name, &critics_[k].params); !s.ok()) return s;
+    if (Status s = RestoreParams(state.critics(k).target(), name + " target", &critics_[k].target); !s.ok()) return s;
+    if (Status s = RestoreAdam(state.critics(k).adam(), name + " Adam", critics_[k].adam.get()); !s.ok()) return s;
+  }
+  auto sample = io::RngFromProto(state.sample_rng());
+  if (!sample.ok()) return sample.status();
+  sample_rng_ = *sample;
+  for (int lane = 0; lane < 2; ++lane) {
+    auto noise = io::RngFromProto(state.noise_rng(lane));
+    if (!noise.ok()) return noise.status();
+    noise_rng_[lane] = *noise;
+  }
+  updates_ = state.updates();
+  return Status::OK();
 }
 
 }  // namespace lcerl::learner

@@ -16,10 +16,13 @@
 #include "common/nn/adam.h"
 #include "common/nn/mlp.h"
 #include "common/rng/rng.h"
+#include "common/util/status.h"
 #include "learner/replay_buffer.h"
 #include "learner/two_lane_executor.h"
 
 namespace lcerl::learner {
+
+class Td3State;  // learner/learner_state.proto
 
 struct Td3Options {
   int obs_dim = 0;
@@ -68,6 +71,11 @@ class Td3 {
   const nn::MlpShape& actor_shape() const { return actor_shape_; }
   const nn::MlpShape& critic_shape() const { return critic_shape_; }
   int64_t updates() const { return updates_; }
+
+  // Checkpoints: every parameter, target, Adam moment, stream and count that Update() and Act() read. RestoreFrom
+  // takes a state saved by a Td3 of the same options; InvalidArgument naming what does not fit otherwise.
+  void SaveTo(Td3State* state) const;
+  Status RestoreFrom(const Td3State& state);
 
   // Flat parameter vectors (flat_params.h layout). Writing through the mutable views is allowed between updates
   // (e.g. adopting a mutated actor); it does not reset Adam.

@@ -318,8 +318,7 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path, const std::vector<std
 
 void FillDefaults(RunConfig* config) { FillDefaultsOf(config); }
 
-std::string EffectiveRunId(const RunConfig& config) {
-  if (!config.run_id().empty()) return config.run_id();
+std::string DefiningConfigText(const RunConfig& config) {
   RunConfig defining;
   defining.set_seed(config.seed());
   defining.set_algorithm(config.algorithm());
@@ -328,9 +327,13 @@ std::string EffectiveRunId(const RunConfig& config) {
   *defining.mutable_lcerl() = config.lcerl();
   *defining.mutable_budget() = config.budget();
   *defining.mutable_eval() = config.eval();
+  return EffectiveConfigText(defining);
+}
+
+std::string EffectiveRunId(const RunConfig& config) {
+  if (!config.run_id().empty()) return config.run_id();
   char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx",
-                static_cast<unsigned long long>(StableHash(EffectiveConfigText(defining))));
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(StableHash(DefiningConfigText(config))));
   return std::string("run-") + hex;
 }
 

@@ -32,6 +32,9 @@ void FillDefaults(RunConfig* config);
 // run (seed, algorithm, task, td3, lcerl, budget, eval), so processes started separately from the same config
 // file agree on it while process-local settings (dds, service, output_dir) may differ.
 std::string EffectiveRunId(const RunConfig& config);
+// The effective text of just those defining fields: what a checkpoint is bound to (a resume with another seed,
+// task or budget is refused, one with other workers or another domain is not).
+std::string DefiningConfigText(const RunConfig& config);
 
 // Text format of the config with every default filled in (what `lcerl config print` shows, config.pbtxt of a run).
 std::string EffectiveConfigText(const RunConfig& config);

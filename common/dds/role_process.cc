@@ -15,13 +15,15 @@ namespace lcerl::dds {
 std::atomic<bool> RoleProcess::stop_{false};
 
 std::unique_ptr<RoleProcess> RoleProcess::Start(const std::string& role, const std::string& summary, int argc,
-                                                char** argv, int* exit_code) {
+                                                char** argv, int* exit_code,
+                                                const std::function<void(ArgParser&)>& add_role_flags) {
   const std::string program = "lcerl-" + role;
   CommonFlags common;
   config::ConfigFlags config_flags;
   ArgParser parser(program, summary);
   config_flags.AddTo(parser);
   AddCommonFlags(parser, &common);
+  if (add_role_flags) add_role_flags(parser);
   if (auto code = ParseCommandLine(parser, program, argc, argv)) return *exit_code = *code, nullptr;
   auto config = config_flags.Load();
   if (!config.ok()) return *exit_code = UsageError(program, config.status()), nullptr;

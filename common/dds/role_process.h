@@ -7,21 +7,24 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "common/config/lcerl_config.pb.h"
 #include "common/dds/participant.h"
 #include "common/dds/typed_topic.h"
+#include "common/util/args.h"
 
 namespace lcerl::dds {
 
 class RoleProcess {
  public:
   // Parses argv and joins the domain. On failure returns nullptr and sets *exit_code (2 bad usage or config,
-  // 1 runtime failure); on --help prints it and sets *exit_code = 0.
+  // 1 runtime failure); on --help prints it and sets *exit_code = 0. add_role_flags adds a role's own flags.
   static std::unique_ptr<RoleProcess> Start(const std::string& role, const std::string& summary, int argc,
-                                            char** argv, int* exit_code);
+                                            char** argv, int* exit_code,
+                                            const std::function<void(ArgParser&)>& add_role_flags = nullptr);
   ~RoleProcess();
 
   const config::RunConfig& config() const { return config_; }

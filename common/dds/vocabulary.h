@@ -30,8 +30,8 @@ inline constexpr std::array kAll = {kReplay, kPersonal};
 
 namespace learner_command {
 inline constexpr std::string_view kRlEpisode = "RL_EPISODE", kElites = "ELITES", kFinish = "FINISH",
-                                  kRunAsync = "RUN_ASYNC";
-inline constexpr std::array kAll = {kRlEpisode, kElites, kFinish, kRunAsync};
+                                  kRunAsync = "RUN_ASYNC", kCheckpoint = "CHECKPOINT", kRestore = "RESTORE";
+inline constexpr std::array kAll = {kRlEpisode, kElites, kFinish, kRunAsync, kCheckpoint, kRestore};
 }  // namespace learner_command
 
 namespace control {

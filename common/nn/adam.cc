@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace lcerl::nn {
 
@@ -11,6 +12,16 @@ void Adam::Reset() {
   std::fill(m_.begin(), m_.end(), 0.0f);
   std::fill(v_.begin(), v_.end(), 0.0f);
   steps_ = 0;
+}
+
+Status Adam::Restore(const std::vector<float>& m, const std::vector<float>& v, int64_t steps) {
+  if (m.size() != m_.size() || v.size() != v_.size() || steps < 0)
+    return Status::InvalidArgument("Adam state of " + std::to_string(m.size()) + "/" + std::to_string(v.size()) +
+                                   " values for " + std::to_string(m_.size()) + " parameters");
+  m_ = m;
+  v_ = v;
+  steps_ = steps;
+  return Status::OK();
 }
 
 void Adam::Step(float* params, const float* grad, const float* grad_addend) {

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/util/status.h"
+
 namespace lcerl::nn {
 
 struct AdamOptions {
@@ -24,6 +26,8 @@ class Adam {
   void Step(float* params, const float* grad, const float* grad_addend = nullptr);
   // Forget m, v and the step count (a fresh optimiser, e.g. for an SGD-mutated child).
   void Reset();
+  // A checkpoint's optimiser state: m and v of size() floats and the step count. InvalidArgument on other sizes.
+  Status Restore(const std::vector<float>& m, const std::vector<float>& v, int64_t steps);
 
   int64_t size() const { return static_cast<int64_t>(m_.size()); }
   int64_t steps() const { return steps_; }

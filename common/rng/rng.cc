@@ -80,4 +80,20 @@ double Rng::Normal() {
   return u * factor;
 }
 
+RngState Rng::state() const {
+  RngState st;
+  for (int i = 0; i < 4; ++i) st.s[i] = s_[i];
+  st.has_spare = has_spare_;
+  st.spare = spare_;
+  return st;
+}
+
+Rng Rng::FromState(const RngState& state) {
+  Rng rng(0);
+  for (int i = 0; i < 4; ++i) rng.s_[i] = state.s[i];
+  rng.has_spare_ = state.has_spare;
+  rng.spare_ = state.spare;
+  return rng;
+}
+
 }  // namespace lcerl

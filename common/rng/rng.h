@@ -12,6 +12,13 @@
 
 namespace lcerl {
 
+// Everything an Rng is, for checkpoints: the generator's four words and the normal cache.
+struct RngState {
+  uint64_t s[4] = {0, 0, 0, 0};
+  bool has_spare = false;
+  double spare = 0.0;
+};
+
 class Rng {
  public:
   // A stream seeded from the three parts through SplitMix64; different purposes never share a stream.
@@ -27,6 +34,10 @@ class Rng {
   // Standard normal (Marsaglia polar method; the spare value is cached).
   double Normal();
   double Normal(double mean, double stddev) { return mean + stddev * Normal(); }
+
+  // The stream's exact position: FromState(state()) continues with the same draws.
+  RngState state() const;
+  static Rng FromState(const RngState& state);
 
  private:
   uint64_t s_[4];

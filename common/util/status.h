@@ -27,6 +27,10 @@ class Status {
   const std::string& message() const { return message_; }
   // "InvalidArgument: <message>", or "OK".
   std::string ToString() const;
+  // The same code with "<context>: " before the message (OK stays OK).
+  Status WithContext(const std::string& context) const {
+    return ok() ? *this : Status(code_, context + ": " + message_);
+  }
 
  private:
   Status(Code code, std::string msg) : code_(code), message_(std::move(msg)) {}

@@ -21,7 +21,7 @@ run() {  # name, flags...
   start=$(date +%s.%N)
   flock /tmp/lcerl-build.lock "$lcerl" train --config "$config" --out "$out" --domain 120 "$@" >"$out_root/$name.log" 2>&1
   end=$(date +%s.%N)
-  echo "$name $(echo "$end - $start" | bc)" >>"$out_root/wall.txt"
+  echo "$name $(echo "$end - $start" | bc)" >>"$out_root/wall.txt"  # including the wait for the lock
 }
 
 : >"$out_root/wall.txt"

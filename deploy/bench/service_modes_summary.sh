@@ -9,8 +9,7 @@ for dir in "$out_root"/*/; do
   name=$(basename "$dir")
   [ -f "$dir/output.json" ] || { echo "$name: no output.json (see $out_root/$name.log)"; continue; }
   o="$dir/output.json"
-  wall=$(awk -v n="$name" '$1 == n {print $2}' "$out_root/wall.txt" 2>/dev/null)
-  wall=${wall:-$(num "$o" wall_seconds)}
+  wall=$(num "$o" wall_seconds)  # the run itself (wall.txt also holds the wait for the build lock)
   counted=$(num "$o" counted_steps); updates=$(num "$o" updates); busy_s=$(num "$o" update_seconds)
   run_s=$(num "$o" wall_seconds)
   transport=""

@@ -35,6 +35,7 @@ struct Child {
   bool exited = false;
   int exit_code = 0;  // 128 + signal if killed
   bool essential = true;
+  std::FILE* log = nullptr;  // <out_dir>/logs/<name>.log
 };
 
 std::string BinDir(const std::string& configured) {
@@ -88,8 +89,12 @@ void PumpOutput(std::vector<Child>& children, int timeout_ms) {
       if (n < 0) break;  // EAGAIN: nothing more now
       c.partial_line.append(buffer, static_cast<size_t>(n));
       size_t start = 0;
-      for (size_t nl; (nl = c.partial_line.find('\n', start)) != std::string::npos; start = nl + 1)
-        std::fprintf(stderr, "%-12s| %.*s\n", c.name.c_str(), static_cast<int>(nl - start), c.partial_line.data() + start);
+      for (size_t nl; (nl = c.partial_line.find('\n', start)) != std::string::npos; start = nl + 1) {
+        const int length = static_cast<int>(nl - start);
+        std::fprintf(stderr, "%-12s| %.*s\n", c.name.c_str(), length, c.partial_line.data() + start);
+        if (c.log != nullptr) std::fprintf(c.log, "%.*s\n", length, c.partial_line.data() + start);
+      }
+      if (c.log != nullptr) std::fflush(c.log);
       c.partial_line.erase(0, start);
     }
   }
@@ -215,9 +220,25 @@ Outcome Launch(const LaunchOptions& options, std::string* failure) {
   children.push_back({"coordinator", -1, -1, "", false, 0, true});
   for (int i = 0; i < config.service().workers(); ++i)
     children.push_back({"worker-" + std::to_string(i), -1, -1, "", false, 0, false});
+  const std::string log_dir = options.out_dir + "/logs";
+  std::error_code log_ec;
+  std::filesystem::create_directories(log_dir, log_ec);
+  for (Child& c : children) {
+    c.log = std::fopen((log_dir + "/" + c.name + ".log").c_str(), "a");
+    if (c.log == nullptr) spdlog::warn("{}/{}.log: cannot open; that child's log goes to the terminal only", log_dir, c.name);
+  }
+  struct CloseLogs {
+    std::vector<Child>& children;
+    ~CloseLogs() {
+      for (Child& c : children)
+        if (c.log != nullptr) std::fclose(c.log), c.log = nullptr;
+    }
+  } close_logs{children};
   for (Child& c : children) {
     const std::string binary = bin_dir + "/lcerl-" + (c.essential ? c.name : std::string("worker"));
-    if (Status s = Spawn(c, binary, common); !s.ok()) {
+    std::vector<std::string> args = common;
+    if (c.name == "coordinator" && options.resume) args.push_back("--resume");
+    if (Status s = Spawn(c, binary, args); !s.ok()) {
       c.exited = true;
       c.exit_code = 127;
       StopAll(children, std::chrono::seconds(5));

@@ -1,7 +1,8 @@
 // Launcher: one run of the distributed service on this host (`lcerl train --runner service`): a coordinator, a
 // learner and N workers as child processes, found next to the running binary (or in bin_dir). Each child's
 // output lines are prefixed with its name ("coordinator | ..."); one combined progress line is printed from the
-// status topics every few seconds; SIGINT/SIGTERM stop every child cleanly. A failing learner or coordinator
+// status topics every few seconds, and each child's lines also go to <out_dir>/logs/<child>.log (appended to, so
+// a resumed run continues them); SIGINT/SIGTERM stop every child cleanly. A failing learner or coordinator
 // stops the run; a failing worker is reported and the run goes on while a worker is left (its tasks are
 // re-issued). Not thread-safe; call once from main().
 #pragma once
@@ -25,6 +26,7 @@ struct LaunchOptions {
   std::string log_level = "info";
   std::string bin_dir;               // where lcerl-coordinator/-learner/-worker are; empty: next to this binary
   double progress_seconds = 5;
+  bool resume = false;               // the coordinator continues from the run's newest usable checkpoint
 };
 
 enum class Outcome { kCompleted, kInterrupted, kFailed };

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <unistd.h>
+
 #include "common/config/config.h"
 #include "common/config/config_flags.h"
 #include "common/env/registry.h"
@@ -37,11 +39,37 @@ int ConfigPrint(int argc, char** argv) {
 }
 
 // The reference runner delegates TD3 and DDPG configs to the embedded trainer, so it runs every algorithm.
+// <out_dir>/launches.jsonl: one line per `lcerl train` of this run directory (the first and every resume): the
+// command line, host, project version (git describe at configure time) and start time.
+Status AppendLaunchRecord(const std::string& out_dir, int argc, char** argv, bool resumed) {
+  std::string json = "{\"command\":[";
+  for (int i = 0; i < argc; ++i) {
+    json += i ? ",\"" : "\"";
+    for (const char* c = argv[i]; *c; ++c) {
+      if (*c == '"' || *c == '\\') json += '\\';
+      json += *c;
+    }
+    json += '"';
+  }
+  char host[256] = {0};
+  gethostname(host, sizeof(host) - 1);
+  json += std::string("],\"host\":\"") + host + "\",\"version\":\"" + LCERL_VERSION + "\",\"cwd\":\"" +
+          std::filesystem::current_path().string() + "\",\"unix_time\":" +
+          std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
+                             std::chrono::system_clock::now().time_since_epoch()).count()) +
+          ",\"resume\":" + (resumed ? "true" : "false") + "}\n";
+  std::FILE* f = std::fopen((out_dir + "/launches.jsonl").c_str(), "a");
+  if (f == nullptr) return Status::IOError(out_dir + "/launches.jsonl: cannot open");
+  std::fputs(json.c_str(), f);
+  return std::fclose(f) == 0 ? Status::OK() : Status::IOError(out_dir + "/launches.jsonl: cannot write");
+}
+
 int Train(int argc, char** argv) {
   ConfigFlags cf;
   CommonFlags common;
   std::string out_dir, mode, runner, resume, bin_dir;
   int64_t workers = -1;
+  bool overwrite = false;
   ArgParser p("lcerl train",
               "A whole run on this host. Runners: service (LCERL's default): a coordinator, a learner and N\n"
               "workers as processes over DDS (docs/service.md); reference: the sequential reference of\n"
@@ -54,7 +82,8 @@ int Train(int argc, char** argv) {
   p.AddInt("workers", &workers, "rollout workers (service runner; default service.workers)");
   p.AddString("mode", &mode, "lockstep|async (service runner; default service.mode)");
   p.AddString("runner", &runner, "service|reference (default: service for LCERL, reference for TD3/DDPG)");
-  p.AddString("resume", &resume, "continue the run in this directory from its last checkpoint");
+  p.AddString("resume", &resume, "continue the run in this directory from its last checkpoint (its own config)");
+  p.AddBool("overwrite", &overwrite, "start afresh in --out even if it holds a run (default: refuse)");
   p.AddString("bin-dir", &bin_dir, "where lcerl-coordinator, -learner and -worker are (default: next to lcerl)");
   if (auto exit_code = ParseCommandLine(p, "lcerl train", argc, argv, 2)) return *exit_code;
   if (Status s = InitLogging("train", common.log_level); !s.ok()) return UsageError("lcerl train", s);
@@ -64,11 +93,27 @@ int Train(int argc, char** argv) {
   else if (!mode.empty()) return UsageError("lcerl train", Status::InvalidArgument("--mode must be lockstep or async"));
   if (!runner.empty() && runner != "reference" && runner != "service")
     return UsageError("lcerl train", Status::InvalidArgument("--runner must be service or reference"));
-  if (!resume.empty())
-    return UsageError("lcerl train", Status::InvalidArgument("--resume: checkpoints are not implemented yet"));
+  if (!resume.empty()) {
+    // A resumed run is its own config again (config.pbtxt holds every field); only where it runs may change.
+    if (!cf.path.empty() || !cf.overrides.empty() || !cf.task.empty() || !mode.empty() || overwrite)
+      return UsageError("lcerl train", Status::InvalidArgument(
+                                           "--resume takes the run's own config: no --config, --set, --task, --mode "
+                                           "or --overwrite with it"));
+    if (!out_dir.empty() && std::filesystem::path(out_dir) != std::filesystem::path(resume))
+      return UsageError("lcerl train", Status::InvalidArgument("--resume " + resume + " writes into " + resume +
+                                                               ", not --out " + out_dir));
+    cf.path = resume + "/config.pbtxt";
+    if (!std::filesystem::exists(cf.path))
+      return UsageError("lcerl train", Status::NotFound(cf.path + ": not found: " + resume + " holds no run to resume"));
+    out_dir = resume;
+  }
   auto config = cf.Load(extra);
   if (!config.ok()) return UsageError("lcerl train", config.status());
   if (out_dir.empty()) out_dir = config->output_dir();
+  if (resume.empty() && !overwrite && std::filesystem::exists(out_dir + "/config.pbtxt"))
+    return UsageError("lcerl train", Status::InvalidArgument(
+                                         out_dir + " holds a run: --resume " + out_dir + " to continue it, --overwrite "
+                                         "to start it afresh, or --out another directory"));
   const bool lcerl = config->algorithm() == config::LCERL;
   if (runner.empty()) runner = lcerl ? "service" : "reference";
   if (runner == "service" && !lcerl)
@@ -76,9 +121,17 @@ int Train(int argc, char** argv) {
                                                              config::Algorithm_Name(config->algorithm()) +
                                                              " runs in the embedded trainer (--runner reference)"));
 
+  if (!resume.empty() && runner != "service")
+    return UsageError("lcerl train", Status::InvalidArgument(
+                                         "--resume: service runs (LCERL, lockstep) take checkpoints; the reference "
+                                         "runner and the embedded TD3/DDPG trainer do not yet"));
+
   std::error_code ec;
+  if (overwrite)  // what a resume would read, or a new run would append to
+    for (const char* sub : {"checkpoints", "metrics", "logs"}) std::filesystem::remove_all(out_dir + "/" + sub, ec);
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return spdlog::error("{}: cannot create: {}", out_dir, ec.message()), 1;
+  if (Status s = AppendLaunchRecord(out_dir, argc, argv, !resume.empty()); !s.ok()) spdlog::warn("{}", s.ToString());
   spdlog::info("{} on {} for {} counted steps (seed {}, {} runner), writing {}",
                config::Algorithm_Name(config->algorithm()), config->task().name(), config->budget().counted_steps(),
                config->seed(), runner, out_dir);
@@ -95,6 +148,7 @@ int Train(int argc, char** argv) {
     options.discovery_server = common.discovery_server;
     options.log_level = common.log_level;
     options.bin_dir = bin_dir;
+    options.resume = !resume.empty();
     std::string failure;
     switch (launcher::Launch(options, &failure)) {
       case launcher::Outcome::kCompleted: break;

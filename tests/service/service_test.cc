@@ -18,6 +18,7 @@
 
 #include "common/config/config.h"
 #include "common/dds/typed_topic.h"
+#include "common/io/event_file_reader.h"
 #include "deploy/reference/reference_runner.h"
 #include "tests/support/paths.h"
 #include "tests/support/subprocess.h"
@@ -180,10 +181,109 @@ void ExpectSameAsReference(const std::string& out) {
   EXPECT_GT(std::count(generations.begin(), generations.end(), '\n'), 1);
 }
 
+std::vector<std::vector<std::string>> CsvCells(const std::string& path) {
+  std::istringstream in(ReadFile(path));
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream cells_in(line);
+    for (std::string c; std::getline(cells_in, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    rows.push_back(std::move(cells));
+  }
+  return rows;
+}
+
+// metrics/<role>.csv as (step, tag, value) rows, after checking that the role's event file reads back (both CRCs
+// of every record) with the same scalars in the same order.
+struct MetricRow {
+  int64_t step;
+  std::string tag, value;
+};
+std::vector<MetricRow> ReadRoleMetrics(const std::string& out, const std::string& role) {
+  std::vector<MetricRow> rows;
+  const auto cells = CsvCells(out + "/metrics/" + role + ".csv");
+  EXPECT_FALSE(cells.empty()) << "no metrics/" << role << ".csv";
+  if (cells.empty()) return rows;
+  EXPECT_EQ(cells[0], (std::vector<std::string>{"wall_time", "step", "tag", "value"}));
+  for (size_t i = 1; i < cells.size(); ++i) {
+    EXPECT_EQ(cells[i].size(), 4u) << role << " row " << i;
+    if (cells[i].size() == 4) rows.push_back({std::stoll(cells[i][1]), cells[i][2], cells[i][3]});
+  }
+  std::vector<std::string> event_files;
+  std::error_code ec;  // a missing directory fails the count below
+  for (const auto& e : std::filesystem::directory_iterator(out + "/metrics/" + role, ec))
+    event_files.push_back(e.path().string());
+  EXPECT_EQ(event_files.size(), 1u) << role;
+  if (event_files.empty()) return rows;
+  auto events = io::ReadEventFile(event_files[0]);
+  EXPECT_TRUE(events.ok()) << events.status().ToString();
+  if (!events.ok()) return rows;
+  EXPECT_EQ(events->scalars.size(), rows.size()) << role;
+  for (size_t i = 0; i < std::min(rows.size(), events->scalars.size()); ++i) {
+    EXPECT_EQ(events->scalars[i].tag, rows[i].tag) << role << " scalar " << i;
+    EXPECT_EQ(events->scalars[i].step, rows[i].step) << role << " scalar " << i;
+    const float value = static_cast<float>(std::stod(rows[i].value));
+    if (std::isnan(value)) {
+      EXPECT_TRUE(std::isnan(events->scalars[i].value)) << role << " scalar " << i;
+    } else {
+      EXPECT_EQ(events->scalars[i].value, value) << role << " scalar " << i;
+    }
+  }
+  return rows;
+}
+
+// Item 3 of issue 7: the coordinator writes every role's metrics. coordinator: the curve rows under the reference
+// runner's tags (the same steps and values as curve.csv), one batch per generation, workers alive; learner: its
+// status samples with a finite critic loss once it trains; workers: each worker's and the summed env steps/s.
+void ExpectServiceMetrics(const std::string& out, int workers, int64_t budget) {
+  std::vector<std::string> curve_rl, metrics_rl;
+  const auto curve = CsvCells(out + "/curve.csv");
+  for (size_t i = 1; i < curve.size(); ++i)
+    if (curve[i].size() > 3) curve_rl.push_back(curve[i][0] + " " + curve[i][3]);
+  int generation_rows = 0, alive_rows = 0;
+  for (const MetricRow& r : ReadRoleMetrics(out, "coordinator")) {
+    if (r.tag == "eval/rl_return") metrics_rl.push_back(std::to_string(r.step) + " " + r.value);
+    generation_rows += r.tag == "generation/index";
+    alive_rows += r.tag == "workers/alive";
+  }
+  EXPECT_FALSE(curve_rl.empty());
+  EXPECT_EQ(metrics_rl, curve_rl);
+  const std::string generations = ReadFile(out + "/generations.jsonl");
+  EXPECT_EQ(generation_rows, std::count(generations.begin(), generations.end(), '\n'));
+  EXPECT_GT(alive_rows, 0);
+
+  int losses = 0;
+  int64_t last_step = -1;
+  for (const MetricRow& r : ReadRoleMetrics(out, "learner")) {
+    EXPECT_GE(r.step, last_step) << "learner steps go back";
+    EXPECT_LE(r.step, budget);
+    last_step = r.step;
+    if (r.tag != "learner/critic_loss") continue;
+    ++losses;
+    EXPECT_TRUE(std::isfinite(std::stod(r.value))) << r.value;
+  }
+  EXPECT_GT(losses, 0) << "no learner/critic_loss";
+
+  std::set<std::string> per_worker;
+  int sums = 0;
+  for (const MetricRow& r : ReadRoleMetrics(out, "workers")) {
+    EXPECT_LE(r.step, budget);
+    if (r.tag == "workers/env_steps_per_s") {
+      ++sums;
+    } else if (r.tag.size() > 16 && r.tag.substr(r.tag.size() - 16) == "/env_steps_per_s") {
+      per_worker.insert(r.tag);
+    }
+  }
+  EXPECT_GT(sums, 0);
+  EXPECT_EQ(per_worker.size(), static_cast<size_t>(workers));
+}
+
 TEST(ServiceLockstep, TwoWorkersMatchReferenceBitForBit) {
   const std::string out = TempDir("two");
   ASSERT_EQ(RunService(2, 171, out), 0);
   ExpectSameAsReference(out);
+  ExpectServiceMetrics(out, 2, 3000);
 }
 
 TEST(ServiceLockstep, ThreeWorkersMatchReferenceBitForBit) {
@@ -255,6 +355,7 @@ TEST(ServiceAsync, CompletesExactBudgetWithSaneCurve) {
   const std::string generations = ReadFile(run.out + "/generations.jsonl");
   EXPECT_GE(std::count(generations.begin(), generations.end(), '\n'), 1);
   EXPECT_FALSE(ReadFile(run.out + "/final_actor.pb").empty());
+  ExpectServiceMetrics(run.out, 2, 3000);
 }
 
 // A network namespace joined to the root namespace by a veth pair: a second "host" for one test. Everything it

@@ -1,0 +1,58 @@
+// Checkpoint files: one role's whole state at one point of a run, written atomically (temp file, fsync, rename,
+// fsync of the directory) so that a crash leaves either the old file or the new one, never half of one.
+// Layout: TFRecord framing (tfrecord.h: lengths and CRC32C of every record) of
+//   record 0   CheckpointHeader (checkpoint.proto)
+//   record 1   the role's state message (e.g. learner/learner_state.proto)
+//   record 2.. raw little-endian arrays named in the header (a replay buffer: too big for one message)
+// Files live in <run dir>/checkpoints/<role>-<sequence, 8 digits>.ckpt. Reading checks the framing, the header,
+// the sequence in the name and the blob sizes: any damage is Corruption naming the file and what is wrong.
+// Thread-safe: no shared state.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/io/checkpoint.pb.h"
+#include "common/rng/rng.h"
+#include "common/util/status.h"
+
+namespace google::protobuf {
+class MessageLite;
+}
+
+namespace lcerl::io {
+
+inline constexpr uint32_t kCheckpointFormatVersion = 1;
+
+struct CheckpointBlob {
+  std::string name;
+  std::string_view bytes;  // not owned; alive during the write
+};
+
+// header.format_version and the blob names/sizes are filled in here.
+Status WriteCheckpointFile(const std::string& path, CheckpointHeader header, const google::protobuf::MessageLite& state,
+                           const std::vector<CheckpointBlob>& blobs);
+
+struct CheckpointContents {
+  CheckpointHeader header;
+  std::string state;               // record 1, for the caller's message type to parse
+  std::vector<std::string> blobs;  // in header.blob_names order
+};
+// expected_role / expected_sequence are checked against the header (and the file name's sequence).
+StatusOr<CheckpointContents> ReadCheckpointFile(const std::string& path, const std::string& expected_role,
+                                                uint64_t expected_sequence);
+
+// <dir>/<role>-<sequence>.ckpt
+std::string CheckpointPath(const std::string& dir, const std::string& role, uint64_t sequence);
+// The sequences of role's checkpoint files in dir, ascending (temp files and other roles' ignored); empty if none.
+std::vector<uint64_t> ListCheckpoints(const std::string& dir, const std::string& role);
+// Deletes role's checkpoint files but the newest `keep`.
+void PruneCheckpoints(const std::string& dir, const std::string& role, int keep);
+
+// An Rng's exact position as a message and back; Corruption if the message does not hold four words.
+void RngToProto(const Rng& rng, RngStream* proto);
+StatusOr<Rng> RngFromProto(const RngStream& proto);
+
+}  // namespace lcerl::io

@@ -1,0 +1,186 @@
+// Checkpoints and `lcerl train --resume` (docs/service.md, "Checkpoints"): a lockstep service run whose learner or
+// coordinator is SIGKILLed mid-run (the roles' test hooks raise a real SIGKILL at a given j) and then resumed ends
+// with the same learning curve, generations and final actor as an uninterrupted run, bit for bit; a truncated or
+// byte-flipped newest checkpoint is refused with an error naming the file and the previous one is used.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tests/support/paths.h"
+#include "tests/support/subprocess.h"
+
+namespace lcerl {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::BinPath;
+using testing::SourcePath;
+using testing::Subprocess;
+
+std::string TempDir(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("lcerl-resume-" + name + "-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// curve.csv without the wall_seconds column (the third).
+std::string CurveWithoutWallTime(const std::string& path) {
+  std::istringstream in(ReadFile(path));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    int i = 0;
+    for (std::string cell; std::getline(row, cell, ','); ++i)
+      if (i != 2) out += cell + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+const char kConfig[] = "tests/service/tiny_lockstep.pbtxt";
+
+// The uninterrupted run every resumed run must equal: the reference runner (the service equals it, tested in
+// tests/service and tests/launcher).
+const std::string& UninterruptedRun() {
+  static const std::string dir = [] {
+    const std::string out = TempDir("uninterrupted");
+    Subprocess reference({BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--runner", "reference", "--out",
+                          out, "--log-level", "warn"});
+    EXPECT_EQ(reference.Wait(), 0);
+    return out;
+  }();
+  return dir;
+}
+
+void ExpectSameAsUninterrupted(const std::string& out) {
+  const std::string& ref = UninterruptedRun();
+  const std::string curve = CurveWithoutWallTime(out + "/curve.csv");
+  EXPECT_EQ(curve, CurveWithoutWallTime(ref + "/curve.csv"));
+  EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 5) << "header and rows at 0, 1000, 2000, 3000";
+  EXPECT_EQ(ReadFile(out + "/generations.jsonl"), ReadFile(ref + "/generations.jsonl"));
+  EXPECT_EQ(ReadFile(out + "/final_actor.pb"), ReadFile(ref + "/final_actor.pb"));
+  EXPECT_FALSE(ReadFile(out + "/final_actor.pb").empty());
+}
+
+// `lcerl train` of the tiny config with a checkpoint every 1,000 counted steps, the given role killing itself at
+// j = kill_at. Returns the launcher's exit code and its merged output.
+int RunKilled(const std::string& out, const char* hook, int kill_at, int domain, std::string* output) {
+  setenv(hook, std::to_string(kill_at).c_str(), 1);
+  Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--set", "checkpoint.interval_steps=1000",
+                    "--out", out, "--domain", std::to_string(domain), "--log-level", "info"},
+                   /*merge_stderr=*/true);
+  unsetenv(hook);
+  for (auto line = train.ReadLine(120s); line; line = train.ReadLine(120s)) *output += *line + "\n";
+  return train.Wait();
+}
+
+int Resume(const std::string& out, int domain, std::string* output) {
+  Subprocess train({BinPath("lcerl"), "train", "--resume", out, "--domain", std::to_string(domain), "--log-level", "info"},
+                   /*merge_stderr=*/true);
+  for (auto line = train.ReadLine(120s); line; line = train.ReadLine(120s)) *output += *line + "\n";
+  return train.Wait();
+}
+
+int LaunchLines(const std::string& out) {
+  const std::string launches = ReadFile(out + "/launches.jsonl");
+  return static_cast<int>(std::count(launches.begin(), launches.end(), '\n'));
+}
+
+TEST(ResumeTest, KilledLearnerResumesToTheUninterruptedRun) {
+  const std::string out = TempDir("learner");
+  std::string first, second;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2500, 178, &first), 0) << first;
+  EXPECT_NE(first.find("learner (exit 137)"), std::string::npos) << "the killed learner is not named:\n" << first;
+  EXPECT_FALSE(std::filesystem::exists(out + "/final_actor.pb"));
+  ASSERT_EQ(Resume(out, 178, &second), 0) << second;
+  EXPECT_NE(second.find("resumed from checkpoint"), std::string::npos) << second;
+  ExpectSameAsUninterrupted(out);
+  EXPECT_EQ(LaunchLines(out), 2);
+  EXPECT_TRUE(std::filesystem::exists(out + "/logs/learner.log"));
+}
+
+TEST(ResumeTest, KilledCoordinatorResumesToTheUninterruptedRun) {
+  const std::string out = TempDir("coordinator");
+  std::string first, second;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_COORDINATOR_KILL_AT_STEP", 2500, 179, &first), 0) << first;
+  EXPECT_NE(first.find("coordinator (exit 137)"), std::string::npos) << first;
+  ASSERT_EQ(Resume(out, 179, &second), 0) << second;
+  ExpectSameAsUninterrupted(out);
+}
+
+// Damages the newest checkpoint of `role` in out: truncated by `cut` bytes, or with `flip` bytes inverted in
+// the middle.
+std::string Damage(const std::string& out, const std::string& role, bool truncate) {
+  std::string newest;
+  for (const auto& e : std::filesystem::directory_iterator(out + "/checkpoints")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(role + "-", 0) == 0 && name > std::filesystem::path(newest).filename().string())
+      newest = e.path().string();
+  }
+  if (newest.empty()) return "";
+  std::string bytes = ReadFile(newest);
+  if (truncate) {
+    bytes.resize(bytes.size() / 2);
+  } else {
+    for (size_t i = bytes.size() / 2; i < bytes.size() / 2 + 8; ++i) bytes[i] = static_cast<char>(~bytes[i]);
+  }
+  std::ofstream(newest, std::ios::binary | std::ios::trunc) << bytes;
+  return newest;
+}
+
+TEST(ResumeTest, TruncatedCoordinatorCheckpointFallsBackToThePreviousOne) {
+  const std::string out = TempDir("truncated");
+  std::string first, second;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2900, 180, &first), 0) << first;
+  const std::string damaged = Damage(out, "coordinator", /*truncate=*/true);
+  ASSERT_NE(damaged, "");
+  ASSERT_EQ(Resume(out, 180, &second), 0) << second;
+  EXPECT_NE(second.find(damaged), std::string::npos) << "the damaged file is not named:\n" << second;
+  EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
+  ExpectSameAsUninterrupted(out);
+}
+
+TEST(ResumeTest, FlippedBytesInTheLearnerCheckpointFallBackToThePreviousOne) {
+  const std::string out = TempDir("flipped");
+  std::string first, second;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2900, 181, &first), 0) << first;
+  const std::string damaged = Damage(out, "learner", /*truncate=*/false);
+  ASSERT_NE(damaged, "");
+  ASSERT_EQ(Resume(out, 181, &second), 0) << second;
+  EXPECT_NE(second.find(damaged), std::string::npos) << "the damaged file is not named:\n" << second;
+  EXPECT_NE(second.find("CRC"), std::string::npos) << second;
+  EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
+  ExpectSameAsUninterrupted(out);
+}
+
+TEST(ResumeTest, ResumeRefusesADirectoryWithoutARunAndANewRunRefusesToOverwrite) {
+  const std::string empty = TempDir("empty");
+  std::filesystem::create_directories(empty);
+  Subprocess resume({BinPath("lcerl"), "train", "--resume", empty}, /*merge_stderr=*/true);
+  std::string text;
+  for (auto line = resume.ReadLine(30s); line; line = resume.ReadLine(30s)) text += *line + "\n";
+  EXPECT_EQ(resume.Wait(), 2);
+  EXPECT_NE(text.find(empty + "/config.pbtxt"), std::string::npos) << text;
+
+  Subprocess again({BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--runner", "reference", "--out",
+                    UninterruptedRun()},
+                   /*merge_stderr=*/true);
+  text.clear();
+  for (auto line = again.ReadLine(30s); line; line = again.ReadLine(30s)) text += *line + "\n";
+  EXPECT_EQ(again.Wait(), 2);
+  EXPECT_NE(text.find("--overwrite"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace lcerl
