@@ -920,6 +920,10 @@ Status CoordinatorService::Impl::Finish() {
   const OutputActor choice = ChooseOutput(rl_eval.fitness(), best_elite != nullptr, elite_eval.fitness());
   const std::vector<float>& output = choice == OutputActor::kBestElite ? best_elite->params : rl.params;
   if (Status s = nn::SaveActor(out_dir_ + "/final_actor.pb", shape_, output.data()); !s.ok()) return s;
+  // The best-fitness actor the archive ever held at the end (its learning-curve rows' best_archive columns).
+  if (best_archive_.id >= 0)
+    if (Status s = nn::SaveActor(out_dir_ + "/best_archive_actor.pb", shape_, best_archive_.params.data()); !s.ok())
+      return s;
   OutputRecord out;
   out.output = OutputActorName(choice);
   out.rl_return_mean = rl_eval.fitness();
@@ -980,6 +984,9 @@ Status CoordinatorService::Impl::WriteServiceJson() {
   real("learner_update_seconds", l.update_seconds());
   real("learner_run_seconds", l.run_seconds());
   real("learner_busy_fraction", l.run_seconds() > 0 ? l.update_seconds() / l.run_seconds() : 0);
+  real("learner_update_phase_seconds", l.update_phase_seconds());
+  real("learner_update_phase_busy_fraction",
+       l.update_phase_seconds() > 0 ? l.update_seconds() / l.update_phase_seconds() : 0);
   field("transition_batches", static_cast<int64_t>(l.transition_batches()));
   field("transitions_received", static_cast<int64_t>(l.transitions_received()));
   real("transition_latency_p50_ms", l.transition_latency_p50_ms());

@@ -60,9 +60,8 @@ void ServiceMetrics::Close() {
   if (writer_.joinable()) writer_.join();
   std::lock_guard<std::mutex> lock(mu_);
   for (auto& w : writers_) w.reset();
-  if (counts_.dropped > 0 || counts_.errors > 0)
-    spdlog::warn("metrics: {} batches written, {} dropped, {} errors", counts_.written, counts_.dropped,
-                 counts_.errors);
+  // Errors were logged as they came (once per role); this is the summary.
+  spdlog::info("metrics: {} batches written, {} dropped, {} errors", counts_.written, counts_.dropped, counts_.errors);
 }
 
 ServiceMetrics::Counts ServiceMetrics::counts() const {

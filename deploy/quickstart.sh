@@ -13,7 +13,8 @@ out=runs/quickstart
 for ((i = 1; i <= $#; i++)); do
   if [[ "${!i}" == "--out" ]]; then j=$((i + 1)); out="${!j}"; fi
 done
-"$build/bin/lcerl" train --config deploy/configs/quickstart.pbtxt --out "$out" "$@"
+# --overwrite: the quickstart starts its run afresh each time (lcerl train refuses to overwrite a run otherwise).
+"$build/bin/lcerl" train --config deploy/configs/quickstart.pbtxt --out "$out" --overwrite "$@"
 echo
 echo "Learning curve ($out/curve.csv): counted steps, total env steps, RL actor and best archive actor returns"
 column -s, -t < "$out/curve.csv" 2>/dev/null || cat "$out/curve.csv"

@@ -5,13 +5,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
+#include "common/io/checkpoint_file.h"
 #include "common/io/eval_scalars.h"
 #include "common/io/metrics_writer.h"
 #include "common/nn/actor_file.h"
 #include "common/rng/rng.h"
+#include "learner/learner_state.pb.h"
 #include "learner/replay_buffer.h"
 
 namespace lcerl::learner {
@@ -43,6 +47,87 @@ std::string FormatDuration(double seconds) {
   std::snprintf(text, sizeof(text), "%lldh%02lldm%02llds", static_cast<long long>(s / 3600),
                 static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
   return text;
+}
+
+// What a checkpoint restores besides the networks and the buffer.
+struct Progress {
+  int64_t counted = 0, episodes = 0, next_checkpoint = -1;
+  double last_episode_return = std::nan(""), wall_seconds = 0;
+  EvalResult last_eval;
+  uint64_t curve_bytes = 0;
+};
+
+constexpr char kRole[] = "trainer";
+
+Status SaveCheckpoint(const std::string& dir, uint64_t sequence, const std::string& config_text, const Td3& td3,
+                      const ReplayBuffer& buffer, const Rng& reset, const Rng& random_action, const Rng& exploration,
+                      const Progress& p) {
+  EmbeddedTrainerState state;
+  td3.SaveTo(state.mutable_td3());
+  std::vector<io::CheckpointBlob> blobs;
+  buffer.SaveTo(state.mutable_replay(), &blobs);
+  io::RngToProto(reset, state.mutable_reset_rng());
+  io::RngToProto(random_action, state.mutable_random_action_rng());
+  io::RngToProto(exploration, state.mutable_exploration_rng());
+  state.set_counted_steps(p.counted);
+  state.set_episodes(p.episodes);
+  state.set_last_episode_return(p.last_episode_return);
+  state.set_last_eval_mean(p.last_eval.return_mean);
+  state.set_last_eval_std(p.last_eval.return_std);
+  state.set_wall_seconds(p.wall_seconds);
+  state.set_curve_bytes(p.curve_bytes);
+  state.set_next_checkpoint_step(p.next_checkpoint);
+  io::CheckpointHeader header;
+  header.set_role(kRole);
+  header.set_sequence(sequence);
+  header.set_counted_steps(p.counted);
+  header.set_config_text(config_text);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Status::IOError(dir + ": cannot create: " + ec.message());
+  if (Status s = io::WriteCheckpointFile(io::CheckpointPath(dir, kRole, sequence), header, state, blobs); !s.ok())
+    return s;
+  io::PruneCheckpoints(dir, kRole, 2);
+  return Status::OK();
+}
+
+// The newest checkpoint in dir that reads and fits; *sequence is its number.
+Status LoadNewestCheckpoint(const std::string& dir, const std::string& config_text, Td3* td3, ReplayBuffer* buffer,
+                            Rng* reset, Rng* random_action, Rng* exploration, Progress* p, uint64_t* sequence) {
+  const std::vector<uint64_t> sequences = io::ListCheckpoints(dir, kRole);
+  for (auto it = sequences.rbegin(); it != sequences.rend(); ++it) {
+    const std::string path = io::CheckpointPath(dir, kRole, *it);
+    auto contents = io::ReadCheckpointFile(path, kRole, *it);
+    EmbeddedTrainerState state;
+    Status s = contents.status();
+    if (s.ok() && contents->header.config_text() != config_text)
+      s = Status::InvalidArgument(path + ": a checkpoint of another run config (seed, task, budget, ...)");
+    if (s.ok() && !state.ParseFromString(contents->state)) s = Status::Corruption(path + ": state does not parse");
+    if (s.ok()) s = td3->RestoreFrom(state.td3()).WithContext(path);
+    if (s.ok()) s = buffer->RestoreFrom(state.replay(), *contents).WithContext(path);
+    for (auto [proto, rng] : {std::pair{&state.reset_rng(), reset}, std::pair{&state.random_action_rng(), random_action},
+                              std::pair{&state.exploration_rng(), exploration}}) {
+      if (!s.ok()) break;
+      auto restored = io::RngFromProto(*proto);
+      if (restored.ok()) *rng = *restored;
+      s = restored.status().WithContext(path);
+    }
+    if (!s.ok()) {
+      spdlog::error("{}; trying the previous checkpoint", s.ToString());
+      continue;
+    }
+    p->counted = state.counted_steps();
+    p->episodes = state.episodes();
+    p->last_episode_return = state.last_episode_return();
+    p->last_eval.return_mean = state.last_eval_mean();
+    p->last_eval.return_std = state.last_eval_std();
+    p->wall_seconds = state.wall_seconds();
+    p->curve_bytes = state.curve_bytes();
+    p->next_checkpoint = state.next_checkpoint_step();
+    *sequence = *it;
+    return Status::OK();
+  }
+  return Status::NotFound(dir + ": no trainer checkpoint that reads");
 }
 
 }  // namespace
@@ -82,18 +167,6 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return Status::IOError(out_dir + ": cannot create directory: " + ec.message());
-  const std::string curve_path = out_dir + "/curve.csv";
-  std::FILE* curve = std::fopen(curve_path.c_str(), "w");
-  if (curve == nullptr) return Status::IOError(curve_path + ": cannot open for writing");
-  std::fprintf(curve,
-               "counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,best_archive_return_mean,"
-               "best_archive_return_std\n");
-  auto metrics = io::MetricsWriter::Open(out_dir, "trainer");  // curve rows again, for TensorBoard
-  if (!metrics.ok()) {
-    std::fclose(curve);
-    return metrics.status();
-  }
-
   Td3 td3(td3_options);
   ReplayBuffer buffer(std::min(options.replay_capacity, std::max<int64_t>(options.total_steps, 1)), obs_dim, act_dim);
   Rng reset_rng = Rng::Stream(options.seed, "env-reset");
@@ -101,10 +174,42 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   Rng exploration_rng = Rng::Stream(options.seed, "exploration");
   const Policy greedy = [&td3](const float* obs, float* action) { td3.Act(obs, action); };
   const uint64_t eval_seed = options.seed + options.eval_seed_offset;
+  const std::string checkpoint_dir = out_dir + "/checkpoints";
+  Progress progress;
+  progress.next_checkpoint = options.checkpoint_interval > 0 ? options.checkpoint_interval : -1;
+  uint64_t checkpoint_sequence = 0;
+  if (options.resume) {
+    if (Status s = LoadNewestCheckpoint(checkpoint_dir, options.config_text, &td3, &buffer, &reset_rng,
+                                        &random_action_rng, &exploration_rng, &progress, &checkpoint_sequence);
+        !s.ok())
+      return s;
+    spdlog::info("resumed from checkpoint {} at step {}", checkpoint_sequence, progress.counted);
+  }
+  const int64_t kill_at = std::getenv("LCERL_TEST_TRAINER_KILL_AT_STEP")  // test hook: a crash mid-run
+                              ? std::atoll(std::getenv("LCERL_TEST_TRAINER_KILL_AT_STEP"))
+                              : -1;
 
-  const Clock::time_point start = Clock::now();
+  const std::string curve_path = out_dir + "/curve.csv";
+  if (options.resume) {  // rows after the checkpoint are written again
+    std::filesystem::resize_file(curve_path, progress.curve_bytes, ec);
+    if (ec) return Status::IOError(curve_path + ": cannot cut back to the checkpoint: " + ec.message());
+  }
+  std::FILE* curve = std::fopen(curve_path.c_str(), options.resume ? "a" : "w");
+  if (curve == nullptr) return Status::IOError(curve_path + ": cannot open for writing");
+  if (!options.resume)
+    std::fprintf(curve,
+                 "counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,best_archive_return_mean,"
+                 "best_archive_return_std\n");
+  auto metrics = io::MetricsWriter::Open(out_dir, "trainer");  // curve rows again, for TensorBoard
+  if (!metrics.ok()) {
+    std::fclose(curve);
+    return metrics.status();
+  }
+
+  const Clock::time_point start =
+      Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress.wall_seconds));
   auto seconds_since_start = [&start] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-  EvalResult last_eval;
+  EvalResult last_eval = progress.last_eval;
   auto evaluate = [&](int64_t counted) {
     last_eval = EvaluatePolicy(eval_env, greedy, eval_seed, options.eval_episodes);
     // Evaluation episodes are neither counted nor stored (spec): total env steps = counted steps here.
@@ -124,13 +229,16 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   std::vector<float> obs_f(obs_dim), next_obs_f(obs_dim), action_f(act_dim);
   train_env.Reset(reset_rng, obs.data());
   for (int i = 0; i < obs_dim; ++i) obs_f[i] = static_cast<float>(obs[i]);
-  double episode_return = 0, last_episode_return = std::nan("");
-  int64_t episodes = 0;
-  Clock::time_point last_progress = start;
-  int64_t progress_steps = 0;
+  double episode_return = 0, last_episode_return = progress.last_episode_return;
+  int64_t episodes = progress.episodes;
+  Clock::time_point last_progress = Clock::now();
+  int64_t progress_steps = progress.counted;
 
-  evaluate(0);
-  for (int64_t counted = 0; counted < options.total_steps;) {
+  // A checkpoint is taken where an episode ended, before the next reset and that step's evaluation.
+  if (!options.resume) evaluate(0);
+  else if (progress.counted % options.eval_interval == 0 || progress.counted == options.total_steps)
+    evaluate(progress.counted);
+  for (int64_t counted = progress.counted; counted < options.total_steps;) {
     if (counted < options.start_steps) {
       for (int i = 0; i < act_dim; ++i) {
         action_f[i] = static_cast<float>(random_action_rng.Uniform(spec.action_low[i], spec.action_high[i]));
@@ -150,11 +258,25 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     episode_return += step.reward;
     ++counted;
     if (counted >= options.start_steps) td3.Update(buffer);
+    if (counted == kill_at) std::raise(SIGKILL);
 
     if (step.done()) {
       last_episode_return = episode_return;
       episode_return = 0;
       ++episodes;
+      if (progress.next_checkpoint > 0 && counted >= progress.next_checkpoint && counted < options.total_steps) {
+        progress.next_checkpoint = (counted / options.checkpoint_interval + 1) * options.checkpoint_interval;
+        progress.counted = counted;
+        progress.episodes = episodes;
+        progress.last_episode_return = last_episode_return;
+        progress.last_eval = last_eval;
+        progress.wall_seconds = seconds_since_start();
+        progress.curve_bytes = static_cast<uint64_t>(std::ftell(curve));
+        const Status s = SaveCheckpoint(checkpoint_dir, ++checkpoint_sequence, options.config_text, td3, buffer,
+                                        reset_rng, random_action_rng, exploration_rng, progress);
+        if (s.ok()) spdlog::info("checkpoint {} at step {}", checkpoint_sequence, counted);
+        else spdlog::error("checkpoint {} not taken: {}", checkpoint_sequence, s.ToString());
+      }
       train_env.Reset(reset_rng, obs.data());
       for (int i = 0; i < obs_dim; ++i) obs_f[i] = static_cast<float>(obs[i]);
     } else {

@@ -6,6 +6,10 @@
 //   curve.csv       counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,
 //                   best_archive_return_mean,best_archive_return_std   (archive columns empty; %.17g numbers)
 //   final_actor.pb  the final actor (common/nn/actor_file.h)
+//   checkpoints/trainer-<n>.ckpt  every checkpoint_interval steps, at the end of the episode that reaches it
+//                   (io/checkpoint_file.h; the newest two kept): TD3, D, every stream, counts, where curve.csv ends.
+//                   With resume, the run continues from the newest one that reads (an unreadable one is named in
+//                   the log and the previous one used) and ends as the uninterrupted run would, bit for bit.
 // and a progress line to stderr every progress_seconds. The TD3/DDPG baseline of the comparison.
 // Every random draw follows from seed. Thread safety: TrainEmbedded may run concurrently on different out_dirs.
 #pragma once
@@ -43,6 +47,9 @@ struct TrainerOptions {
   int eval_episodes = 10;
   uint64_t eval_seed_offset = 100;   // evaluation resets from seed + eval_seed_offset
   double progress_seconds = 5.0;     // 0 = no progress lines
+  int64_t checkpoint_interval = 0;   // counted steps between checkpoints; 0 = none
+  bool resume = false;               // continue from out_dir/checkpoints (NotFound if none reads)
+  std::string config_text;           // bound into checkpoints: a resume under another config is refused
 
   // Network and update hyperparameters. obs_dim, act_dim, max_action and seed are filled from the task and
   // `seed`; for kDdpg num_critics, policy_noise, noise_clip and policy_delay are overridden (Td3Options::Ddpg).

@@ -44,6 +44,17 @@ struct TaskTransitions {
   int64_t steps() const { return static_cast<int64_t>(rewards.size()); }
 };
 
+// Adds the lifetime of this object to *total.
+class ScopedSeconds {
+ public:
+  explicit ScopedSeconds(double* total) : total_(total) {}
+  ~ScopedSeconds() { *total_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  double* total_;
+  Clock::time_point start_ = Clock::now();
+};
+
 template <typename Writer, typename Msg>
 bool WriteRetrying(Writer& writer, const Msg& m, const dds::RoleProcess& role) {
   writer.WaitForReaders(1, std::chrono::seconds(10));
@@ -128,6 +139,8 @@ class LearnerService::Impl {
   LatencyHistogram transition_latency_;
   uint64_t transition_batches_ = 0, transitions_received_ = 0;
   std::optional<Clock::time_point> run_start_;  // the first command's arrival: busy fraction's denominator
+  std::optional<Clock::time_point> first_update_;  // the warm-up's end: the update phase's busy fraction
+  double eval_seconds_ = 0, sgd_seconds_ = 0;      // where the rest of the learner's time goes (the log's last line)
   Clock::time_point last_status_ = Clock::now(), rate_since_ = Clock::now();
   int64_t rate_updates_ = 0;
   static constexpr size_t kMaxPendingTasks = 256;
@@ -277,13 +290,15 @@ Status LearnerService::Impl::Run() {
   sgd_requests_.reset();
   commands_.reset();
   const double run_seconds = RunSeconds();
-  spdlog::info("stopped at {} counted steps, {} updates; {:.1f} s of {:.1f} s in updates ({:.1f} % busy)", counted_,
-               trainer_->td3().updates(), trainer_->update_seconds(), run_seconds,
-               run_seconds > 0 ? 100 * trainer_->update_seconds() / run_seconds : 0.0);
+  spdlog::info("stopped at {} counted steps, {} updates; {:.1f} s of {:.1f} s in updates ({:.1f} % busy), {:.1f} s "
+               "in learning-curve evaluations, {:.1f} s making SGD children",
+               counted_, trainer_->td3().updates(), trainer_->update_seconds(), run_seconds,
+               run_seconds > 0 ? 100 * trainer_->update_seconds() / run_seconds : 0.0, eval_seconds_, sgd_seconds_);
   return Status::OK();
 }
 
 void LearnerService::Impl::Measure(int64_t label, msg::LearnerReport* report) {
+  const ScopedSeconds timed(&eval_seconds_);
   const uint64_t eval_seed = config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset());
   Td3& td3 = trainer_->td3();
   const episode::EvalResult eval = episode::EvaluatePolicy(
@@ -305,6 +320,7 @@ void LearnerService::Impl::MaybeEvaluate(msg::LearnerReport* report) {
 bool LearnerService::Impl::OnStep(const float* obs, const float* action, float reward, const float* next_obs,
                                   bool terminated, bool rl) {
   ++counted_;
+  if (!first_update_ && counted_ >= trainer_->start_steps()) first_update_ = Clock::now();
   if (counted_ == kill_at_step_) {
     spdlog::warn("test hook: killing this learner at j = {}", counted_);
     std::raise(SIGKILL);
@@ -486,6 +502,8 @@ void LearnerService::Impl::FillCounters(msg::LearnerReport* report) {
   report->actor_version(published_version_);
   report->update_seconds(trainer_->update_seconds());
   report->run_seconds(RunSeconds());
+  report->update_phase_seconds(
+      first_update_ ? std::chrono::duration<double>(Clock::now() - *first_update_).count() : 0.0);
   std::lock_guard<std::mutex> lock(mu_);
   report->duplicates_dropped(duplicates_);
   report->transition_batches(transition_batches_);
@@ -495,6 +513,7 @@ void LearnerService::Impl::FillCounters(msg::LearnerReport* report) {
 }
 
 void LearnerService::Impl::Answer(const msg::SgdChildRequest& r) {
+  const ScopedSeconds timed(&sgd_seconds_);
   Td3& td3 = trainer_->td3();
   SgdMutationOptions options = SgdMutationOptionsFromConfig(config_.lcerl());
   if (r.steps() > 0) options.steps = static_cast<int>(r.steps());

@@ -1,5 +1,6 @@
 #include "learner/trainer_config.h"
 
+#include "common/config/config.h"
 #include "common/episode/task_options.h"
 
 namespace lcerl::learner {
@@ -31,6 +32,8 @@ TrainerOptions TrainerOptionsFromConfig(const lcerl::config::RunConfig& config) 
   o.td3.noise_clip = static_cast<float>(td3.noise_clip());
   o.td3.policy_delay = td3.policy_delay();
   o.td3.threads = td3.threads();
+  o.checkpoint_interval = config.checkpoint().interval_steps();
+  o.config_text = config::DefiningConfigText(config);
   return o;
 }
 

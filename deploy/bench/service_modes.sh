@@ -13,8 +13,11 @@ config=deploy/configs/bench_service_hopper.pbtxt
 lcerl=build/bin/lcerl
 mkdir -p "$out_root"
 
+only=${ONLY:-}  # ONLY="async async_1thread": just these runs (the others' directories are kept)
+
 run() {  # name, flags...
   local name=$1; shift
+  if [ -n "$only" ] && [[ " $only " != *" $name "* ]]; then return; fi
   local out="$out_root/$name"
   rm -rf "$out"
   local start end
@@ -24,9 +27,11 @@ run() {  # name, flags...
   echo "$name $(echo "$end - $start" | bc)" >>"$out_root/wall.txt"  # including the wait for the lock
 }
 
-: >"$out_root/wall.txt"
+[ -n "$only" ] || : >"$out_root/wall.txt"
 run reference --runner reference
 run lockstep --mode lockstep
 run async --mode async
 run async8 --mode async --workers 8 --set budget.counted_steps=40000
+# The 2-core split: the learner's TD3 on one thread (one core), one worker on the other.
+run async_1thread --mode async --workers 1 --set td3.threads=1
 "$(dirname "$0")/service_modes_summary.sh" "$out_root"

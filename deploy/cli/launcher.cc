@@ -18,6 +18,8 @@
 
 #include "common/config/config.h"
 #include "common/dds/typed_topic.h"
+#include "common/dds/vocabulary.h"
+#include "common/io/checkpoint_file.h"
 
 extern char** environ;
 
@@ -25,7 +27,7 @@ namespace lcerl::launcher {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-std::atomic<bool> g_interrupted{false};
+std::atomic<int> g_interrupts{0};  // SIGINT/SIGTERM received
 
 struct Child {
   std::string name;  // "coordinator", "learner", "worker-0", ...
@@ -58,7 +60,14 @@ Status Spawn(Child& child, const std::string& binary, const std::vector<std::str
   std::vector<char*> argv;
   for (std::string& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
-  const int rc = posix_spawn(&child.pid, binary.c_str(), &actions, nullptr, argv.data(), environ);
+  // Its own process group: a terminal's Ctrl-C reaches only the launcher, which decides how the children stop
+  // (a checkpoint first, in lockstep mode).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  const int rc = posix_spawn(&child.pid, binary.c_str(), &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   close(fds[1]);
   if (rc != 0) {
@@ -176,9 +185,9 @@ void PrintProgress(RunView& view, Clock::time_point start, int64_t* last_counted
 }  // namespace
 
 Outcome Launch(const LaunchOptions& options, std::string* failure) {
-  g_interrupted = false;
+  g_interrupts = 0;
   struct sigaction on_signal {};
-  on_signal.sa_handler = [](int) { g_interrupted = true; };
+  on_signal.sa_handler = [](int) { ++g_interrupts; };
   sigaction(SIGINT, &on_signal, nullptr);
   sigaction(SIGTERM, &on_signal, nullptr);
 
@@ -253,13 +262,40 @@ Outcome Launch(const LaunchOptions& options, std::string* failure) {
   auto last_time = start;
   int64_t last_counted = 0;
   std::vector<std::string> failed;
+  const bool lockstep = config.service().mode() == config::LOCKSTEP;
+  const std::string checkpoint_dir = options.out_dir + "/checkpoints";
+  auto control = dds::TopicWriter<msg::RunControl>::Create(**participant, dds::TopicId::kControl);
+  bool checkpoint_asked = false;
+  uint64_t checkpoint_before = 0;
+  Clock::time_point checkpoint_deadline;
   for (;;) {
     PumpOutput(children, 100);
     ReapExited(children);
-    if (g_interrupted) {
-      spdlog::warn("interrupted: stopping every child");
-      StopAll(children, std::chrono::seconds(10));
-      return *failure = "interrupted", Outcome::kInterrupted;
+    if (g_interrupts > 0) {
+      // Lockstep: a checkpoint first (the coordinator takes it after the current RL episode or generation), so
+      // that `lcerl train --resume` loses nothing; a second signal, or a minute without it, stops at once.
+      if (lockstep && !checkpoint_asked && g_interrupts == 1 && control.ok()) {
+        checkpoint_asked = true;
+        checkpoint_deadline = Clock::now() + std::chrono::seconds(60);
+        const std::vector<uint64_t> seen = io::ListCheckpoints(checkpoint_dir, "coordinator");
+        checkpoint_before = seen.empty() ? 0 : seen.back();
+        msg::RunControl request;
+        request.run_id(run_id);
+        request.command_id(1);
+        request.command(std::string(dds::control::kCheckpoint));
+        request.issuer("launcher " + std::to_string(getpid()));
+        (*control)->Write(request);
+        spdlog::warn("interrupted: taking a checkpoint before stopping (again to stop at once)");
+      }
+      const std::vector<uint64_t> seen = checkpoint_asked ? io::ListCheckpoints(checkpoint_dir, "coordinator")
+                                                          : std::vector<uint64_t>{};
+      const bool checkpointed = !seen.empty() && seen.back() > checkpoint_before;
+      if (!checkpoint_asked || checkpointed || g_interrupts > 1 || Clock::now() > checkpoint_deadline) {
+        if (checkpointed) spdlog::warn("checkpoint {} written: resume with lcerl train --resume {}", seen.back(), options.out_dir);
+        spdlog::warn("interrupted: stopping every child");
+        StopAll(children, std::chrono::seconds(10));
+        return *failure = "interrupted", Outcome::kInterrupted;
+      }
     }
     bool coordinator_done = false, essential_failed = false;
     int workers_left = 0;

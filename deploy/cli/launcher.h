@@ -2,7 +2,8 @@
 // learner and N workers as child processes, found next to the running binary (or in bin_dir). Each child's
 // output lines are prefixed with its name ("coordinator | ..."); one combined progress line is printed from the
 // status topics every few seconds, and each child's lines also go to <out_dir>/logs/<child>.log (appended to, so
-// a resumed run continues them); SIGINT/SIGTERM stop every child cleanly. A failing learner or coordinator
+// a resumed run continues them); SIGINT/SIGTERM stop every child cleanly, in lockstep mode after asking the
+// coordinator for a checkpoint (run control CHECKPOINT) and waiting for it (a second signal stops at once). A failing learner or coordinator
 // stops the run; a failing worker is reported and the run goes on while a worker is left (its tasks are
 // re-issued). Not thread-safe; call once from main().
 #pragma once

@@ -121,10 +121,10 @@ int Train(int argc, char** argv) {
                                                              config::Algorithm_Name(config->algorithm()) +
                                                              " runs in the embedded trainer (--runner reference)"));
 
-  if (!resume.empty() && runner != "service")
+  if (!resume.empty() && lcerl && runner != "service")
     return UsageError("lcerl train", Status::InvalidArgument(
-                                         "--resume: service runs (LCERL, lockstep) take checkpoints; the reference "
-                                         "runner and the embedded TD3/DDPG trainer do not yet"));
+                                         "--resume: LCERL runs resume under the service runner (lockstep); the "
+                                         "sequential reference runner takes no checkpoints"));
 
   std::error_code ec;
   if (overwrite)  // what a resume would read, or a new run would append to
@@ -157,7 +157,8 @@ int Train(int argc, char** argv) {
     }
   } else {
     nn::TuneMallocForTraining();
-    if (Status s = reference::RunReference(*config, out_dir); !s.ok()) return spdlog::error("{}", s.ToString()), 1;
+    if (Status s = reference::RunReference(*config, out_dir, !resume.empty()); !s.ok())
+      return spdlog::error("{}", s.ToString()), 1;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   spdlog::info("done in {:.0f} s; learning curve in {}/curve.csv", seconds, out_dir);

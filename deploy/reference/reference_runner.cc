@@ -402,6 +402,10 @@ Status ReferenceRun::Run() {
   const std::vector<float>& output =
       choice == coordinator::OutputActor::kBestElite ? best_elite->params : td3_->actor();
   if (Status s = nn::SaveActor(out_dir_ + "/final_actor.pb", td3_->actor_shape(), output.data()); !s.ok()) return s;
+  if (best_archive_.id >= 0)  // the service writes the same file (coordinator_service.cc, Finish)
+    if (Status s = nn::SaveActor(out_dir_ + "/best_archive_actor.pb", td3_->actor_shape(), best_archive_.params.data());
+        !s.ok())
+      return s;
   coordinator::OutputRecord out;
   out.output = coordinator::OutputActorName(choice);
   out.rl_return_mean = rl_eval.return_mean;
@@ -431,7 +435,9 @@ Status ReferenceRun::Run() {
 
 }  // namespace
 
-Status RunReference(const config::RunConfig& config, const std::string& out_dir) {
+Status RunReference(const config::RunConfig& config, const std::string& out_dir, bool resume) {
+  if (resume && config.algorithm() == config::LCERL)
+    return Status::InvalidArgument("the reference runner takes no checkpoints: LCERL runs resume under the service");
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return Status::IOError(out_dir + ": cannot create directory: " + ec.message());
@@ -439,7 +445,9 @@ Status RunReference(const config::RunConfig& config, const std::string& out_dir)
   if (config.algorithm() != config::LCERL) {
     // TD3/DDPG: no EA, so the embedded trainer is Algorithm 1 without lines 10-35.
     if (Status s = WriteText(out_dir + "/generations.jsonl", ""); !s.ok()) return s;
-    return learner::TrainEmbedded(learner::TrainerOptionsFromConfig(config), out_dir);
+    learner::TrainerOptions options = learner::TrainerOptionsFromConfig(config);
+    options.resume = resume;
+    return learner::TrainEmbedded(options, out_dir);
   }
   ReferenceRun run(config, out_dir);
   return run.Run();

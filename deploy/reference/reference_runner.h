@@ -17,6 +17,8 @@ using lcerl::Status;
 
 // config must be validated (config::LoadRunConfig does). IOError if out_dir cannot be written; the env registry's
 // errors for the task; InvalidArgument for asymmetric action bounds.
-Status RunReference(const config::RunConfig& config, const std::string& out_dir);
+// resume: TD3/DDPG continue from out_dir's newest trainer checkpoint (learner/embedded_trainer.h); LCERL's
+// reference runner takes no checkpoints (InvalidArgument: LCERL resumes under the service).
+Status RunReference(const config::RunConfig& config, const std::string& out_dir, bool resume = false);
 
 }  // namespace lcerl::reference

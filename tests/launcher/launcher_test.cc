@@ -101,8 +101,9 @@ TEST(LauncherTest, FailingChildIsNamedAndTheExitIsNonZero) {
 }
 
 TEST(LauncherTest, SigintStopsEveryChild) {
+  const std::string out = TempDir("sigint");
   Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--set",
-                    "budget.counted_steps=1000000", "--out", TempDir("sigint"), "--domain", "177"},
+                    "budget.counted_steps=1000000", "--out", out, "--domain", "177"},
                    /*merge_stderr=*/true);
   // "run <run id> on domain 177: ..." once every child is started.
   const std::string started = WaitForLine(train, " on domain 177", 60s);
@@ -114,6 +115,9 @@ TEST(LauncherTest, SigintStopsEveryChild) {
   kill(train.pid(), SIGINT);
   EXPECT_EQ(train.Wait(), 130);
   EXPECT_EQ(ProcessesMentioning("run_id=" + run_id), 0) << "a child outlived the launcher";
+  // Lockstep: the launcher asked for a checkpoint before stopping, so the run can be resumed where it was.
+  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/coordinator-00000001.ckpt"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/learner-00000001.ckpt"));
 }
 
 }  // namespace

@@ -71,6 +71,8 @@ void ExpectSameAsUninterrupted(const std::string& out) {
   EXPECT_EQ(ReadFile(out + "/generations.jsonl"), ReadFile(ref + "/generations.jsonl"));
   EXPECT_EQ(ReadFile(out + "/final_actor.pb"), ReadFile(ref + "/final_actor.pb"));
   EXPECT_FALSE(ReadFile(out + "/final_actor.pb").empty());
+  EXPECT_EQ(ReadFile(out + "/best_archive_actor.pb"), ReadFile(ref + "/best_archive_actor.pb"));
+  EXPECT_FALSE(ReadFile(out + "/best_archive_actor.pb").empty());
 }
 
 // `lcerl train` of the tiny config with a checkpoint every 1,000 counted steps, the given role killing itself at
@@ -100,10 +102,10 @@ int LaunchLines(const std::string& out) {
 TEST(ResumeTest, KilledLearnerResumesToTheUninterruptedRun) {
   const std::string out = TempDir("learner");
   std::string first, second;
-  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2500, 178, &first), 0) << first;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2500, 190, &first), 0) << first;
   EXPECT_NE(first.find("learner (exit 137)"), std::string::npos) << "the killed learner is not named:\n" << first;
   EXPECT_FALSE(std::filesystem::exists(out + "/final_actor.pb"));
-  ASSERT_EQ(Resume(out, 178, &second), 0) << second;
+  ASSERT_EQ(Resume(out, 190, &second), 0) << second;
   EXPECT_NE(second.find("resumed from checkpoint"), std::string::npos) << second;
   ExpectSameAsUninterrupted(out);
   EXPECT_EQ(LaunchLines(out), 2);
@@ -113,9 +115,9 @@ TEST(ResumeTest, KilledLearnerResumesToTheUninterruptedRun) {
 TEST(ResumeTest, KilledCoordinatorResumesToTheUninterruptedRun) {
   const std::string out = TempDir("coordinator");
   std::string first, second;
-  ASSERT_NE(RunKilled(out, "LCERL_TEST_COORDINATOR_KILL_AT_STEP", 2500, 179, &first), 0) << first;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_COORDINATOR_KILL_AT_STEP", 2500, 191, &first), 0) << first;
   EXPECT_NE(first.find("coordinator (exit 137)"), std::string::npos) << first;
-  ASSERT_EQ(Resume(out, 179, &second), 0) << second;
+  ASSERT_EQ(Resume(out, 191, &second), 0) << second;
   ExpectSameAsUninterrupted(out);
 }
 
@@ -142,10 +144,10 @@ std::string Damage(const std::string& out, const std::string& role, bool truncat
 TEST(ResumeTest, TruncatedCoordinatorCheckpointFallsBackToThePreviousOne) {
   const std::string out = TempDir("truncated");
   std::string first, second;
-  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2900, 180, &first), 0) << first;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2900, 192, &first), 0) << first;
   const std::string damaged = Damage(out, "coordinator", /*truncate=*/true);
   ASSERT_NE(damaged, "");
-  ASSERT_EQ(Resume(out, 180, &second), 0) << second;
+  ASSERT_EQ(Resume(out, 192, &second), 0) << second;
   EXPECT_NE(second.find(damaged), std::string::npos) << "the damaged file is not named:\n" << second;
   EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
   ExpectSameAsUninterrupted(out);
@@ -154,14 +156,46 @@ TEST(ResumeTest, TruncatedCoordinatorCheckpointFallsBackToThePreviousOne) {
 TEST(ResumeTest, FlippedBytesInTheLearnerCheckpointFallBackToThePreviousOne) {
   const std::string out = TempDir("flipped");
   std::string first, second;
-  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2900, 181, &first), 0) << first;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2900, 193, &first), 0) << first;
   const std::string damaged = Damage(out, "learner", /*truncate=*/false);
   ASSERT_NE(damaged, "");
-  ASSERT_EQ(Resume(out, 181, &second), 0) << second;
+  ASSERT_EQ(Resume(out, 193, &second), 0) << second;
   EXPECT_NE(second.find(damaged), std::string::npos) << "the damaged file is not named:\n" << second;
   EXPECT_NE(second.find("CRC"), std::string::npos) << second;
   EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
   ExpectSameAsUninterrupted(out);
+}
+
+// The embedded TD3 trainer (the baselines' runner): killed at step 3,000 of 4,000 with a checkpoint every 1,000
+// steps (taken where an episode ends), resumed, it ends with the uninterrupted run's curve and final actor.
+TEST(ResumeTest, KilledTd3TrainerResumesToTheUninterruptedRun) {
+  auto train = [](const std::string& out, const std::vector<std::string>& extra, std::string* output) {
+    std::vector<std::string> args{BinPath("lcerl"), "train", "--config", SourcePath("deploy/configs/td3.pbtxt"),
+                                  "--out", out, "--log-level", "info"};
+    for (const char* set : {"budget.counted_steps=4000", "td3.start_steps=1000", "td3.hidden_width=64",
+                            "eval.interval_steps=1000", "eval.episodes=2", "checkpoint.interval_steps=1000"})
+      args.insert(args.end(), {"--set", set});
+    args.insert(args.end(), extra.begin(), extra.end());
+    Subprocess p(args, /*merge_stderr=*/true);
+    for (auto line = p.ReadLine(120s); line; line = p.ReadLine(120s)) *output += *line + "\n";
+    return p.Wait();
+  };
+  const std::string whole = TempDir("td3-whole"), killed = TempDir("td3-killed");
+  std::string log;
+  ASSERT_EQ(train(whole, {}, &log), 0) << log;
+  setenv("LCERL_TEST_TRAINER_KILL_AT_STEP", "3000", 1);
+  log.clear();
+  EXPECT_NE(train(killed, {}, &log), 0) << log;
+  unsetenv("LCERL_TEST_TRAINER_KILL_AT_STEP");
+  EXPECT_FALSE(std::filesystem::exists(killed + "/final_actor.pb"));
+  std::string resumed;
+  Subprocess resume({BinPath("lcerl"), "train", "--resume", killed, "--log-level", "info"}, /*merge_stderr=*/true);
+  for (auto line = resume.ReadLine(120s); line; line = resume.ReadLine(120s)) resumed += *line + "\n";
+  ASSERT_EQ(resume.Wait(), 0) << resumed;
+  EXPECT_NE(resumed.find("resumed from checkpoint 2"), std::string::npos) << resumed;
+  EXPECT_EQ(CurveWithoutWallTime(killed + "/curve.csv"), CurveWithoutWallTime(whole + "/curve.csv"));
+  EXPECT_EQ(ReadFile(killed + "/final_actor.pb"), ReadFile(whole + "/final_actor.pb"));
+  EXPECT_FALSE(ReadFile(whole + "/final_actor.pb").empty());
 }
 
 TEST(ResumeTest, ResumeRefusesADirectoryWithoutARunAndANewRunRefusesToOverwrite) {

@@ -159,7 +159,6 @@ TEST(ServiceMetrics, EveryRoleWritesCsvAndEventsReadBackWithCrcs) {
   metrics.Heartbeat(a);
   metrics.Heartbeat(b);
   metrics.Workers(2100, 2);
-  metrics.Workers(2200, 1);  // within the second: nothing
   metrics.Close();
   EXPECT_EQ(metrics.counts().written, 6u);  // curve, generation, 2 learner, workers/alive, workers
   EXPECT_EQ(metrics.counts().dropped, 0u);
@@ -184,18 +183,20 @@ TEST(ServiceMetrics, EveryRoleWritesCsvAndEventsReadBackWithCrcs) {
   // learner: one batch per sample at its counted steps; losses only once it has updated.
   const io::EventFileContents learner = ReadRoleEvents(run, "learner");
   EXPECT_EQ(learner.records, 3u);
+  std::map<std::pair<std::string, int64_t>, float> at;  // (tag, step) -> value
   int losses = 0;
   for (const io::ScalarEvent& e : learner.scalars) {
-    if (e.tag == "learner/critic_loss") {
-      ++losses;
-      EXPECT_EQ(e.step, 2100);
-      EXPECT_EQ(e.value, 0.75f);
-    }
-    if (e.tag == "learner/updates_per_s" && e.step == 2100) EXPECT_EQ(e.value, 350.5f);
-    if (e.tag == "learner/buffer_size" && e.step == 500) EXPECT_EQ(e.value, 500.0f);
-    if (e.tag == "learner/transitions_rejected" && e.step == 2100) EXPECT_EQ(e.value, 2.0f);
+    at[{e.tag, e.step}] = e.value;
+    losses += e.tag == "learner/critic_loss";
   }
   EXPECT_EQ(losses, 1);
+  EXPECT_EQ(at.at({"learner/critic_loss", 2100}), 0.75f);
+  EXPECT_EQ(at.at({"learner/mean_q", 2100}), 42.0f);
+  EXPECT_EQ(at.at({"learner/updates_per_s", 2100}), 350.5f);
+  EXPECT_EQ(at.at({"learner/busy_fraction", 2100}), 0.6f);
+  EXPECT_EQ(at.at({"learner/transitions_rejected", 2100}), 2.0f);
+  EXPECT_EQ(at.at({"learner/buffer_size", 500}), 500.0f);
+  EXPECT_EQ(at.count({"learner/critic_loss", 500}), 0u);
   EXPECT_EQ(ReadCsv(run + "/metrics/learner.csv").size(), learner.scalars.size());
 
   // workers: each live worker, the sum, the worst latency; no latency for a worker that has had no task yet.
@@ -227,6 +228,31 @@ TEST(ServiceMetrics, SilentWorkersLeaveTheSumAfterTheLease) {
   EXPECT_EQ(w.count("workers/h-1/env_steps_per_s"), 0u);
   EXPECT_EQ(w.at("workers/h-2/env_steps_per_s").second, 300.0f);
   EXPECT_EQ(w.at("workers/env_steps_per_s").second, 300.0f);
+}
+
+// At most one workers batch a second; the latest call in between is written at Close, so the run's last state
+// (at the budget) is in the files however soon after the previous batch the run ended.
+TEST(ServiceMetrics, WorkersOncePerSecondAndTheLastCallAtClose) {
+  const std::string run = RunDir("rate");
+  ServiceMetrics metrics;
+  metrics.Open(run, 30);
+  msg::WorkerStatus a;
+  a.worker_id("h-1");
+  a.env_steps_per_second(100);
+  metrics.Heartbeat(a);
+  metrics.Workers(100, 2);
+  metrics.Workers(200, 2);  // within the second: remembered only
+  a.env_steps_per_second(400);
+  metrics.Heartbeat(a);
+  metrics.Workers(300, 1);  // within the second: replaces 200
+  metrics.Close();
+  std::vector<std::pair<int64_t, float>> alive, sum;
+  for (const io::ScalarEvent& e : ReadRoleEvents(run, "coordinator").scalars)
+    if (e.tag == "workers/alive") alive.push_back({e.step, e.value});
+  for (const io::ScalarEvent& e : ReadRoleEvents(run, "workers").scalars)
+    if (e.tag == "workers/env_steps_per_s") sum.push_back({e.step, e.value});
+  EXPECT_EQ(alive, (std::vector<std::pair<int64_t, float>>{{100, 2}, {300, 1}}));
+  EXPECT_EQ(sum, (std::vector<std::pair<int64_t, float>>{{100, 100}, {300, 400}}));
 }
 
 // Fed from several threads at once (as the DDS listener threads and the coordinator's loop do): every batch is

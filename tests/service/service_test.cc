@@ -176,6 +176,7 @@ void ExpectSameAsReference(const std::string& out) {
   const std::string actor = ReadFile(out + "/final_actor.pb");
   EXPECT_FALSE(actor.empty());
   EXPECT_EQ(actor, ReadFile(ref + "/final_actor.pb"));
+  EXPECT_EQ(ReadFile(out + "/best_archive_actor.pb"), ReadFile(ref + "/best_archive_actor.pb"));
   // The run had generations, so the comparison covers the EA path, not just TD3.
   const std::string generations = ReadFile(ref + "/generations.jsonl");
   EXPECT_GT(std::count(generations.begin(), generations.end(), '\n'), 1);
@@ -398,6 +399,27 @@ class NetnsGuard {
 
 // Item 4 of issue 6: a worker on another "host" (a network namespace, UDP only: SHM would cross namespaces)
 // finds the learner and the coordinator through a Discovery Server and takes every task of a lockstep run.
+// Worker death in async mode: the run ends at the exact budget, and every completed elite's transitions were
+// applied exactly once (the coordinator compares each elite's applied steps with its episode and fails the run on
+// a mismatch), though the killed worker's first batch reached the learner before it died.
+TEST(ServiceAsync, KilledWorkerTasksReissuedAndEveryEliteAppliedExactlyOnce) {
+  ServiceRun run;
+  run.domain = 183;
+  run.out = TempDir("async-kill");
+  run.sets = {"service.mode=ASYNC"};
+  run.kill_one = true;
+  ASSERT_EQ(RunService(run), 0);
+  const std::string json = ReadFile(run.out + "/service.json");
+  EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
+  EXPECT_EQ(JsonInt(json, "learner_updates"), 2001) << json;
+  EXPECT_EQ(JsonInt(json, "workers_lost"), 1) << json;
+  EXPECT_GE(JsonInt(json, "tasks_reissued"), 1) << json;
+  EXPECT_GT(JsonInt(json, "duplicates_dropped"), 0) << json;
+  EXPECT_GT(JsonInt(json, "elite_transitions_applied"), 0) << json;
+  EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
+  EXPECT_FALSE(ReadFile(run.out + "/final_actor.pb").empty());
+}
+
 TEST(ServiceMultiHost, WorkerInOtherNetworkNamespaceJoinsThroughDiscoveryServer) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root to create network namespaces (ip netns add)";
   if (access("/usr/bin/fast-discovery-server", X_OK) != 0)
