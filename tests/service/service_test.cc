@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -254,17 +255,27 @@ void ExpectServiceMetrics(const std::string& out, int workers, int64_t budget) {
   EXPECT_EQ(generation_rows, std::count(generations.begin(), generations.end(), '\n'));
   EXPECT_GT(alive_rows, 0);
 
-  int losses = 0;
+  // The learner samples its status once a second on its own clock, and this run is over in a few seconds: how many
+  // samples fall after its first update is timing. Whatever came: every sample taken after an update carries a
+  // finite critic loss and mean Q at the same step, and none taken before carries one.
+  std::map<int64_t, std::map<std::string, double>> learner;  // step -> tag -> value
   int64_t last_step = -1;
   for (const MetricRow& r : ReadRoleMetrics(out, "learner")) {
     EXPECT_GE(r.step, last_step) << "learner steps go back";
     EXPECT_LE(r.step, budget);
     last_step = r.step;
-    if (r.tag != "learner/critic_loss") continue;
-    ++losses;
-    EXPECT_TRUE(std::isfinite(std::stod(r.value))) << r.value;
+    learner[r.step][r.tag] = std::stod(r.value);
   }
-  EXPECT_GT(losses, 0) << "no learner/critic_loss";
+  for (const auto& [step, tags] : learner) {
+    ASSERT_EQ(tags.count("learner/updates"), 1u) << "learner batch at " << step;
+    const bool trained = tags.at("learner/updates") > 0;
+    for (const char* tag : {"learner/critic_loss", "learner/mean_q"}) {
+      EXPECT_EQ(tags.count(tag), trained ? 1u : 0u) << tag << " at " << step;
+      if (trained && tags.count(tag)) {
+        EXPECT_TRUE(std::isfinite(tags.at(tag))) << tag << " at " << step;
+      }
+    }
+  }
 
   std::set<std::string> per_worker;
   int sums = 0;
