@@ -486,6 +486,8 @@ void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
     RunAsync(&report);
   } else if (c.kind() == dds::learner_command::kFinish) {
     if (last_row_ != budget_) Measure(budget_, &report);
+    last_status_ = Clock::time_point();  // the state at the budget reaches monitors and the metrics
+    PublishStatus();
   }
   if (!checkpoint) PublishActor();  // a checkpoint changes nothing: the actor's version stays
   FillCounters(&report);
@@ -520,7 +522,8 @@ void LearnerService::Impl::Answer(const msg::SgdChildRequest& r) {
   dds::WireActor child{r.child_actor_id(), 0, std::string(dds::origin::kSgd), -1, td3.actor_shape(), td3.actor()};
   if (trainer_->replay().size() > 0) {
     Rng rng = Rng::Stream(config_.seed(), "sgd-mutation", r.seed());
-    SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), trainer_->replay(), options, rng, &child.params);
+    SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), trainer_->replay(), options, rng, &child.params,
+              &td3.lanes());
   }
   msg::ActorWeights m = dds::ToMessage(role_.run_id(), child);
   m.request_id(r.request_id());

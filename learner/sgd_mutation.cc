@@ -1,6 +1,7 @@
 #include "learner/sgd_mutation.h"
 
 #include <algorithm>
+#include <memory>
 
 #include "common/nn/adam.h"
 #include "common/nn/flat_params.h"
@@ -11,26 +12,51 @@ namespace lcerl::learner {
 
 SgdMutationStats SgdMutate(const nn::MlpShape& actor_shape, const nn::MlpShape& critic_shape,
                            const std::vector<float>& critic, const ReplayBuffer& replay,
-                           const SgdMutationOptions& options, Rng& rng, std::vector<float>* actor) {
+                           const SgdMutationOptions& options, Rng& rng, std::vector<float>* actor,
+                           TwoLaneExecutor* lanes) {
   const int obs_dim = actor_shape.input_dim(), act_dim = actor_shape.output_dim();
   const int stride = obs_dim + act_dim, batch = std::max(1, options.batch);
-  nn::Mlp<float> actor_mlp(actor_shape, batch), critic_mlp(critic_shape, batch);
+  struct Lane {
+    std::unique_ptr<nn::Mlp<float>> actor_mlp, critic_mlp;
+    std::vector<float> grad, d_q, d_action;
+    float loss = 0;
+  } lane[2];
+  for (int l = 0; l < 2; ++l) {
+    const int rows = std::max(1, LaneRows(l, batch));
+    lane[l].actor_mlp = std::make_unique<nn::Mlp<float>>(actor_shape, rows);
+    lane[l].critic_mlp = std::make_unique<nn::Mlp<float>>(critic_shape, rows);
+    lane[l].grad.resize(actor->size());
+    lane[l].d_q.resize(rows);
+    lane[l].d_action.resize(static_cast<size_t>(rows) * act_dim);
+  }
   nn::AdamOptions adam_options;
   adam_options.lr = options.lr;
   nn::Adam adam(nn::ParamCount(actor_shape), adam_options);  // fresh: no moments carried from the RL actor
-  std::vector<float> input(static_cast<size_t>(batch) * stride), grad(actor->size()), d_q(batch),
-      d_action(static_cast<size_t>(batch) * act_dim);
+  std::vector<float> input(static_cast<size_t>(batch) * stride);
   BatchDestination to;
   to.obs = input.data();
   to.obs_stride = stride;
+  auto half = [&](int l) {
+    Lane& x = lane[l];
+    std::fill(x.grad.begin(), x.grad.end(), 0.0f);  // an empty half (batch 1) adds nothing
+    if (LaneRows(l, batch) == 0) return void(x.loss = 0);
+    x.loss = ActorLossGrad(*x.actor_mlp, actor->data(), *x.critic_mlp, critic.data(),
+                           input.data() + static_cast<size_t>(LaneFirstRow(l, batch)) * stride, LaneRows(l, batch),
+                           batch, x.grad.data(), x.d_q.data(), x.d_action.data());
+  };
   SgdMutationStats stats;
   for (int step = 0; step < options.steps; ++step) {
     replay.SampleInto(rng, batch, to);
-    const float loss = ActorLossGrad(actor_mlp, actor->data(), critic_mlp, critic.data(), input.data(), batch, batch,
-                                     grad.data(), d_q.data(), d_action.data());
+    if (lanes != nullptr) {
+      lanes->Run(half);
+    } else {
+      half(0);
+      half(1);
+    }
+    const float loss = lane[0].loss + lane[1].loss;
     if (step == 0) stats.loss_first = loss;
     stats.loss_last = loss;
-    adam.Step(actor->data(), grad.data());
+    adam.Step(actor->data(), lane[0].grad.data(), lane[1].grad.data());
   }
   return stats;
 }

@@ -11,6 +11,7 @@
 #include "common/nn/mlp_shape.h"
 #include "common/rng/rng.h"
 #include "learner/replay_buffer.h"
+#include "learner/two_lane_executor.h"
 
 namespace lcerl::learner {
 
@@ -26,10 +27,12 @@ struct SgdMutationStats {
 };
 
 // Mutates *actor (ParamCount(actor_shape) values) in place. critic: Q1's parameters (critic_shape: obs ++ act -> 1).
-// D must be non-empty.
+// D must be non-empty. Each step's batch is split into two fixed halves (the TD3 update's split) whose gradients
+// Adam sums; lanes runs them in parallel (e.g. the learner's Td3::lanes()), null runs both here: the same bits.
 SgdMutationStats SgdMutate(const nn::MlpShape& actor_shape, const nn::MlpShape& critic_shape,
                            const std::vector<float>& critic, const ReplayBuffer& replay,
-                           const SgdMutationOptions& options, Rng& rng, std::vector<float>* actor);
+                           const SgdMutationOptions& options, Rng& rng, std::vector<float>* actor,
+                           TwoLaneExecutor* lanes = nullptr);
 
 // mean Q1(s, pi(s)) over states (rows x obs_dim, row-major): the quantity SGD mutation raises.
 double MeanQ1(const nn::MlpShape& actor_shape, const std::vector<float>& actor, const nn::MlpShape& critic_shape,

@@ -13,9 +13,8 @@
 namespace lcerl::learner {
 namespace {
 
-// Rows [First(lane, n), First(lane, n) + Count(lane, n)) of an n-row batch belong to lane 0 or 1.
-int First(int lane, int n) { return lane == 0 ? 0 : n / 2; }
-int Count(int lane, int n) { return lane == 0 ? n / 2 : n - n / 2; }
+int First(int lane, int n) { return LaneFirstRow(lane, n); }
+int Count(int lane, int n) { return LaneRows(lane, n); }
 
 }  // namespace
 

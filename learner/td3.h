@@ -71,6 +71,8 @@ class Td3 {
   const nn::MlpShape& actor_shape() const { return actor_shape_; }
   const nn::MlpShape& critic_shape() const { return critic_shape_; }
   int64_t updates() const { return updates_; }
+  // The update's two lanes, for other batch work of the learner between updates (SGD children).
+  TwoLaneExecutor& lanes() { return executor_; }
 
   // Checkpoints: every parameter, target, Adam moment, stream and count that Update() and Act() read. RestoreFrom
   // takes a state saved by a Td3 of the same options; InvalidArgument naming what does not fit otherwise.

@@ -17,6 +17,10 @@
 
 namespace lcerl::learner {
 
+// The fixed split of an n-row batch: rows [LaneFirstRow(lane, n), LaneFirstRow(lane, n) + LaneRows(lane, n)).
+inline int LaneFirstRow(int lane, int n) { return lane == 0 ? 0 : n / 2; }
+inline int LaneRows(int lane, int n) { return lane == 0 ? n / 2 : n - n / 2; }
+
 class TwoLaneExecutor {
  public:
   explicit TwoLaneExecutor(int threads);

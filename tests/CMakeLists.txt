@@ -1,9 +1,11 @@
 include(GoogleTest)
 
-# lcerl_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2 [TIMEOUT seconds])
+# lcerl_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2 [TIMEOUT seconds] [MULTI_PROCESS])
+# MULTI_PROCESS: the tests start whole runs (coordinator, learner, workers); ctest runs no two of them at once,
+# since two such runs on 2 cores starve each other's heartbeats and leases.
 # One GoogleTest executable in build/bin/tests/, each TEST registered with ctest on its own.
 function(lcerl_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "MULTI_PROCESS" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
@@ -14,7 +16,11 @@ function(lcerl_add_test name)
   # same name overrides each at run time.
   target_compile_definitions(${name} PRIVATE LCERL_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                                              LCERL_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  if(ARG_MULTI_PROCESS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT} RESOURCE_LOCK lcerl_runs)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  endif()
 endfunction()
 
 add_subdirectory(util)

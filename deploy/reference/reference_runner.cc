@@ -275,7 +275,7 @@ void ReferenceRun::Generation() {
       child.params = parent;
       Rng sgd_rng = Rng::Stream(seed, "sgd-mutation", task_id);
       learner::SgdMutate(actor_shape, td3_->critic_shape(), td3_->critic(0), trainer_->replay(), sgd, sgd_rng,
-                         &child.params);
+                         &child.params, &td3_->lanes());
       child.fitness = Fitness(child.params, g);
     }
     MaybeProgress("mutation");

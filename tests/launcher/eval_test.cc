@@ -16,6 +16,7 @@
 
 #include "common/config/config.h"
 #include "tests/support/paths.h"
+#include "tests/support/run_files.h"
 #include "tests/support/subprocess.h"
 
 namespace lcerl {
@@ -26,19 +27,9 @@ using testing::BinPath;
 using testing::SourcePath;
 using testing::Subprocess;
 
-std::string TempDir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("lcerl-eval-" + name + "-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
+using testing::ReadFile;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string TempDir(const std::string& name) { return testing::FreshTempDir("eval", name); }
 
 std::vector<std::string> Split(const std::string& line, char sep = ',') {
   std::vector<std::string> cells;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "tests/support/paths.h"
+#include "tests/support/run_files.h"
 #include "tests/support/subprocess.h"
 
 namespace lcerl {
@@ -21,34 +22,10 @@ using testing::BinPath;
 using testing::SourcePath;
 using testing::Subprocess;
 
-std::string TempDir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("lcerl-launcher-" + name + "-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
+using testing::CurveWithoutWallTime;
+using testing::ReadFile;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// curve.csv without the wall_seconds column (the only one that may differ between runs).
-std::string CurveWithoutWallTime(const std::string& path) {
-  std::istringstream in(ReadFile(path));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream row(line);
-    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    for (size_t i = 0; i < cells.size(); ++i)
-      if (i != 2) out += cells[i] + ",";
-    out += "\n";
-  }
-  return out;
-}
+std::string TempDir(const std::string& name) { return testing::FreshTempDir("launcher", name); }
 
 // Drains the child's output until a line contains `needle`; returns that line ("" on EOF or timeout).
 std::string WaitForLine(Subprocess& child, const std::string& needle, std::chrono::seconds timeout) {

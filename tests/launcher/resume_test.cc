@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "tests/support/paths.h"
+#include "tests/support/run_files.h"
 #include "tests/support/subprocess.h"
 
 namespace lcerl {
@@ -21,32 +22,10 @@ using testing::BinPath;
 using testing::SourcePath;
 using testing::Subprocess;
 
-std::string TempDir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("lcerl-resume-" + name + "-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  return dir.string();
-}
+using testing::CurveWithoutWallTime;
+using testing::ReadFile;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// curve.csv without the wall_seconds column (the third).
-std::string CurveWithoutWallTime(const std::string& path) {
-  std::istringstream in(ReadFile(path));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    int i = 0;
-    for (std::string cell; std::getline(row, cell, ','); ++i)
-      if (i != 2) out += cell + ",";
-    out += "\n";
-  }
-  return out;
-}
+std::string TempDir(const std::string& name) { return testing::FreshTempDir("resume", name); }
 
 const char kConfig[] = "tests/service/tiny_lockstep.pbtxt";
 
@@ -200,7 +179,6 @@ TEST(ResumeTest, KilledTd3TrainerResumesToTheUninterruptedRun) {
 
 TEST(ResumeTest, ResumeRefusesADirectoryWithoutARunAndANewRunRefusesToOverwrite) {
   const std::string empty = TempDir("empty");
-  std::filesystem::create_directories(empty);
   Subprocess resume({BinPath("lcerl"), "train", "--resume", empty}, /*merge_stderr=*/true);
   std::string text;
   for (auto line = resume.ReadLine(30s); line; line = resume.ReadLine(30s)) text += *line + "\n";

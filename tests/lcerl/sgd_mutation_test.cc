@@ -74,6 +74,29 @@ TEST(SgdMutation, SameStreamSameChild) {
   EXPECT_EQ(a, b);
 }
 
+// The two halves of each step on two threads (the learner's lanes) give the bits of running both on one, and a
+// different stream gives another child.
+TEST(SgdMutation, TwoLanesGiveTheSameChildAsOne) {
+  Td3Options options = Td3Options::Td3(kObs, kAct, 1.0f, 6);
+  options.hidden = {16};
+  Td3 td3(options);
+  ReplayBuffer replay(500, kObs, kAct);
+  Rng fill(3);
+  FillRandom(replay, 500, fill);
+  SgdMutationOptions sgd;
+  sgd.steps = 10;
+  sgd.batch = 33;  // odd: unequal halves
+  std::vector<float> one = td3.actor(), two = td3.actor(), other = td3.actor();
+  Rng r1(4), r2(4), r3(5);
+  TwoLaneExecutor lanes(2);
+  SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), replay, sgd, r1, &one);
+  SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), replay, sgd, r2, &two, &lanes);
+  SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), replay, sgd, r3, &other, &lanes);
+  EXPECT_EQ(one, two);
+  EXPECT_NE(one, other);
+  EXPECT_NE(one, td3.actor());
+}
+
 TEST(PersonalBuffer, KeepsTheLastCapacityStates) {
   PersonalBuffer buffer(3, 1);
   for (int i = 0; i < 5; ++i) {
