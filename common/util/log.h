@@ -13,6 +13,10 @@ namespace lcerl {
 // level: trace|debug|info|warn|error. role: "learner", "worker", ... id: defaults to <hostname>-<pid>.
 Status InitLogging(std::string_view role, std::string_view level, std::string_view id = {});
 
+// From now on, every log line also goes to path (appended to; the directory must exist), in the same format
+// without colours: a run directory's logs/<role>.log. IOError if it cannot be opened.
+Status AlsoLogToFile(const std::string& path);
+
 // "<hostname>-<pid>": the default process id in logs and status topics.
 std::string DefaultProcessId();
 

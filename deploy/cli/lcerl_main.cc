@@ -132,6 +132,9 @@ int Train(int argc, char** argv) {
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return spdlog::error("{}: cannot create: {}", out_dir, ec.message()), 1;
   if (Status s = AppendLaunchRecord(out_dir, argc, argv, !resume.empty()); !s.ok()) spdlog::warn("{}", s.ToString());
+  // This process's own lines (the launcher's progress, or the whole in-process run) beside the children's logs.
+  std::filesystem::create_directories(out_dir + "/logs", ec);
+  if (Status s = AlsoLogToFile(out_dir + "/logs/train.log"); !s.ok()) spdlog::warn("{}", s.ToString());
   spdlog::info("{} on {} for {} counted steps (seed {}, {} runner), writing {}",
                config::Algorithm_Name(config->algorithm()), config->task().name(), config->budget().counted_steps(),
                config->seed(), runner, out_dir);

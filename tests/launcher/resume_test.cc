@@ -175,6 +175,10 @@ TEST(ResumeTest, KilledTd3TrainerResumesToTheUninterruptedRun) {
   EXPECT_EQ(CurveWithoutWallTime(killed + "/curve.csv"), CurveWithoutWallTime(whole + "/curve.csv"));
   EXPECT_EQ(ReadFile(killed + "/final_actor.pb"), ReadFile(whole + "/final_actor.pb"));
   EXPECT_FALSE(ReadFile(whole + "/final_actor.pb").empty());
+  // The in-process run's log is kept in the run directory, both launches of the killed run in one file.
+  const std::string log_file = ReadFile(killed + "/logs/train.log");
+  EXPECT_NE(log_file.find("checkpoint 2 at step"), std::string::npos) << log_file;
+  EXPECT_NE(log_file.find("resumed from checkpoint 2"), std::string::npos) << log_file;
 }
 
 TEST(ResumeTest, ResumeRefusesADirectoryWithoutARunAndANewRunRefusesToOverwrite) {
