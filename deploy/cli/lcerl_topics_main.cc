@@ -12,7 +12,9 @@
 #include "common/dds/dynamic_json.h"
 #include "common/dds/topic_monitor.h"
 #include "common/dds/typed_topic.h"
+#include "common/dds/vocabulary.h"
 #include "common/util/args.h"
+#include "common/util/latency.h"
 #include "common/util/log.h"
 
 namespace lcerl {
@@ -269,11 +271,49 @@ int RunDemoPublish(int argc, char** argv) {
   return 0;
 }
 
+// One RunControl sample to every role of a run: STOP, PAUSE, RESUME or CHECKPOINT (a lockstep run takes one at its
+// next point between two RL episodes). Waits until the roles acknowledged it.
+int RunControlCommand(int argc, char** argv) {
+  CommonFlags flags;
+  std::string command, run_id;
+  double wait_s = 10;
+  ArgParser p("lcerl-topics control",
+              "Sends run control to a live run: STOP, PAUSE, RESUME or CHECKPOINT. The run id is in every status\n"
+              "sample (lcerl-topics echo lcerl/status/coordinator) and in the launcher's \"run <id> on domain\" line.");
+  AddCommonFlags(p, &flags);
+  p.AddPositional("command", &command, "STOP | PAUSE | RESUME | CHECKPOINT");
+  p.AddString("run-id", &run_id, "the run to address (required: other runs ignore it)");
+  p.AddDouble("wait-seconds", &wait_s, "wait this long for a reader to acknowledge");
+  if (auto exit_code = ParseCommandLine(p, "lcerl-topics control", argc, argv, 2)) return *exit_code;
+  if (!dds::IsOneOf(command, dds::control::kAll))
+    return UsageError("lcerl-topics control", Status::InvalidArgument("'" + command + "' is not STOP, PAUSE, RESUME or CHECKPOINT"));
+  if (run_id.empty()) return UsageError("lcerl-topics control", Status::InvalidArgument("--run-id is required"));
+  if (Status s = InitLogging("control", flags.log_level); !s.ok()) return UsageError("lcerl-topics control", s);
+  dds::ParticipantOptions options = OptionsFrom(flags);
+  options.role = "control";
+  auto participant = dds::Participant::Create(options);
+  if (!participant.ok()) return spdlog::error("{}", participant.status().message()), 1;
+  auto writer = dds::TopicWriter<msg::RunControl>::Create(**participant, dds::TopicId::kControl);
+  if (!writer.ok()) return spdlog::error("{}", writer.status().message()), 1;
+  const auto wait = std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000));
+  if (!(*writer)->WaitForReaders(1, wait)) return spdlog::error("no role of any run on this domain to tell"), 1;
+  msg::RunControl m;
+  m.run_id(run_id);
+  m.command_id(static_cast<uint64_t>(RealtimeNs()));
+  m.command(command);
+  m.issuer("lcerl-topics " + DefaultProcessId());
+  if (Status s = (*writer)->Write(m); !s.ok()) return spdlog::error("{}", s.ToString()), 1;
+  if (!(*writer)->WaitForAcknowledgments(wait)) return spdlog::error("not acknowledged within {} s", wait_s), 1;
+  spdlog::info("{} sent to run {}", command, run_id);
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const std::string usage =
-      "usage: lcerl-topics list | hz TOPIC | echo TOPIC [--full] | demo-publish   [--help for each]\n"
+      "usage: lcerl-topics list | hz TOPIC | echo TOPIC [--full] | demo-publish | control COMMAND --run-id ID\n"
+      "       [--help for each]\n"
       "Monitor a live lcerl DDS domain (common flags: --domain N, --discovery-server HOST:PORT, --log-level L).\n";
   if (argc < 2) return std::fprintf(stderr, "%s", usage.c_str()), 2;
   const std::string command = argv[1];
@@ -282,6 +322,7 @@ int Main(int argc, char** argv) {
   if (command == "hz") return RunHz(argc, argv);
   if (command == "echo") return RunEcho(argc, argv);
   if (command == "demo-publish") return RunDemoPublish(argc, argv);
+  if (command == "control") return RunControlCommand(argc, argv);
   std::fprintf(stderr, "lcerl-topics: unknown command '%s'\n%s", command.c_str(), usage.c_str());
   return 2;
 }

@@ -89,12 +89,17 @@ TEST(LauncherTest, SigintStopsEveryChild) {
   const std::string run_id = started.substr(at, started.find(' ', at) - at);
   ASSERT_GT(ProcessesMentioning("run_id=" + run_id), 0);
   WaitForLine(train, "generation", 60s);  // the run is under way
+  // A checkpoint on request over run control (what a user types), taken at the run's next quiet point.
+  Subprocess control({BinPath("lcerl-topics"), "control", "CHECKPOINT", "--run-id", run_id, "--domain", "177"});
+  EXPECT_EQ(control.Wait(), 0);
+  // The coordinator writes its file after the learner: its log line means checkpoint 1 is complete.
+  EXPECT_NE(WaitForLine(train, "coordinator-00000001.ckpt", 60s), "") << "no checkpoint after the CHECKPOINT request";
   kill(train.pid(), SIGINT);
   EXPECT_EQ(train.Wait(), 130);
   EXPECT_EQ(ProcessesMentioning("run_id=" + run_id), 0) << "a child outlived the launcher";
-  // Lockstep: the launcher asked for a checkpoint before stopping, so the run can be resumed where it was.
-  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/coordinator-00000001.ckpt"));
-  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/learner-00000001.ckpt"));
+  // Lockstep: the launcher asked for another checkpoint before stopping, so the run can be resumed where it was.
+  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/coordinator-00000002.ckpt"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/learner-00000002.ckpt"));
 }
 
 }  // namespace
