@@ -1152,14 +1152,9 @@ Status CoordinatorService::Impl::Resume() {
   const std::string config_text = config::DefiningConfigText(config_);
   for (auto it = sequences.rbegin(); it != sequences.rend(); ++it) {
     const std::string path = io::CheckpointPath(dir, "coordinator", *it);
-    auto contents = io::ReadCheckpointFile(path, "coordinator", *it);
     CoordinatorState state;
-    Status s = contents.status();
-    if (s.ok() && contents->header.config_text() != config_text)
-      s = Status::InvalidArgument(path + ": a checkpoint of another run config (seed, task, budget, ...)");
-    if (s.ok() && !state.ParseFromString(contents->state)) s = Status::Corruption(path + ": state does not parse");
-    if (!s.ok()) {
-      spdlog::error("{}; trying the previous checkpoint", s.ToString());
+    if (auto read = io::ReadCheckpointState(path, "coordinator", *it, config_text, &state); !read.ok()) {
+      spdlog::error("{}; trying the previous checkpoint", read.status().ToString());
       continue;
     }
     next_command_ = state.next_command_id();

@@ -97,12 +97,9 @@ Status LoadNewestCheckpoint(const std::string& dir, const std::string& config_te
   const std::vector<uint64_t> sequences = io::ListCheckpoints(dir, kRole);
   for (auto it = sequences.rbegin(); it != sequences.rend(); ++it) {
     const std::string path = io::CheckpointPath(dir, kRole, *it);
-    auto contents = io::ReadCheckpointFile(path, kRole, *it);
     EmbeddedTrainerState state;
+    auto contents = io::ReadCheckpointState(path, kRole, *it, config_text, &state);
     Status s = contents.status();
-    if (s.ok() && contents->header.config_text() != config_text)
-      s = Status::InvalidArgument(path + ": a checkpoint of another run config (seed, task, budget, ...)");
-    if (s.ok() && !state.ParseFromString(contents->state)) s = Status::Corruption(path + ": state does not parse");
     if (s.ok()) s = td3->RestoreFrom(state.td3()).WithContext(path);
     if (s.ok()) s = buffer->RestoreFrom(state.replay(), *contents).WithContext(path);
     for (auto [proto, rng] : {std::pair{&state.reset_rng(), reset}, std::pair{&state.random_action_rng(), random_action},

@@ -620,12 +620,9 @@ Status LearnerService::Impl::SaveCheckpoint(uint64_t sequence, uint64_t next_com
 
 Status LearnerService::Impl::LoadCheckpoint(uint64_t sequence, uint64_t command_id) {
   const std::string path = io::CheckpointPath(CheckpointDir(), "learner", sequence);
-  auto contents = io::ReadCheckpointFile(path, "learner", sequence);
-  if (!contents.ok()) return contents.status();
-  if (contents->header.config_text() != config::DefiningConfigText(config_))
-    return Status::InvalidArgument(path + ": a checkpoint of another run config (seed, task, budget, ...)");
   LearnerServiceState state;
-  if (!state.ParseFromString(contents->state)) return Status::Corruption(path + ": learner state does not parse");
+  auto contents = io::ReadCheckpointState(path, "learner", sequence, config::DefiningConfigText(config_), &state);
+  if (!contents.ok()) return contents.status();
   if (state.next_command_id() != command_id)
     return Status::InvalidArgument(path + ": taken before command " + std::to_string(state.next_command_id()) +
                                    ", the coordinator resumes at " + std::to_string(command_id));

@@ -118,6 +118,16 @@ StatusOr<CheckpointContents> ReadCheckpointFile(const std::string& path, const s
   return contents;
 }
 
+StatusOr<CheckpointContents> ReadCheckpointState(const std::string& path, const std::string& role, uint64_t sequence,
+                                                 const std::string& config_text, google::protobuf::MessageLite* state) {
+  auto contents = ReadCheckpointFile(path, role, sequence);
+  if (!contents.ok()) return contents.status();
+  if (contents->header.config_text() != config_text)
+    return Status::InvalidArgument(path + ": a checkpoint of another run config (seed, task, budget, ...)");
+  if (!state->ParseFromString(contents->state)) return Status::Corruption(path + ": " + role + " state does not parse");
+  return contents;
+}
+
 std::string CheckpointPath(const std::string& dir, const std::string& role, uint64_t sequence) {
   char digits[32];
   std::snprintf(digits, sizeof(digits), "%08llu", static_cast<unsigned long long>(sequence));

@@ -44,6 +44,11 @@ struct CheckpointContents {
 StatusOr<CheckpointContents> ReadCheckpointFile(const std::string& path, const std::string& expected_role,
                                                 uint64_t expected_sequence);
 
+// ReadCheckpointFile, then the header's config against config_text (InvalidArgument: "a checkpoint of another run
+// config") and record 1 parsed into *state (Corruption): what a resume reads.
+StatusOr<CheckpointContents> ReadCheckpointState(const std::string& path, const std::string& role, uint64_t sequence,
+                                                 const std::string& config_text, google::protobuf::MessageLite* state);
+
 // <dir>/<role>-<sequence>.ckpt
 std::string CheckpointPath(const std::string& dir, const std::string& role, uint64_t sequence);
 // The sequences of role's checkpoint files in dir, ascending (temp files and other roles' ignored); empty if none.

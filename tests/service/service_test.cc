@@ -22,6 +22,7 @@
 #include "common/io/event_file_reader.h"
 #include "deploy/reference/reference_runner.h"
 #include "tests/support/paths.h"
+#include "tests/support/run_files.h"
 #include "tests/support/subprocess.h"
 
 namespace lcerl {
@@ -30,29 +31,8 @@ namespace {
 using testing::BinPath;
 using testing::SourcePath;
 using testing::Subprocess;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// curve.csv without its wall_seconds column (the third).
-std::string CurveWithoutWall(const std::string& path) {
-  std::istringstream in(ReadFile(path));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream cells_in(line);
-    for (std::string c; std::getline(cells_in, c, ',');) cells.push_back(c);
-    if (!line.empty() && line.back() == ',') cells.push_back("");
-    for (size_t i = 0; i < cells.size(); ++i)
-      if (i != 2) out += cells[i] + ",";
-    out += "\n";
-  }
-  return out;
-}
+using testing::CurveWithoutWallTime;
+using testing::ReadFile;
 
 std::string TempDir(const std::string& name) {
   const std::string dir = std::filesystem::temp_directory_path().string() + "/lcerl_service_test_" +
@@ -172,7 +152,7 @@ std::string WorkerResults(const std::string& json) {
 
 void ExpectSameAsReference(const std::string& out) {
   const std::string& ref = ReferenceDir();
-  EXPECT_EQ(CurveWithoutWall(out + "/curve.csv"), CurveWithoutWall(ref + "/curve.csv"));
+  EXPECT_EQ(CurveWithoutWallTime(out + "/curve.csv"), CurveWithoutWallTime(ref + "/curve.csv"));
   EXPECT_EQ(ReadFile(out + "/generations.jsonl"), ReadFile(ref + "/generations.jsonl"));
   const std::string actor = ReadFile(out + "/final_actor.pb");
   EXPECT_FALSE(actor.empty());
