@@ -62,6 +62,9 @@ struct ServiceRun {
   // Worker death: the first worker gets LCERL_TEST_WORKER_KILL_IN_ELITE (it SIGKILLs itself in its first ELITE
   // task, after the learner acknowledged its first transition batch); when it is gone, a late worker starts.
   bool kill_one = false;
+  // After the kill, a late worker joins. Not in async mode: the rest of a tiny async run can be over before it
+  // joins, and a worker that joins a finished run misses its STOP and waits (docs/service.md).
+  bool late_joiner = true;
   mutable std::vector<pid_t> worker_pids;  // filled by RunService, in start order (the late joiner last)
 };
 
@@ -115,7 +118,7 @@ int RunService(const ServiceRun& run) {
     const int killed = pool[0]->Wait();
     EXPECT_EQ(killed, 128 + SIGKILL) << "the worker to be killed was not (it ran no elite task)";
     // A late joiner only makes sense while the run goes on: after a clean exit the run is over.
-    if (killed == 128 + SIGKILL) {
+    if (killed == 128 + SIGKILL && run.late_joiner) {
       pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker")));  // joins the running run
       run.worker_pids.push_back(pool.back()->pid());
     }
@@ -399,6 +402,7 @@ TEST(ServiceAsync, KilledWorkerTasksReissuedAndEveryEliteAppliedExactlyOnce) {
   run.out = TempDir("async-kill");
   run.sets = {"service.mode=ASYNC"};
   run.kill_one = true;
+  run.late_joiner = false;
   ASSERT_EQ(RunService(run), 0);
   const std::string json = ReadFile(run.out + "/service.json");
   EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
