@@ -23,6 +23,7 @@
 #include "common/io/checkpoint_file.h"
 #include "common/nn/actor_file.h"
 #include "common/util/latency.h"
+#include "common/util/test_hooks.h"
 #include "coordinator/archive.h"
 #include "coordinator/coordinator_state.pb.h"
 #include "coordinator/generation_selection.h"
@@ -534,7 +535,7 @@ Status CoordinatorService::Impl::Run() {
     return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
   async_ = config_.service().mode() == config::ASYNC;
   budget_ = config_.budget().counted_steps();
-  if (const char* kill = std::getenv("LCERL_TEST_COORDINATOR_KILL_AT_STEP")) kill_at_step_ = std::atoll(kill);
+  kill_at_step_ = TestHookStep("LCERL_TEST_COORDINATOR_KILL_AT_STEP");
   if (Status s = Setup(); !s.ok()) return s;
   spdlog::info("waiting for the learner and a worker");
   phase_ = "idle";

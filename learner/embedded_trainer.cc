@@ -15,6 +15,7 @@
 #include "common/io/metrics_writer.h"
 #include "common/nn/actor_file.h"
 #include "common/rng/rng.h"
+#include "common/util/test_hooks.h"
 #include "learner/learner_state.pb.h"
 #include "learner/replay_buffer.h"
 
@@ -104,10 +105,7 @@ Status LoadNewestCheckpoint(const std::string& dir, const std::string& config_te
     if (s.ok()) s = buffer->RestoreFrom(state.replay(), *contents).WithContext(path);
     for (auto [proto, rng] : {std::pair{&state.reset_rng(), reset}, std::pair{&state.random_action_rng(), random_action},
                               std::pair{&state.exploration_rng(), exploration}}) {
-      if (!s.ok()) break;
-      auto restored = io::RngFromProto(*proto);
-      if (restored.ok()) *rng = *restored;
-      s = restored.status().WithContext(path);
+      if (s.ok()) s = io::RestoreRng(*proto, rng).WithContext(path);
     }
     if (!s.ok()) {
       spdlog::error("{}; trying the previous checkpoint", s.ToString());
@@ -182,9 +180,7 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
       return s;
     spdlog::info("resumed from checkpoint {} at step {}", checkpoint_sequence, progress.counted);
   }
-  const int64_t kill_at = std::getenv("LCERL_TEST_TRAINER_KILL_AT_STEP")  // test hook: a crash mid-run
-                              ? std::atoll(std::getenv("LCERL_TEST_TRAINER_KILL_AT_STEP"))
-                              : -1;
+  const int64_t kill_at = TestHookStep("LCERL_TEST_TRAINER_KILL_AT_STEP");  // a crash mid-run
 
   const std::string curve_path = out_dir + "/curve.csv";
   if (options.resume) {  // rows after the checkpoint are written again

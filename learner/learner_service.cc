@@ -25,6 +25,7 @@
 #include "common/episode/task_options.h"
 #include "common/io/checkpoint_file.h"
 #include "common/util/latency.h"
+#include "common/util/test_hooks.h"
 #include "learner/learner_state.pb.h"
 #include "learner/rl_trainer.h"
 #include "learner/sgd_mutation.h"
@@ -203,7 +204,7 @@ Status LearnerService::Impl::Run() {
   if (config_.budget().counting() != config::PAPER_LITERAL)
     return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
   budget_ = config_.budget().counted_steps();
-  if (const char* kill = std::getenv("LCERL_TEST_LEARNER_KILL_AT_STEP")) kill_at_step_ = std::atoll(kill);
+  kill_at_step_ = TestHookStep("LCERL_TEST_LEARNER_KILL_AT_STEP");
   async_ = config_.service().mode() == config::ASYNC;
   update_to_data_ = config_.service().update_to_data_ratio();
   if (!(update_to_data_ > 0 && update_to_data_ <= 1000))

@@ -90,9 +90,7 @@ Status RlTrainer::RestoreFrom(const TrainerState& state, const io::CheckpointCon
   for (auto [proto, rng] : {std::pair{&state.rl_reset_rng(), &rl_reset_rng_},
                             std::pair{&state.random_action_rng(), &random_action_rng_},
                             std::pair{&state.exploration_rng(), &exploration_rng_}}) {
-    auto restored = io::RngFromProto(*proto);
-    if (!restored.ok()) return restored.status();
-    *rng = *restored;
+    if (Status s = io::RestoreRng(*proto, rng); !s.ok()) return s;
   }
   last_critic_loss_ = state.last_critic_loss();
   last_mean_q_ = state.last_mean_q();

@@ -248,14 +248,9 @@ Status Td3::RestoreFrom(const Td3State& state) {
     if (Status s = RestoreParams(state.critics(k).target(), name + " target", &critics_[k].target); !s.ok()) return s;
     if (Status s = RestoreAdam(state.critics(k).adam(), name + " Adam", critics_[k].adam.get()); !s.ok()) return s;
   }
-  auto sample = io::RngFromProto(state.sample_rng());
-  if (!sample.ok()) return sample.status();
-  sample_rng_ = *sample;
-  for (int lane = 0; lane < 2; ++lane) {
-    auto noise = io::RngFromProto(state.noise_rng(lane));
-    if (!noise.ok()) return noise.status();
-    noise_rng_[lane] = *noise;
-  }
+  if (Status s = io::RestoreRng(state.sample_rng(), &sample_rng_); !s.ok()) return s;
+  for (int lane = 0; lane < 2; ++lane)
+    if (Status s = io::RestoreRng(state.noise_rng(lane), &noise_rng_[lane]); !s.ok()) return s;
   updates_ = state.updates();
   return Status::OK();
 }

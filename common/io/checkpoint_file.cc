@@ -160,13 +160,14 @@ void RngToProto(const Rng& rng, RngStream* proto) {
   proto->set_cached_normal(st.spare);
 }
 
-StatusOr<Rng> RngFromProto(const RngStream& proto) {
+Status RestoreRng(const RngStream& proto, Rng* rng) {
   if (proto.s_size() != 4) return Status::Corruption("an RNG stream of " + std::to_string(proto.s_size()) + " words");
   lcerl::RngState st;
   for (int i = 0; i < 4; ++i) st.s[i] = proto.s(i);
   st.has_spare = proto.normal_cached();
   st.spare = proto.cached_normal();
-  return Rng::FromState(st);
+  *rng = Rng::FromState(st);
+  return Status::OK();
 }
 
 }  // namespace lcerl::io

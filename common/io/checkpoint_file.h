@@ -56,8 +56,8 @@ std::vector<uint64_t> ListCheckpoints(const std::string& dir, const std::string&
 // Deletes role's checkpoint files but the newest `keep`.
 void PruneCheckpoints(const std::string& dir, const std::string& role, int keep);
 
-// An Rng's exact position as a message and back; Corruption if the message does not hold four words.
+// An Rng's exact position as a message and back; Corruption (rng untouched) if the message does not hold four words.
 void RngToProto(const Rng& rng, RngStream* proto);
-StatusOr<Rng> RngFromProto(const RngStream& proto);
+Status RestoreRng(const RngStream& proto, Rng* rng);
 
 }  // namespace lcerl::io
