@@ -74,8 +74,11 @@ int Train(int argc, char** argv) {
               "A whole run on this host. Runners: service (LCERL's default): a coordinator, a learner and N\n"
               "workers as processes over DDS (docs/service.md); reference: the sequential reference of\n"
               "Algorithm 1 in this process (TD3 and DDPG always run the embedded single-process trainer).\n"
-              "Writes config.pbtxt, curve.csv, generations.jsonl, final_actor.pb (and for LCERL output.json)\n"
-              "into --out (default: output_dir of the config). Exit 130 after Ctrl-C.");
+              "Writes config.pbtxt, curve.csv, generations.jsonl, final_actor.pb (and for LCERL output.json,\n"
+              "best_archive_actor.pb), metrics/, logs/, launches.jsonl and checkpoints/ into --out (default:\n"
+              "output_dir of the config); refuses a directory that holds a run unless --overwrite. --resume DIR\n"
+              "continues a lockstep service run or a TD3/DDPG run from its newest checkpoint. Ctrl-C: a lockstep\n"
+              "run takes a checkpoint first (Ctrl-C again stops at once); exit 130.");
   cf.AddTo(p);
   AddCommonFlags(p, &common);
   p.AddString("out", &out_dir, "output directory");

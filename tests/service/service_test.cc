@@ -126,6 +126,12 @@ int RunService(const ServiceRun& run) {
   const int code = coordinator.Wait();
   // The coordinator's STOP ends the others with 0.
   EXPECT_EQ(learner.Wait(), 0);
+  // A late joiner that arrived after the run's end missed its STOP (docs/service.md): SIGTERM stops it (exit 0).
+  if (pool.size() > static_cast<size_t>(run.workers)) {
+    Subprocess& late = *pool.back();
+    for (int i = 0; i < 100 && !late.TryWait(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!late.TryWait()) kill(late.pid(), SIGTERM);
+  }
   for (size_t i = run.kill_one ? 1 : 0; i < pool.size(); ++i) EXPECT_EQ(pool[i]->Wait(), 0);
   return code;
 }

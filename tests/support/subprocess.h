@@ -79,7 +79,7 @@ class Subprocess {
     return code_;
   }
 
- private:
+  // True once the child exited (then Wait() returns at once).
   bool TryWait() {
     int status = 0;
     if (waitpid(pid_, &status, WNOHANG) == pid_) {
@@ -88,6 +88,8 @@ class Subprocess {
     }
     return exited_;
   }
+
+ private:
   pid_t pid_ = -1;
   int out_fd_ = -1;
   std::string buffer_;
