@@ -29,6 +29,7 @@
 #include "learner/learner_state.pb.h"
 #include "learner/rl_trainer.h"
 #include "learner/sgd_mutation.h"
+#include "learner/side_thread.h"
 #include "learner/state_sampling.h"
 
 namespace lcerl::learner {
@@ -81,7 +82,11 @@ class LearnerService::Impl {
   void Answer(const msg::SgdChildRequest& r);
   void Answer(const msg::StateSampleRequest& r);
   void MaybeEvaluate(msg::LearnerReport* report);
+  // The learning curve's point at j = label: the RL actor's evaluation, into report (or, on the side thread, into
+  // side_evals_ for a later report).
   void Measure(int64_t label, msg::LearnerReport* report);
+  void TakeSideEvals(msg::LearnerReport* report);  // moves finished side-thread evaluations into report
+  void PublishChild(dds::WireActor child, uint64_t request_id);
   // Async mode (RUN_ASYNC): the RL actor's episodes, with up to kElitesPerRlStep arrived elite transitions and the
   // queued requests served after each of its steps, until the budget.
   void RunAsync(msg::LearnerReport* report);
@@ -113,6 +118,7 @@ class LearnerService::Impl {
   int64_t budget_ = 0;
   std::unique_ptr<env::Env> rl_env_, eval_env_;
   std::unique_ptr<RlTrainer> trainer_;
+  nn::MlpShape actor_shape_, critic_shape_;
   int64_t counted_ = 0, next_eval_ = 0, last_row_ = -1;
   uint64_t next_command_ = 1;
   // Test hook (LCERL_TEST_LEARNER_KILL_AT_STEP=j): SIGKILL itself when its j reaches this, a crash mid-run.
@@ -141,10 +147,19 @@ class LearnerService::Impl {
   uint64_t transition_batches_ = 0, transitions_received_ = 0;
   std::optional<Clock::time_point> run_start_;  // the first command's arrival: busy fraction's denominator
   std::optional<Clock::time_point> first_update_;  // the warm-up's end: the update phase's busy fraction
-  double eval_seconds_ = 0, sgd_seconds_ = 0;      // where the rest of the learner's time goes (the log's last line)
+  // Where the rest of the learner's time goes (the log's last line); with a side thread, only it adds to them.
+  double eval_seconds_ = 0, sgd_seconds_ = 0;
+  struct EvalRow {
+    int64_t label;
+    double mean, std;
+  };
+  std::vector<EvalRow> side_evals_;  // under mu_: evaluations the side thread finished, not reported yet
   Clock::time_point last_status_ = Clock::now(), rate_since_ = Clock::now();
   int64_t rate_updates_ = 0;
   static constexpr size_t kMaxPendingTasks = 256;
+  // Async mode with service.side_thread: SGD children and evaluations beside the updates. Declared last so that it
+  // is destroyed (its queued jobs run) while everything its jobs use still exists.
+  std::unique_ptr<SideThread> side_;
 };
 
 LearnerService::LearnerService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
@@ -218,6 +233,8 @@ Status LearnerService::Impl::Run() {
   auto trainer = RlTrainer::Create(config_, rl_env_->spec());
   if (!trainer.ok()) return trainer.status();
   trainer_ = std::move(*trainer);
+  actor_shape_ = trainer_->td3().actor_shape();
+  critic_shape_ = trainer_->td3().critic_shape();
 
   auto& part = role_.participant();
   const std::string& run = role_.run_id();
@@ -249,6 +266,9 @@ Status LearnerService::Impl::Run() {
       part, dds::TopicId::kTransitions, run, [this](const msg::TransitionBatch& m) { OnTransitions(m); });
   if (!transitions.ok()) return transitions.status();
   transitions_ = std::move(*transitions);
+  // At most one generation's SGD children and an evaluation or two wait; a fuller queue holds the updates back.
+  if (async_ && config_.service().side_thread())
+    side_ = std::make_unique<SideThread>(static_cast<size_t>(config_.lcerl().population_size()) + 4);
   PublishActor();  // version 0: the initial actor, for late joiners and monitors
   spdlog::info("learner ready: {} (obs {}, act {}), budget {} counted steps", config_.task().name(),
                rl_env_->spec().obs_dim, rl_env_->spec().action_dim, budget_);
@@ -290,25 +310,51 @@ Status LearnerService::Impl::Run() {
   state_requests_.reset();
   sgd_requests_.reset();
   commands_.reset();
+  const bool beside = side_ != nullptr;
+  side_.reset();  // after its last jobs: the figures below are final
   const double run_seconds = RunSeconds();
   spdlog::info("stopped at {} counted steps, {} updates; {:.1f} s of {:.1f} s in updates ({:.1f} % busy), {:.1f} s "
-               "in learning-curve evaluations, {:.1f} s making SGD children",
+               "in learning-curve evaluations, {:.1f} s making SGD children{}",
                counted_, trainer_->td3().updates(), trainer_->update_seconds(), run_seconds,
-               run_seconds > 0 ? 100 * trainer_->update_seconds() / run_seconds : 0.0, eval_seconds_, sgd_seconds_);
+               run_seconds > 0 ? 100 * trainer_->update_seconds() / run_seconds : 0.0, eval_seconds_, sgd_seconds_,
+               beside ? " (both on the side thread, beside the updates)" : "");
   return Status::OK();
 }
 
 void LearnerService::Impl::Measure(int64_t label, msg::LearnerReport* report) {
-  const ScopedSeconds timed(&eval_seconds_);
-  const uint64_t eval_seed = config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset());
-  Td3& td3 = trainer_->td3();
-  const episode::EvalResult eval = episode::EvaluatePolicy(
-      *eval_env_, [&td3](const float* obs, float* action) { td3.Act(obs, action); }, eval_seed,
-      config_.eval().episodes());
-  report->eval_steps().push_back(static_cast<uint64_t>(label));
-  report->eval_return_mean().push_back(eval.return_mean);
-  report->eval_return_std().push_back(eval.return_std);
   last_row_ = label;
+  // The actor as it is at j = label; the evaluation reads only this copy and eval_env_ (no one else's).
+  auto evaluate = [this, label, actor = trainer_->td3().actor()] {
+    const ScopedSeconds timed(&eval_seconds_);
+    episode::ActorPolicy policy(actor_shape_, actor.data(), eval_env_->spec());
+    const uint64_t eval_seed = config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset());
+    const episode::EvalResult eval = episode::EvaluatePolicy(
+        *eval_env_, [&policy](const float* obs, float* action) { policy(obs, action); }, eval_seed,
+        config_.eval().episodes());
+    return EvalRow{label, eval.return_mean, eval.return_std};
+  };
+  if (side_) {
+    side_->Post([this, evaluate = std::move(evaluate)] {
+      const EvalRow row = evaluate();
+      std::lock_guard<std::mutex> lock(mu_);
+      side_evals_.push_back(row);
+    });
+    return;
+  }
+  const EvalRow row = evaluate();
+  report->eval_steps().push_back(static_cast<uint64_t>(row.label));
+  report->eval_return_mean().push_back(row.mean);
+  report->eval_return_std().push_back(row.std);
+}
+
+void LearnerService::Impl::TakeSideEvals(msg::LearnerReport* report) {
+  std::lock_guard<std::mutex> lock(mu_);
+  for (const EvalRow& row : side_evals_) {
+    report->eval_steps().push_back(static_cast<uint64_t>(row.label));
+    report->eval_return_mean().push_back(row.mean);
+    report->eval_return_std().push_back(row.std);
+  }
+  side_evals_.clear();
 }
 
 void LearnerService::Impl::MaybeEvaluate(msg::LearnerReport* report) {
@@ -405,6 +451,7 @@ void LearnerService::Impl::ServeRequests() {
 }
 
 void LearnerService::Impl::SendProgress(msg::LearnerReport* report, bool force) {
+  TakeSideEvals(report);
   if (!force && report->eval_steps().empty() && report->completed_task_ids().empty()) return;
   msg::LearnerReport p = *report;
   p.command_id(0);
@@ -491,6 +538,8 @@ void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
     PublishStatus();
   }
   if (!checkpoint) PublishActor();  // a checkpoint changes nothing: the actor's version stays
+  if (side_ && c.kind() == dds::learner_command::kFinish) side_->Drain();  // the curve's last points
+  TakeSideEvals(&report);
   FillCounters(&report);
   WriteRetrying(*reports_, report, role_);
 }
@@ -516,18 +565,32 @@ void LearnerService::Impl::FillCounters(msg::LearnerReport* report) {
 }
 
 void LearnerService::Impl::Answer(const msg::SgdChildRequest& r) {
-  const ScopedSeconds timed(&sgd_seconds_);
   Td3& td3 = trainer_->td3();
   SgdMutationOptions options = SgdMutationOptionsFromConfig(config_.lcerl());
   if (r.steps() > 0) options.steps = static_cast<int>(r.steps());
-  dds::WireActor child{r.child_actor_id(), 0, std::string(dds::origin::kSgd), -1, td3.actor_shape(), td3.actor()};
-  if (trainer_->replay().size() > 0) {
-    Rng rng = Rng::Stream(config_.seed(), "sgd-mutation", r.seed());
-    SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), trainer_->replay(), options, rng, &child.params,
-              &td3.lanes());
+  dds::WireActor child{r.child_actor_id(), 0, std::string(dds::origin::kSgd), -1, actor_shape_, td3.actor()};
+  if (trainer_->replay().size() == 0) return PublishChild(std::move(child), r.request_id());
+  Rng rng = Rng::Stream(config_.seed(), "sgd-mutation", r.seed());
+  if (!side_) {
+    const ScopedSeconds timed(&sgd_seconds_);
+    SgdMutate(actor_shape_, critic_shape_, td3.critic(0), trainer_->replay(), options, rng, &child.params, &td3.lanes());
+    return PublishChild(std::move(child), r.request_id());
   }
+  // The child of D, the critic and the actor as they are now (the same bits as the inline mutation at this
+  // moment); the updates go on meanwhile.
+  side_->Post([this, child = std::move(child), critic = td3.critic(0), options, request_id = r.request_id(),
+               states = SampleSgdStates(trainer_->replay(), options, rng)]() mutable {
+    {
+      const ScopedSeconds timed(&sgd_seconds_);
+      SgdMutateOnStates(actor_shape_, critic_shape_, critic, states, options, &child.params);
+    }
+    PublishChild(std::move(child), request_id);
+  });
+}
+
+void LearnerService::Impl::PublishChild(dds::WireActor child, uint64_t request_id) {
   msg::ActorWeights m = dds::ToMessage(role_.run_id(), child);
-  m.request_id(r.request_id());
+  m.request_id(request_id);
   WriteRetrying(*actors_, m, role_);
 }
 

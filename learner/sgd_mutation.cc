@@ -9,13 +9,17 @@
 #include "learner/td3_losses.h"
 
 namespace lcerl::learner {
+namespace {
 
-SgdMutationStats SgdMutate(const nn::MlpShape& actor_shape, const nn::MlpShape& critic_shape,
-                           const std::vector<float>& critic, const ReplayBuffer& replay,
-                           const SgdMutationOptions& options, Rng& rng, std::vector<float>* actor,
-                           TwoLaneExecutor* lanes) {
+int Batch(const SgdMutationOptions& options) { return std::max(1, options.batch); }
+
+// The mutation; fill_batch(step, destination) writes the states of step's batch (rows at destination.obs_stride).
+template <typename FillBatch>
+SgdMutationStats Mutate(const nn::MlpShape& actor_shape, const nn::MlpShape& critic_shape,
+                        const std::vector<float>& critic, const SgdMutationOptions& options, FillBatch fill_batch,
+                        std::vector<float>* actor, TwoLaneExecutor* lanes) {
   const int obs_dim = actor_shape.input_dim(), act_dim = actor_shape.output_dim();
-  const int stride = obs_dim + act_dim, batch = std::max(1, options.batch);
+  const int stride = obs_dim + act_dim, batch = Batch(options);
   struct Lane {
     std::unique_ptr<nn::Mlp<float>> actor_mlp, critic_mlp;
     std::vector<float> grad, d_q, d_action;
@@ -46,7 +50,7 @@ SgdMutationStats SgdMutate(const nn::MlpShape& actor_shape, const nn::MlpShape& 
   };
   SgdMutationStats stats;
   for (int step = 0; step < options.steps; ++step) {
-    replay.SampleInto(rng, batch, to);
+    fill_batch(step, to);
     if (lanes != nullptr) {
       lanes->Run(half);
     } else {
@@ -59,6 +63,42 @@ SgdMutationStats SgdMutate(const nn::MlpShape& actor_shape, const nn::MlpShape& 
     adam.Step(actor->data(), lane[0].grad.data(), lane[1].grad.data());
   }
   return stats;
+}
+
+}  // namespace
+
+SgdMutationStats SgdMutate(const nn::MlpShape& actor_shape, const nn::MlpShape& critic_shape,
+                           const std::vector<float>& critic, const ReplayBuffer& replay,
+                           const SgdMutationOptions& options, Rng& rng, std::vector<float>* actor,
+                           TwoLaneExecutor* lanes) {
+  const int batch = Batch(options);
+  auto sample = [&](int, const BatchDestination& to) { replay.SampleInto(rng, batch, to); };
+  return Mutate(actor_shape, critic_shape, critic, options, sample, actor, lanes);
+}
+
+std::vector<float> SampleSgdStates(const ReplayBuffer& replay, const SgdMutationOptions& options, Rng& rng) {
+  const int batch = Batch(options), obs_dim = replay.obs_dim();
+  std::vector<float> states(static_cast<size_t>(std::max(0, options.steps)) * batch * obs_dim);
+  BatchDestination to;
+  to.obs_stride = obs_dim;
+  for (int step = 0; step < options.steps; ++step) {
+    to.obs = states.data() + static_cast<size_t>(step) * batch * obs_dim;
+    replay.SampleInto(rng, batch, to);
+  }
+  return states;
+}
+
+SgdMutationStats SgdMutateOnStates(const nn::MlpShape& actor_shape, const nn::MlpShape& critic_shape,
+                                   const std::vector<float>& critic, const std::vector<float>& states,
+                                   const SgdMutationOptions& options, std::vector<float>* actor,
+                                   TwoLaneExecutor* lanes) {
+  const int batch = Batch(options), obs_dim = actor_shape.input_dim();
+  auto copy = [&](int step, const BatchDestination& to) {
+    const float* from = states.data() + static_cast<size_t>(step) * batch * obs_dim;
+    for (int r = 0; r < batch; ++r)
+      std::copy_n(from + static_cast<size_t>(r) * obs_dim, obs_dim, to.obs + static_cast<size_t>(r) * to.obs_stride);
+  };
+  return Mutate(actor_shape, critic_shape, critic, options, copy, actor, lanes);
 }
 
 double MeanQ1(const nn::MlpShape& actor_shape, const std::vector<float>& actor, const nn::MlpShape& critic_shape,

@@ -34,6 +34,16 @@ SgdMutationStats SgdMutate(const nn::MlpShape& actor_shape, const nn::MlpShape& 
                            const SgdMutationOptions& options, Rng& rng, std::vector<float>* actor,
                            TwoLaneExecutor* lanes = nullptr);
 
+// The states SgdMutate(replay, rng) would draw, all at once: options.steps batches of options.batch rows
+// (steps x batch x obs_dim, row-major), for a mutation that runs later on another thread while D changes.
+std::vector<float> SampleSgdStates(const ReplayBuffer& replay, const SgdMutationOptions& options, Rng& rng);
+
+// SgdMutate on states drawn beforehand by SampleSgdStates: the same child, bit for bit.
+SgdMutationStats SgdMutateOnStates(const nn::MlpShape& actor_shape, const nn::MlpShape& critic_shape,
+                                   const std::vector<float>& critic, const std::vector<float>& states,
+                                   const SgdMutationOptions& options, std::vector<float>* actor,
+                                   TwoLaneExecutor* lanes = nullptr);
+
 // mean Q1(s, pi(s)) over states (rows x obs_dim, row-major): the quantity SGD mutation raises.
 double MeanQ1(const nn::MlpShape& actor_shape, const std::vector<float>& actor, const nn::MlpShape& critic_shape,
               const std::vector<float>& critic, const std::vector<float>& states);

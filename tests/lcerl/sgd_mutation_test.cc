@@ -97,6 +97,29 @@ TEST(SgdMutation, TwoLanesGiveTheSameChildAsOne) {
   EXPECT_NE(one, td3.actor());
 }
 
+// The async learner's path: states drawn at the request, the mutation later on its side thread while D moves on.
+// The child is the one SgdMutate would have made from D as it was, and later rows of D do not change it.
+TEST(SgdMutation, StatesDrawnBeforehandGiveTheSameChild) {
+  Td3Options options = Td3Options::Td3(kObs, kAct, 1.0f, 6);
+  options.hidden = {16};
+  Td3 td3(options);
+  ReplayBuffer replay(400, kObs, kAct);
+  Rng fill(3);
+  FillRandom(replay, 300, fill);
+  SgdMutationOptions sgd;
+  sgd.steps = 7;
+  sgd.batch = 33;
+  std::vector<float> direct = td3.actor(), later = td3.actor();
+  Rng r1(4), r2(4);
+  SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), replay, sgd, r1, &direct);
+  const std::vector<float> states = SampleSgdStates(replay, sgd, r2);
+  ASSERT_EQ(states.size(), static_cast<size_t>(7 * 33 * kObs));
+  FillRandom(replay, 400, fill);  // D changes (and wraps) before the mutation runs
+  SgdMutateOnStates(td3.actor_shape(), td3.critic_shape(), td3.critic(0), states, sgd, &later);
+  EXPECT_EQ(direct, later);
+  EXPECT_EQ(r1.Below(1u << 30), r2.Below(1u << 30));  // the same draws were taken from the stream
+}
+
 TEST(PersonalBuffer, KeepsTheLastCapacityStates) {
   PersonalBuffer buffer(3, 1);
   for (int i = 0; i < 5; ++i) {

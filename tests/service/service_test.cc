@@ -355,6 +355,9 @@ TEST(ServiceAsync, CompletesExactBudgetWithSaneCurve) {
   EXPECT_EQ(steps, (std::vector<int64_t>{0, 1000, 2000, 3000}));
   const std::string generations = ReadFile(run.out + "/generations.jsonl");
   EXPECT_GE(std::count(generations.begin(), generations.end(), '\n'), 1);
+  // The SGD children, made on the learner's side thread (service.side_thread, the default), came back and were
+  // evaluated like the DOPM children.
+  EXPECT_NE(generations.find("{\"id\":1,\"operator\":\"sgd\",\"fitness\":"), std::string::npos) << generations;
   EXPECT_FALSE(ReadFile(run.out + "/final_actor.pb").empty());
   ExpectServiceMetrics(run.out, 2, 3000);
 }
