@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <sched.h>
+
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -65,6 +68,22 @@ bool WriteRetrying(Writer& writer, const Msg& m, const dds::RoleProcess& role) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return true;
+}
+
+// service.side_thread, with AUTO resolved against the CPUs this process may run on.
+bool UseSideThread(const config::RunConfig& config) {
+  switch (config.service().side_thread()) {
+    case config::SIDE_THREAD_ON:
+      return true;
+    case config::SIDE_THREAD_OFF:
+      return false;
+    default: {
+      cpu_set_t cpus;
+      CPU_ZERO(&cpus);
+      const int usable = sched_getaffinity(0, sizeof(cpus), &cpus) == 0 ? CPU_COUNT(&cpus) : 1;
+      return usable >= std::max(1, config.td3().threads()) + 2;
+    }
+  }
 }
 
 }  // namespace
@@ -267,8 +286,10 @@ Status LearnerService::Impl::Run() {
   if (!transitions.ok()) return transitions.status();
   transitions_ = std::move(*transitions);
   // At most one generation's SGD children and an evaluation or two wait; a fuller queue holds the updates back.
-  if (async_ && config_.service().side_thread())
+  if (async_ && UseSideThread(config_)) {
     side_ = std::make_unique<SideThread>(static_cast<size_t>(config_.lcerl().population_size()) + 4);
+    spdlog::info("SGD children and learning-curve evaluations run on a side thread (service.side_thread)");
+  }
   PublishActor();  // version 0: the initial actor, for late joiners and monitors
   spdlog::info("learner ready: {} (obs {}, act {}), budget {} counted steps", config_.task().name(),
                rl_env_->spec().obs_dim, rl_env_->spec().action_dim, budget_);

@@ -73,6 +73,46 @@ class WorkerService::Impl {
   bool kill_in_elite_ = false;
 };
 
+namespace {
+
+// Whether a coordinator of the run is there (a writer matched on lcerl/tasks), with a log line when that changes
+// and every 30 s while none is; Leave() once none was seen for idle_exit_seconds (> 0).
+class CoordinatorWatch {
+ public:
+  CoordinatorWatch(double idle_exit_seconds, std::string run_id)
+      : idle_exit_seconds_(idle_exit_seconds), run_id_(std::move(run_id)) {}
+
+  bool Leave(bool coordinator_present) {
+    const auto now = Clock::now();
+    if (coordinator_present) {
+      if (!present_) spdlog::info("coordinator of run {} found", run_id_);
+      present_ = true;
+      seen_ = now;
+      return false;
+    }
+    if (present_) spdlog::warn("coordinator of run {} gone", run_id_);
+    present_ = false;
+    const double idle = std::chrono::duration<double>(now - seen_).count();
+    if (idle_exit_seconds_ > 0 && idle >= idle_exit_seconds_) {
+      spdlog::warn("no coordinator of run {} for {:.0f} s (service.worker_idle_exit_seconds): leaving", run_id_, idle);
+      return true;
+    }
+    if (now - last_log_ >= std::chrono::seconds(30)) {
+      spdlog::info("waiting for a coordinator of run {} ({:.0f} s so far)", run_id_, idle);
+      last_log_ = now;
+    }
+    return false;
+  }
+
+ private:
+  const double idle_exit_seconds_;
+  const std::string run_id_;
+  bool present_ = false;
+  Clock::time_point seen_ = Clock::now(), last_log_ = Clock::now();
+};
+
+}  // namespace
+
 WorkerService::WorkerService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
 WorkerService::~WorkerService() = default;
 Status WorkerService::Run() { return impl_->Run(); }
@@ -123,7 +163,12 @@ Status WorkerService::Impl::Run() {
   uint64_t last_steps = 0;
   auto last = Clock::now();
   spdlog::info("worker {} ready: {} task slot(s) on {}", worker_id_, slots, config_.task().name());
+  CoordinatorWatch watch(config_.service().worker_idle_exit_seconds(), role_.run_id());
   do {
+    if (watch.Leave(tasks_->matched_writers() > 0)) {
+      role_.RequestStop();
+      break;
+    }
     std::lock_guard<std::mutex> lock(mu_);
     const auto now = Clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();

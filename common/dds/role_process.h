@@ -33,6 +33,8 @@ class RoleProcess {
   Participant& participant() { return *participant_; }
 
   bool stop_requested() const { return stop_.load(); }
+  // The role ends itself as on STOP (e.g. a worker that found no coordinator of its run for too long).
+  void RequestStop() { stop_ = true; }
   bool paused() const { return paused_.load(); }
   uint64_t checkpoint_requests() const { return checkpoint_requests_.load(); }
   // Sleeps up to d, returning early (false) once a stop was requested.

@@ -31,7 +31,11 @@ run() {  # name, flags...
 run reference --runner reference
 run lockstep --mode lockstep
 run async --mode async
+# Async with SGD children and evaluations on the learner's side thread forced on (AUTO leaves it off below 4 CPUs).
+run async_side --mode async --set service.side_thread=SIDE_THREAD_ON
 run async8 --mode async --workers 8 --set budget.counted_steps=40000
 # The 2-core split: the learner's TD3 on one thread (one core), one worker on the other.
-run async_1thread --mode async --workers 1 --set td3.threads=1
+run async_1thread --mode async --workers 1 --set td3.threads=1 --set service.side_thread=SIDE_THREAD_OFF
+# The same split with the side thread: the TD3 lane keeps its core, the side thread shares the worker's.
+run async_1thread_side --mode async --workers 1 --set td3.threads=1 --set service.side_thread=SIDE_THREAD_ON
 "$(dirname "$0")/service_modes_summary.sh" "$out_root"

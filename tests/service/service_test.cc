@@ -62,8 +62,9 @@ struct ServiceRun {
   // Worker death: the first worker gets LCERL_TEST_WORKER_KILL_IN_ELITE (it SIGKILLs itself in its first ELITE
   // task, after the learner acknowledged its first transition batch); when it is gone, a late worker starts.
   bool kill_one = false;
-  // After the kill, a late worker joins. Not in async mode: the rest of a tiny async run can be over before it
-  // joins, and a worker that joins a finished run misses its STOP and waits (docs/service.md).
+  // After the kill, a late worker joins (with service.worker_idle_exit_seconds, so that it leaves by itself if it
+  // arrives after the run's end and misses the STOP). Not in async mode, where the rest of a tiny run can be over
+  // before it joins and "the late joiner took tasks" could not be asserted.
   bool late_joiner = true;
   mutable std::vector<pid_t> worker_pids;  // filled by RunService, in start order (the late joiner last)
 };
@@ -119,19 +120,16 @@ int RunService(const ServiceRun& run) {
     EXPECT_EQ(killed, 128 + SIGKILL) << "the worker to be killed was not (it ran no elite task)";
     // A late joiner only makes sense while the run goes on: after a clean exit the run is over.
     if (killed == 128 + SIGKILL && run.late_joiner) {
-      pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker")));  // joins the running run
+      std::vector<std::string> args = RoleArgs(run, "lcerl-worker");
+      args.insert(args.end(), {"--set", "service.worker_idle_exit_seconds=5"});
+      pool.push_back(std::make_unique<Subprocess>(args));  // joins the running run
       run.worker_pids.push_back(pool.back()->pid());
     }
   }
   const int code = coordinator.Wait();
   // The coordinator's STOP ends the others with 0.
   EXPECT_EQ(learner.Wait(), 0);
-  // A late joiner that arrived after the run's end missed its STOP (docs/service.md): SIGTERM stops it (exit 0).
-  if (pool.size() > static_cast<size_t>(run.workers)) {
-    Subprocess& late = *pool.back();
-    for (int i = 0; i < 100 && !late.TryWait(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (!late.TryWait()) kill(late.pid(), SIGTERM);
-  }
+  // A late joiner that arrived after the run's end left by itself, 5 s after (exit 0 too).
   for (size_t i = run.kill_one ? 1 : 0; i < pool.size(); ++i) EXPECT_EQ(pool[i]->Wait(), 0);
   return code;
 }
@@ -325,13 +323,40 @@ TEST(ServiceWorkers, KilledWorkerTasksReissuedExactlyOnceAndLateJoinerServes) {
   }
 }
 
+// A worker that finds no coordinator of its run (e.g. started after the run ended, when the run's STOP is gone
+// with the coordinator) leaves by itself after service.worker_idle_exit_seconds, with exit code 0 and a line
+// saying why; without that field it waits.
+TEST(ServiceWorkers, WorkerWithoutCoordinatorLeavesAfterIdleExitSeconds) {
+  ServiceRun run;
+  run.domain = 184;
+  run.out = TempDir("idle-exit");
+  std::vector<std::string> leaving = RoleArgs(run, "lcerl-worker");
+  leaving.insert(leaving.end(), {"--set", "service.worker_idle_exit_seconds=2"});
+  Subprocess waits(RoleArgs(run, "lcerl-worker"));
+  Subprocess leaves(leaving, /*merge_stderr=*/true);
+  const auto start = std::chrono::steady_clock::now();
+  bool said_why = false;
+  while (auto line = leaves.ReadLine(std::chrono::seconds(30))) {
+    if (line->find("no coordinator of run " + RunId(run)) != std::string::npos &&
+        line->find("leaving") != std::string::npos)
+      said_why = true;
+  }
+  EXPECT_TRUE(said_why);
+  EXPECT_EQ(leaves.Wait(), 0);
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+  EXPECT_FALSE(waits.TryWait()) << "a worker without worker_idle_exit_seconds left";
+  kill(waits.pid(), SIGTERM);
+  EXPECT_EQ(waits.Wait(), 0);
+}
+
 // Item 2 of issue 6: async mode (the learner trains on whatever has arrived at update_to_data_ratio, workers
 // pipeline the next generation) completes with the exact counted-step budget and a row at every interval.
 TEST(ServiceAsync, CompletesExactBudgetWithSaneCurve) {
   ServiceRun run;
   run.domain = 181;
   run.out = TempDir("async");
-  run.sets = {"service.mode=ASYNC"};
+  // The side thread on whatever the host (AUTO leaves it off on 2 CPUs; the async kill test below runs that way).
+  run.sets = {"service.mode=ASYNC", "service.side_thread=SIDE_THREAD_ON"};
   ASSERT_EQ(RunService(run), 0);
   const std::string json = ReadFile(run.out + "/service.json");
   EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
@@ -355,8 +380,7 @@ TEST(ServiceAsync, CompletesExactBudgetWithSaneCurve) {
   EXPECT_EQ(steps, (std::vector<int64_t>{0, 1000, 2000, 3000}));
   const std::string generations = ReadFile(run.out + "/generations.jsonl");
   EXPECT_GE(std::count(generations.begin(), generations.end(), '\n'), 1);
-  // The SGD children, made on the learner's side thread (service.side_thread, the default), came back and were
-  // evaluated like the DOPM children.
+  // The SGD children, made on the learner's side thread, came back and were evaluated like the DOPM children.
   EXPECT_NE(generations.find("{\"id\":1,\"operator\":\"sgd\",\"fitness\":"), std::string::npos) << generations;
   EXPECT_FALSE(ReadFile(run.out + "/final_actor.pb").empty());
   ExpectServiceMetrics(run.out, 2, 3000);
