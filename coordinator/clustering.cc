@@ -93,12 +93,20 @@ KMeansResult Lloyd(const std::vector<std::vector<float>>& points, std::vector<st
 
 std::vector<float> BehaviourVector(const nn::MlpShape& shape, const float* params, const float* states,
                                    int num_states) {
-  std::vector<float> behaviour(static_cast<size_t>(num_states) * shape.output_dim());
-  if (num_states == 0) return behaviour;
+  return std::move(BehaviourVectors(shape, {params}, states, num_states).front());
+}
+
+std::vector<std::vector<float>> BehaviourVectors(const nn::MlpShape& shape, const std::vector<const float*>& params,
+                                                 const float* states, int num_states) {
+  const size_t size = static_cast<size_t>(std::max(0, num_states)) * shape.output_dim();
+  std::vector<std::vector<float>> behaviours(params.size(), std::vector<float>(size));
+  if (num_states <= 0) return behaviours;
   nn::Mlp<float> mlp(shape, num_states);
-  const float* actions = mlp.Forward(params, states, num_states, shape.input_dim());
-  std::copy(actions, actions + behaviour.size(), behaviour.begin());
-  return behaviour;
+  for (size_t i = 0; i < params.size(); ++i) {
+    const float* actions = mlp.Forward(params[i], states, num_states, shape.input_dim());
+    std::copy(actions, actions + size, behaviours[i].begin());
+  }
+  return behaviours;
 }
 
 KMeansResult KMeans(const std::vector<std::vector<float>>& points, const KMeansOptions& options, Rng& rng) {

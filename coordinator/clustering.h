@@ -17,6 +17,10 @@ namespace lcerl::coordinator {
 // num_states * shape.output_dim() floats.
 std::vector<float> BehaviourVector(const nn::MlpShape& shape, const float* params, const float* states,
                                    int num_states);
+// BehaviourVector of each actor (params[i]: its parameters) on the same states, one network's buffers for all:
+// a fresh network per actor cost more in zeroing and page faults than its forward pass did.
+std::vector<std::vector<float>> BehaviourVectors(const nn::MlpShape& shape, const std::vector<const float*>& params,
+                                                 const float* states, int num_states);
 
 struct KMeansOptions {
   int clusters = 4;          // K

@@ -17,14 +17,16 @@ GenerationSelection SelectGeneration(const config::LcerlConfig& lcerl, const nn:
       for (int64_t id : archive->Insert({m.id, m.fitness, *m.params})) out.evicted.push_back(id);
     }
     const int num_states = static_cast<int>(cluster_states.size() / actor_shape.input_dim());
-    std::vector<std::vector<float>> behaviours;
+    std::vector<const float*> params;
     std::vector<double> fitness;
     std::vector<int64_t> ids;
     for (const ArchiveEntry& e : archive->entries()) {
-      behaviours.push_back(BehaviourVector(actor_shape, e.params.data(), cluster_states.data(), num_states));
+      params.push_back(e.params.data());
       fitness.push_back(e.fitness);
       ids.push_back(e.id);
     }
+    const std::vector<std::vector<float>> behaviours =
+        BehaviourVectors(actor_shape, params, cluster_states.data(), num_states);
     KMeansOptions kmeans;
     kmeans.clusters = lcerl.clusters();
     kmeans.restarts = lcerl.kmeans_restarts();

@@ -81,7 +81,7 @@ bool UseSideThread(const config::RunConfig& config) {
       cpu_set_t cpus;
       CPU_ZERO(&cpus);
       const int usable = sched_getaffinity(0, sizeof(cpus), &cpus) == 0 ? CPU_COUNT(&cpus) : 1;
-      return usable >= std::max(1, config.td3().threads()) + 2;
+      return usable > std::max(1, config.td3().threads());
     }
   }
 }
@@ -356,6 +356,7 @@ void LearnerService::Impl::Measure(int64_t label, msg::LearnerReport* report) {
   };
   if (side_) {
     side_->Post([this, evaluate = std::move(evaluate)] {
+      if (role_.stop_requested()) return;  // the run is over: nobody waits for this row
       const EvalRow row = evaluate();
       std::lock_guard<std::mutex> lock(mu_);
       side_evals_.push_back(row);
@@ -601,6 +602,7 @@ void LearnerService::Impl::Answer(const msg::SgdChildRequest& r) {
   // moment); the updates go on meanwhile.
   side_->Post([this, child = std::move(child), critic = td3.critic(0), options, request_id = r.request_id(),
                states = SampleSgdStates(trainer_->replay(), options, rng)]() mutable {
+    if (role_.stop_requested()) return;  // the run is over: nobody waits for this child
     {
       const ScopedSeconds timed(&sgd_seconds_);
       SgdMutateOnStates(actor_shape_, critic_shape_, critic, states, options, &child.params);

@@ -6,6 +6,8 @@
 # output return, and the transport figures from service.json. Each run holds /tmp/lcerl-build.lock so that no
 # build shares the cores with it.
 #   deploy/bench/service_modes.sh [OUT_ROOT]      (default runs/bench_service; about 40 minutes on 2 cores)
+# Before each run it takes the TD3 benchmark of the run's thread count (OUT_ROOT/<run>.td3.txt): the summary's
+# "vs_td3" is the run's update rate in the update phase over that figure (issue 6's target: at least 0.9).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out_root=${1:-runs/bench_service}
@@ -20,9 +22,16 @@ run() {  # name, flags...
   if [ -n "$only" ] && [[ " $only " != *" $name "* ]]; then return; fi
   local out="$out_root/$name"
   rm -rf "$out"
-  local start end
+  local start end threads=2
+  [[ " $* " == *" td3.threads=1 "* ]] && threads=1
   start=$(date +%s.%N)
-  flock /tmp/lcerl-build.lock "$lcerl" train --config "$config" --out "$out" --domain 120 "$@" >"$out_root/$name.log" 2>&1
+  (
+    flock 9
+    # The TD3 benchmark just before the run, on the same cores: this shared VM's speed drifts by tens of percent
+    # within an hour, so the run's update rate is compared with this figure, not with one from another time.
+    build/bin/lcerl-bench td3 --obs 11 --act 3 --threads "$threads" | tail -1 >"$out_root/$name.td3.txt"
+    "$lcerl" train --config "$config" --out "$out" --domain 120 "$@" >"$out_root/$name.log" 2>&1
+  ) 9>/tmp/lcerl-build.lock
   end=$(date +%s.%N)
   echo "$name $(echo "$end - $start" | bc)" >>"$out_root/wall.txt"  # including the wait for the lock
 }
@@ -31,7 +40,7 @@ run() {  # name, flags...
 run reference --runner reference
 run lockstep --mode lockstep
 run async --mode async
-# Async with SGD children and evaluations on the learner's side thread forced on (AUTO leaves it off below 4 CPUs).
+# Async with SGD children and evaluations on the learner's side thread forced on (AUTO leaves it off with no CPU beyond the lanes).
 run async_side --mode async --set service.side_thread=SIDE_THREAD_ON
 run async8 --mode async --workers 8 --set budget.counted_steps=40000
 # The 2-core split: the learner's TD3 on one thread (one core), one worker on the other.

@@ -129,5 +129,21 @@ TEST(BehaviourVector, IsTheActionsOnTheStatesConcatenated) {
   }
 }
 
+// One network reused for the whole archive gives each actor the bits of its own fresh network.
+TEST(BehaviourVector, ManyActorsOnOneNetworkGiveEachItsOwnBits) {
+  const nn::MlpShape shape = nn::ActorShape(5, 3, 1.0f, {32, 32});
+  Rng rng(12);
+  std::vector<std::vector<float>> actors(4, std::vector<float>(nn::ParamCount(shape)));
+  for (auto& a : actors) nn::InitPyTorchDefault(shape, rng, a.data());
+  std::vector<float> states(37 * 5);
+  for (float& v : states) v = static_cast<float>(rng.Normal());
+  std::vector<const float*> params;
+  for (const auto& a : actors) params.push_back(a.data());
+  const std::vector<std::vector<float>> many = BehaviourVectors(shape, params, states.data(), 37);
+  ASSERT_EQ(many.size(), 4u);
+  for (size_t i = 0; i < actors.size(); ++i) EXPECT_EQ(many[i], BehaviourVector(shape, actors[i].data(), states.data(), 37)) << i;
+  EXPECT_NE(many[0], many[1]);
+}
+
 }  // namespace
 }  // namespace lcerl::coordinator
