@@ -30,6 +30,7 @@
 #include "common/util/latency.h"
 #include "common/util/test_hooks.h"
 #include "learner/learner_state.pb.h"
+#include "learner/cpu_affinity.h"
 #include "learner/rl_trainer.h"
 #include "learner/sgd_mutation.h"
 #include "learner/side_thread.h"
@@ -70,19 +71,15 @@ bool WriteRetrying(Writer& writer, const Msg& m, const dds::RoleProcess& role) {
   return true;
 }
 
-// service.side_thread, with AUTO resolved against the CPUs this process may run on.
-bool UseSideThread(const config::RunConfig& config) {
+// service.side_thread, with AUTO resolved against the number of CPUs this process may run on.
+bool UseSideThread(const config::RunConfig& config, size_t usable_cpus) {
   switch (config.service().side_thread()) {
     case config::SIDE_THREAD_ON:
       return true;
     case config::SIDE_THREAD_OFF:
       return false;
-    default: {
-      cpu_set_t cpus;
-      CPU_ZERO(&cpus);
-      const int usable = sched_getaffinity(0, sizeof(cpus), &cpus) == 0 ? CPU_COUNT(&cpus) : 1;
-      return usable > std::max(1, config.td3().threads());
-    }
+    default:
+      return usable_cpus > static_cast<size_t>(std::max(1, config.td3().threads()));
   }
 }
 
@@ -106,6 +103,9 @@ class LearnerService::Impl {
   void Measure(int64_t label, msg::LearnerReport* report);
   void TakeSideEvals(msg::LearnerReport* report);  // moves finished side-thread evaluations into report
   void PublishChild(dds::WireActor child, uint64_t request_id);
+  // Pins the update thread (one lane; two lanes are pinned by Td3's executor) and, in async mode with
+  // service.side_thread, starts the side thread on the CPUs the updates do not use.
+  void PlaceThreads(const std::vector<int>& allowed_cpus);
   // Async mode (RUN_ASYNC): the RL actor's episodes, with up to kElitesPerRlStep arrived elite transitions and the
   // queued requests served after each of its steps, until the budget.
   void RunAsync(msg::LearnerReport* report);
@@ -249,6 +249,8 @@ Status LearnerService::Impl::Run() {
     if (!made.ok()) return made.status();
     *e = std::move(*made);
   }
+  // Before the trainer exists: its TD3 lanes pin this thread to one CPU, and threads inherit their creator's CPUs.
+  const std::vector<int> allowed_cpus = AllowedCpus();
   auto trainer = RlTrainer::Create(config_, rl_env_->spec());
   if (!trainer.ok()) return trainer.status();
   trainer_ = std::move(*trainer);
@@ -286,10 +288,7 @@ Status LearnerService::Impl::Run() {
   if (!transitions.ok()) return transitions.status();
   transitions_ = std::move(*transitions);
   // At most one generation's SGD children and an evaluation or two wait; a fuller queue holds the updates back.
-  if (async_ && UseSideThread(config_)) {
-    side_ = std::make_unique<SideThread>(static_cast<size_t>(config_.lcerl().population_size()) + 4);
-    spdlog::info("SGD children and learning-curve evaluations run on a side thread (service.side_thread)");
-  }
+  PlaceThreads(allowed_cpus);
   PublishActor();  // version 0: the initial actor, for late joiners and monitors
   spdlog::info("learner ready: {} (obs {}, act {}), budget {} counted steps", config_.task().name(),
                rl_env_->spec().obs_dim, rl_env_->spec().action_dim, budget_);
@@ -340,6 +339,27 @@ Status LearnerService::Impl::Run() {
                run_seconds > 0 ? 100 * trainer_->update_seconds() / run_seconds : 0.0, eval_seconds_, sgd_seconds_,
                beside ? " (both on the side thread, beside the updates)" : "");
   return Status::OK();
+}
+
+void LearnerService::Impl::PlaceThreads(const std::vector<int>& allowed_cpus) {
+  std::vector<int> update_cpus = trainer_->td3().lanes().lane_cpus();  // 2 lanes: pinned by the executor
+  if (update_cpus.empty()) {
+    // One lane: this thread keeps the CPU it runs on (unpinned beside the workers, updates cost 36 % more).
+    update_cpus = CpusFromCurrent(1);
+    if (!PinThread(pthread_self(), update_cpus)) update_cpus.clear();
+  }
+  if (!async_ || !UseSideThread(config_, allowed_cpus.size())) return;
+  side_ = std::make_unique<SideThread>(static_cast<size_t>(config_.lcerl().population_size()) + 4);
+  std::vector<int> others;
+  for (int cpu : allowed_cpus) {
+    if (std::find(update_cpus.begin(), update_cpus.end(), cpu) == update_cpus.end()) others.push_back(cpu);
+  }
+  // Set either way: created by this (pinned) thread, the side thread would otherwise share its CPU. With none to
+  // spare (side_thread ON) it may run anywhere the process may.
+  side_->PinTo(others.empty() ? allowed_cpus : others);
+  std::string where = others.empty() ? "anywhere (no CPU beside the updates')" : "on CPU";
+  for (int cpu : others) where += " " + std::to_string(cpu);
+  spdlog::info("SGD children and learning-curve evaluations run on a side thread (service.side_thread), {}", where);
 }
 
 void LearnerService::Impl::Measure(int64_t label, msg::LearnerReport* report) {

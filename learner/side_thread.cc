@@ -3,6 +3,8 @@
 #include <chrono>
 #include <utility>
 
+#include "learner/cpu_affinity.h"
+
 namespace lcerl::learner {
 
 SideThread::SideThread(size_t max_queued) : max_queued_(max_queued < 1 ? 1 : max_queued), thread_([this] { Loop(); }) {}
@@ -27,6 +29,8 @@ void SideThread::Drain() {
   std::unique_lock<std::mutex> lock(mu_);
   changed_.wait(lock, [&] { return queue_.empty() && !running_job_; });
 }
+
+bool SideThread::PinTo(const std::vector<int>& cpus) { return PinThread(thread_.native_handle(), cpus); }
 
 double SideThread::busy_seconds() const {
   std::lock_guard<std::mutex> lock(mu_);

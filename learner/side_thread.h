@@ -10,6 +10,7 @@
 #include <functional>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace lcerl::learner {
 
@@ -25,6 +26,8 @@ class SideThread {
   void Drain();
   // Wall seconds spent inside jobs so far (read after Drain() for a settled figure).
   double busy_seconds() const;
+  // Restricts the thread to cpus (learner/cpu_affinity.h: e.g. the CPUs the TD3 lanes do not use).
+  bool PinTo(const std::vector<int>& cpus);
 
  private:
   void Loop();

@@ -1,5 +1,7 @@
 #include "learner/two_lane_executor.h"
 
+#include "learner/cpu_affinity.h"
+
 #include <immintrin.h>
 #include <pthread.h>
 #include <sched.h>
@@ -27,36 +29,16 @@ void AwaitChange(const std::atomic<uint32_t>& value, uint32_t old) {
   while (value.load(std::memory_order_acquire) == old) value.wait(old, std::memory_order_acquire);
 }
 
-// The first two CPUs this process may run on, or false if there are fewer than two.
-bool TwoAllowedCpus(int* first, int* second) {
-  cpu_set_t allowed;
-  CPU_ZERO(&allowed);
-  if (sched_getaffinity(0, sizeof(allowed), &allowed) != 0) return false;
-  int found = 0;
-  for (int cpu = 0; cpu < CPU_SETSIZE && found < 2; ++cpu) {
-    if (CPU_ISSET(cpu, &allowed)) (found++ == 0 ? *first : *second) = cpu;
-  }
-  return found == 2;
-}
-
-void PinTo(pthread_t thread, int cpu) {
-  cpu_set_t one;
-  CPU_ZERO(&one);
-  CPU_SET(cpu, &one);
-  pthread_setaffinity_np(thread, sizeof(one), &one);  // best effort: without it the lanes still run, unpinned
-}
-
 }  // namespace
 
 TwoLaneExecutor::TwoLaneExecutor(int threads) {
   if (threads < 2) return;
   worker_ = std::thread([this] { WorkerLoop(); });
-  int caller_cpu = 0, worker_cpu = 0;
-  if (TwoAllowedCpus(&caller_cpu, &worker_cpu) &&
-      pthread_getaffinity_np(pthread_self(), sizeof(caller_affinity_), &caller_affinity_) == 0) {
-    restore_affinity_ = true;
-    PinTo(pthread_self(), caller_cpu);
-    PinTo(worker_.native_handle(), worker_cpu);
+  const std::vector<int> cpus = CpusFromCurrent(2);
+  if (cpus.size() == 2 && pthread_getaffinity_np(pthread_self(), sizeof(caller_affinity_), &caller_affinity_) == 0) {
+    // Best effort: without it the lanes still run, unpinned.
+    restore_affinity_ = PinThread(pthread_self(), {cpus[0]});
+    if (PinThread(worker_.native_handle(), {cpus[1]})) lane_cpus_ = cpus;
   }
 }
 

@@ -2,8 +2,8 @@
 // the calling thread and lane 1 on one persistent worker thread (no thread per call: a TD3 update has 3-4 such
 // phases); with threads == 1 the caller runs lane 0 then lane 1. The split is fixed by the caller, never by the
 // thread count, so results are bit-identical for 1 and 2 threads as long as the lanes touch disjoint memory.
-// With threads == 2 the constructing thread and the worker are pinned to two different CPUs (restored for the
-// caller on destruction): otherwise, beside another busy process, the scheduler may stack both lanes on one core
+// With threads == 2 the constructing thread and the worker are pinned to two different CPUs, the caller's current
+// one and the next allowed (restored for the caller on destruction): otherwise, beside another busy process, the scheduler may stack both lanes on one core
 // and every phase waits for a time slice (measured 48 instead of 577 updates/s). Two lanes pay off only with two
 // otherwise idle cores: a lane sharing its core runs at half speed and the other lane waits for it (170-200).
 // Run() must be called from the constructing thread; it returns after both lanes finished.
@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cstdint>
 #include <thread>
+#include <vector>
 
 namespace lcerl::learner {
 
@@ -29,6 +30,9 @@ class TwoLaneExecutor {
   TwoLaneExecutor& operator=(const TwoLaneExecutor&) = delete;
 
   int threads() const { return worker_.joinable() ? 2 : 1; }
+  // The CPUs the two lanes were pinned to (the caller's first), starting at the caller's CPU at construction;
+  // empty when not pinned (1 thread, or fewer than two CPUs allowed).
+  const std::vector<int>& lane_cpus() const { return lane_cpus_; }
 
   // task(int lane) for lane 0 and 1.
   template <typename Task>
@@ -52,6 +56,7 @@ class TwoLaneExecutor {
   std::thread worker_;
   cpu_set_t caller_affinity_;
   bool restore_affinity_ = false;
+  std::vector<int> lane_cpus_;
 };
 
 }  // namespace lcerl::learner

@@ -251,7 +251,8 @@ TEST(DdsTest, TopicsEchoDecodesSamplesOfAnotherProcess) {
                                          "1", "--full", "--log-level", "warn"});
   EXPECT_NE(control.find("\"command\":\"CHECKPOINT\""), std::string::npos) << control;
 
-  const std::string listed = FirstLine({BinPath("lcerl-topics"), "list", "--domain", d, "--json", "--seconds", "2",
+  // 5 s of discovery: with 2 s the demo participant was missed once in 3 runs beside two busy processes.
+  const std::string listed = FirstLine({BinPath("lcerl-topics"), "list", "--domain", d, "--json", "--seconds", "5",
                                         "--log-level", "warn"});
   EXPECT_NE(listed.find("\"role\":\"demo\""), std::string::npos) << listed;
 }

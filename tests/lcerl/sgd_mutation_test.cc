@@ -26,6 +26,21 @@ void FillRandom(ReplayBuffer& buffer, int count, Rng& rng) {
   }
 }
 
+// A small untrained TD3 and a D of `rows` random transitions (of `capacity`): the three determinism tests' setup.
+struct SmallSetup {
+  explicit SmallSetup(int rows, int capacity = 500) : td3(Options()), replay(capacity, kObs, kAct) {
+    Rng fill(3);
+    FillRandom(replay, rows, fill);
+  }
+  static Td3Options Options() {
+    Td3Options options = Td3Options::Td3(kObs, kAct, 1.0f, 6);
+    options.hidden = {16};
+    return options;
+  }
+  Td3 td3;
+  ReplayBuffer replay;
+};
+
 TEST(SgdMutation, RaisesMeanQ1AndLeavesTheCriticUnchanged) {
   Td3Options options = Td3Options::Td3(kObs, kAct, 1.0f, 5);
   options.hidden = {32, 32};
@@ -58,12 +73,9 @@ TEST(SgdMutation, RaisesMeanQ1AndLeavesTheCriticUnchanged) {
 }
 
 TEST(SgdMutation, SameStreamSameChild) {
-  Td3Options options = Td3Options::Td3(kObs, kAct, 1.0f, 6);
-  options.hidden = {16};
-  Td3 td3(options);
-  ReplayBuffer replay(500, kObs, kAct);
-  Rng fill(3);
-  FillRandom(replay, 500, fill);
+  SmallSetup setup(500);
+  Td3& td3 = setup.td3;
+  const ReplayBuffer& replay = setup.replay;
   SgdMutationOptions sgd;
   sgd.steps = 10;
   sgd.batch = 32;
@@ -77,12 +89,9 @@ TEST(SgdMutation, SameStreamSameChild) {
 // The two halves of each step on two threads (the learner's lanes) give the bits of running both on one, and a
 // different stream gives another child.
 TEST(SgdMutation, TwoLanesGiveTheSameChildAsOne) {
-  Td3Options options = Td3Options::Td3(kObs, kAct, 1.0f, 6);
-  options.hidden = {16};
-  Td3 td3(options);
-  ReplayBuffer replay(500, kObs, kAct);
-  Rng fill(3);
-  FillRandom(replay, 500, fill);
+  SmallSetup setup(500);
+  Td3& td3 = setup.td3;
+  const ReplayBuffer& replay = setup.replay;
   SgdMutationOptions sgd;
   sgd.steps = 10;
   sgd.batch = 33;  // odd: unequal halves
@@ -100,12 +109,9 @@ TEST(SgdMutation, TwoLanesGiveTheSameChildAsOne) {
 // The async learner's path: states drawn at the request, the mutation later on its side thread while D moves on.
 // The child is the one SgdMutate would have made from D as it was, and later rows of D do not change it.
 TEST(SgdMutation, StatesDrawnBeforehandGiveTheSameChild) {
-  Td3Options options = Td3Options::Td3(kObs, kAct, 1.0f, 6);
-  options.hidden = {16};
-  Td3 td3(options);
-  ReplayBuffer replay(400, kObs, kAct);
-  Rng fill(3);
-  FillRandom(replay, 300, fill);
+  SmallSetup setup(300, 400);
+  Td3& td3 = setup.td3;
+  ReplayBuffer& replay = setup.replay;
   SgdMutationOptions sgd;
   sgd.steps = 7;
   sgd.batch = 33;
@@ -114,7 +120,8 @@ TEST(SgdMutation, StatesDrawnBeforehandGiveTheSameChild) {
   SgdMutate(td3.actor_shape(), td3.critic_shape(), td3.critic(0), replay, sgd, r1, &direct);
   const std::vector<float> states = SampleSgdStates(replay, sgd, r2);
   ASSERT_EQ(states.size(), static_cast<size_t>(7 * 33 * kObs));
-  FillRandom(replay, 400, fill);  // D changes (and wraps) before the mutation runs
+  Rng more(9);
+  FillRandom(replay, 400, more);  // D changes (and wraps) before the mutation runs
   SgdMutateOnStates(td3.actor_shape(), td3.critic_shape(), td3.critic(0), states, sgd, &later);
   EXPECT_EQ(direct, later);
   EXPECT_EQ(r1.Below(1u << 30), r2.Below(1u << 30));  // the same draws were taken from the stream

@@ -1,13 +1,18 @@
 // SideThread (learner/side_thread.h): the async learner's thread beside the updates.
 #include "learner/side_thread.h"
 
+#include <sched.h>
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#include "learner/cpu_affinity.h"
 
 namespace lcerl::learner {
 namespace {
@@ -65,6 +70,28 @@ TEST(SideThread, DestructionRunsQueuedJobs) {
     });
   }
   EXPECT_EQ(ran.load(), 8);
+}
+
+// Placement: CPU lists start at the caller's CPU and wrap; a pinned side thread runs where it was put.
+TEST(CpuAffinity, CpusFromCurrentStartAtTheCallersCpuAndThePinnedSideThreadStaysPut) {
+  const std::vector<int> allowed = AllowedCpus();
+  ASSERT_FALSE(allowed.empty());
+  ASSERT_TRUE(PinThread(pthread_self(), {allowed.back()}));
+  // Pinned to one CPU, this thread is allowed only that one now: ask for the original list's order from there.
+  const std::vector<int> one = CpusFromCurrent(3);
+  EXPECT_EQ(one, std::vector<int>{allowed.back()});
+  ASSERT_TRUE(PinThread(pthread_self(), allowed));
+  const std::vector<int> two = CpusFromCurrent(2);  // from wherever this thread runs now, then the next allowed
+  ASSERT_EQ(two.size(), std::min<size_t>(2, allowed.size()));
+  const size_t at = std::find(allowed.begin(), allowed.end(), two[0]) - allowed.begin();
+  ASSERT_LT(at, allowed.size());
+  if (two.size() == 2) EXPECT_EQ(two[1], allowed[(at + 1) % allowed.size()]);
+  SideThread side(1);
+  ASSERT_TRUE(side.PinTo({allowed.front()}));
+  std::atomic<int> ran_on{-1};
+  side.Post([&] { ran_on = sched_getcpu(); });
+  side.Drain();
+  EXPECT_EQ(ran_on.load(), allowed.front());
 }
 
 }  // namespace
