@@ -2,8 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <sched.h>
-
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -287,7 +285,6 @@ Status LearnerService::Impl::Run() {
       part, dds::TopicId::kTransitions, run, [this](const msg::TransitionBatch& m) { OnTransitions(m); });
   if (!transitions.ok()) return transitions.status();
   transitions_ = std::move(*transitions);
-  // At most one generation's SGD children and an evaluation or two wait; a fuller queue holds the updates back.
   PlaceThreads(allowed_cpus);
   PublishActor();  // version 0: the initial actor, for late joiners and monitors
   spdlog::info("learner ready: {} (obs {}, act {}), budget {} counted steps", config_.task().name(),
@@ -349,6 +346,7 @@ void LearnerService::Impl::PlaceThreads(const std::vector<int>& allowed_cpus) {
     if (!PinThread(pthread_self(), update_cpus)) update_cpus.clear();
   }
   if (!async_ || !UseSideThread(config_, allowed_cpus.size())) return;
+  // At most one generation's SGD children and an evaluation or two wait; a fuller queue holds the updates back.
   side_ = std::make_unique<SideThread>(static_cast<size_t>(config_.lcerl().population_size()) + 4);
   std::vector<int> others;
   for (int cpu : allowed_cpus) {

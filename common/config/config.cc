@@ -285,6 +285,8 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   check.Positive(c.service().tasks_per_worker(), "service.tasks_per_worker");
   check.InRange(c.service().transition_batch(), 1, 4096, "service.transition_batch");
   check.Positive(c.service().worker_lease_seconds(), "service.worker_lease_seconds");
+  check.Require(c.service().worker_idle_exit_seconds() >= 0, "service.worker_idle_exit_seconds",
+                "must be >= 0 (0 = wait for a coordinator however long)");
 
   // Fast DDS maps the domain id into UDP ports: 7400 + 250 * domain must stay below 65536.
   check.InRange(c.dds().domain(), 0, 232, "dds.domain");
