@@ -388,6 +388,7 @@ void LearnerService::Impl::Measure(int64_t label, msg::LearnerReport* report) {
 }
 
 void LearnerService::Impl::TakeSideEvals(msg::LearnerReport* report) {
+  if (!side_) return;  // called after every async step: no lock without a side thread
   std::lock_guard<std::mutex> lock(mu_);
   for (const EvalRow& row : side_evals_) {
     report->eval_steps().push_back(static_cast<uint64_t>(row.label));

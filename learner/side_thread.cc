@@ -1,6 +1,5 @@
 #include "learner/side_thread.h"
 
-#include <chrono>
 #include <utility>
 
 #include "learner/cpu_affinity.h"
@@ -32,11 +31,6 @@ void SideThread::Drain() {
 
 bool SideThread::PinTo(const std::vector<int>& cpus) { return PinThread(thread_.native_handle(), cpus); }
 
-double SideThread::busy_seconds() const {
-  std::lock_guard<std::mutex> lock(mu_);
-  return busy_seconds_;
-}
-
 void SideThread::Loop() {
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
@@ -47,11 +41,8 @@ void SideThread::Loop() {
     running_job_ = true;
     changed_.notify_all();  // a slot is free for Post()
     lock.unlock();
-    const auto start = std::chrono::steady_clock::now();
     job();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     lock.lock();
-    busy_seconds_ += seconds;
     running_job_ = false;
     changed_.notify_all();
   }

@@ -24,8 +24,6 @@ class SideThread {
   void Post(std::function<void()> job);
   // Returns once every job posted before the call has finished.
   void Drain();
-  // Wall seconds spent inside jobs so far (read after Drain() for a settled figure).
-  double busy_seconds() const;
   // Restricts the thread to cpus (learner/cpu_affinity.h: e.g. the CPUs the TD3 lanes do not use).
   bool PinTo(const std::vector<int>& cpus);
 
@@ -33,11 +31,10 @@ class SideThread {
   void Loop();
 
   const size_t max_queued_;
-  mutable std::mutex mu_;
+  std::mutex mu_;
   std::condition_variable changed_;
   std::deque<std::function<void()>> queue_;
   bool running_job_ = false, stop_ = false;
-  double busy_seconds_ = 0;
   std::thread thread_;  // last: started once the members above exist
 };
 

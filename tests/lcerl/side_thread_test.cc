@@ -32,7 +32,6 @@ TEST(SideThread, RunsJobsInPostedOrderAndDrainWaitsForAll) {
   std::lock_guard<std::mutex> lock(mu);
   ASSERT_EQ(done.size(), 20u);
   for (int i = 0; i < 20; ++i) EXPECT_EQ(done[i], i);
-  EXPECT_GT(side.busy_seconds(), 20 * 150e-6);
 }
 
 // Post blocks while max_queued jobs wait: the caller is held back instead of the queue growing.
