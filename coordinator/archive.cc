@@ -44,4 +44,14 @@ const ArchiveEntry* Archive::Find(int64_t id) const {
   return nullptr;
 }
 
+bool Archive::AddEvaluation(int64_t id, double episode_return) {
+  for (ArchiveEntry& e : entries_) {
+    if (e.id != id) continue;
+    e.fitness += (episode_return - e.fitness) / (e.evaluations + 1);
+    ++e.evaluations;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace lcerl::coordinator

@@ -533,6 +533,9 @@ Status CoordinatorService::Impl::Run() {
   if (config_.algorithm() != config::LCERL) return Status::InvalidArgument("the service runs LCERL configs only");
   if (config_.budget().counting() != config::PAPER_LITERAL)
     return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
+  if (config_.lcerl().elite_exploration_noise() != 0 || config_.lcerl().archive_reevaluation())
+    return Status::InvalidArgument("lcerl.elite_exploration_noise and lcerl.archive_reevaluation run under the "
+                                   "reference runner only (--runner reference)");
   async_ = config_.service().mode() == config::ASYNC;
   budget_ = config_.budget().counted_steps();
   kill_at_step_ = TestHookStep("LCERL_TEST_COORDINATOR_KILL_AT_STEP");
@@ -1154,7 +1157,8 @@ Status CoordinatorService::Impl::Resume() {
   for (auto it = sequences.rbegin(); it != sequences.rend(); ++it) {
     const std::string path = io::CheckpointPath(dir, "coordinator", *it);
     CoordinatorState state;
-    if (auto read = io::ReadCheckpointState(path, "coordinator", *it, config_text, &state); !read.ok()) {
+    if (auto read = io::ReadCheckpointState(path, "coordinator", *it, config_text, &state,
+                                              config::NormalizeDefiningConfigText); !read.ok()) {
       spdlog::error("{}; trying the previous checkpoint", read.status().ToString());
       continue;
     }

@@ -28,6 +28,12 @@ class StepAccounting {
     if (Counts(kind)) counted_steps_ += steps;
   }
 
+  // A checkpoint's counts, back.
+  void Restore(int64_t counted_steps, int64_t total_env_steps) {
+    counted_steps_ = counted_steps;
+    total_env_steps_ = total_env_steps;
+  }
+
   config::StepCounting mode() const { return mode_; }
   int64_t counted_steps() const { return counted_steps_; }      // j
   int64_t total_env_steps() const { return total_env_steps_; }  // every env step of training, counted or not

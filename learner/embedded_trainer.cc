@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "common/config/config.h"
 #include "common/io/checkpoint_file.h"
 #include "common/io/eval_scalars.h"
 #include "common/io/metrics_writer.h"
@@ -99,7 +100,8 @@ Status LoadNewestCheckpoint(const std::string& dir, const std::string& config_te
   for (auto it = sequences.rbegin(); it != sequences.rend(); ++it) {
     const std::string path = io::CheckpointPath(dir, kRole, *it);
     EmbeddedTrainerState state;
-    auto contents = io::ReadCheckpointState(path, kRole, *it, config_text, &state);
+    auto contents = io::ReadCheckpointState(path, kRole, *it, config_text, &state,
+                                            config::NormalizeDefiningConfigText);
     Status s = contents.status();
     if (s.ok()) s = td3->RestoreFrom(state.td3()).WithContext(path);
     if (s.ok()) s = buffer->RestoreFrom(state.replay(), *contents).WithContext(path);
@@ -257,8 +259,12 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
       last_episode_return = episode_return;
       episode_return = 0;
       ++episodes;
-      if (progress.next_checkpoint > 0 && counted >= progress.next_checkpoint && counted < options.total_steps) {
-        progress.next_checkpoint = (counted / options.checkpoint_interval + 1) * options.checkpoint_interval;
+      const bool stopping = options.stop != nullptr && options.stop->load() && counted < options.total_steps;
+      const bool periodic =
+          progress.next_checkpoint > 0 && counted >= progress.next_checkpoint && counted < options.total_steps;
+      if (stopping || periodic) {
+        if (periodic)
+          progress.next_checkpoint = (counted / options.checkpoint_interval + 1) * options.checkpoint_interval;
         progress.counted = counted;
         progress.episodes = episodes;
         progress.last_episode_return = last_episode_return;
@@ -269,6 +275,12 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
                                         reset_rng, random_action_rng, exploration_rng, progress);
         if (s.ok()) spdlog::info("checkpoint {} at step {}", checkpoint_sequence, counted);
         else spdlog::error("checkpoint {} not taken: {}", checkpoint_sequence, s.ToString());
+        if (stopping) {
+          std::fclose(curve);
+          if (!s.ok()) return Status::Cancelled("stopped at step " + std::to_string(counted) + " without a checkpoint");
+          return Status::Cancelled("stopped at step " + std::to_string(counted) + "; checkpoint " +
+                                   std::to_string(checkpoint_sequence) + " continues it (lcerl train --resume)");
+        }
       }
       train_env.Reset(reset_rng, obs.data());
       for (int i = 0; i < obs_dim; ++i) obs_f[i] = static_cast<float>(obs[i]);

@@ -14,6 +14,7 @@
 // Every random draw follows from seed. Thread safety: TrainEmbedded may run concurrently on different out_dirs.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -50,6 +51,9 @@ struct TrainerOptions {
   int64_t checkpoint_interval = 0;   // counted steps between checkpoints; 0 = none
   bool resume = false;               // continue from out_dir/checkpoints (NotFound if none reads)
   std::string config_text;           // bound into checkpoints: a resume under another config is refused
+  // Set (by a signal handler, say) to stop: at the end of the current episode a checkpoint is taken and
+  // TrainEmbedded returns Cancelled; a resume continues as if nothing had happened.
+  const std::atomic<bool>* stop = nullptr;
 
   // Network and update hyperparameters. obs_dim, act_dim, max_action and seed are filled from the task and
   // `seed`; for kDdpg num_critics, policy_noise, noise_clip and policy_delay are overridden (Td3Options::Ddpg).
@@ -65,7 +69,8 @@ struct TrainerResult {
 };
 
 // InvalidArgument for inconsistent options (e.g. non-positive intervals, asymmetric action bounds), the env
-// registry's errors for the task, IOError if out_dir cannot be written. result may be null.
+// registry's errors for the task, IOError if out_dir cannot be written, Cancelled after *stop (checkpoint taken).
+// result may be null.
 Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, TrainerResult* result = nullptr);
 
 }  // namespace lcerl::learner

@@ -727,7 +727,8 @@ Status LearnerService::Impl::SaveCheckpoint(uint64_t sequence, uint64_t next_com
 Status LearnerService::Impl::LoadCheckpoint(uint64_t sequence, uint64_t command_id) {
   const std::string path = io::CheckpointPath(CheckpointDir(), "learner", sequence);
   LearnerServiceState state;
-  auto contents = io::ReadCheckpointState(path, "learner", sequence, config::DefiningConfigText(config_), &state);
+  auto contents = io::ReadCheckpointState(path, "learner", sequence, config::DefiningConfigText(config_), &state,
+                                           config::NormalizeDefiningConfigText);
   if (!contents.ok()) return contents.status();
   if (state.next_command_id() != command_id)
     return Status::InvalidArgument(path + ": taken before command " + std::to_string(state.next_command_id()) +

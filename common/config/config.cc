@@ -276,6 +276,8 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   check.Positive(l.sgd_batch(), "lcerl.sgd_batch");
   check.Positive(l.fitness_episodes(), "lcerl.fitness_episodes");
   check.Positive(l.final_eval_episodes(), "lcerl.final_eval_episodes");
+  check.Require(std::isfinite(l.elite_exploration_noise()) && l.elite_exploration_noise() >= 0,
+                "lcerl.elite_exploration_noise", "must be >= 0 (0 = noise-free elites)");
 
   check.Positive(c.budget().counted_steps(), "budget.counted_steps");
   check.Positive(c.eval().interval_steps(), "eval.interval_steps");
@@ -330,6 +332,12 @@ std::string DefiningConfigText(const RunConfig& config) {
   *defining.mutable_budget() = config.budget();
   *defining.mutable_eval() = config.eval();
   return EffectiveConfigText(defining);
+}
+
+std::string NormalizeDefiningConfigText(const std::string& text) {
+  RunConfig parsed;
+  if (!google::protobuf::TextFormat::ParseFromString(text, &parsed)) return text;
+  return DefiningConfigText(parsed);
 }
 
 std::string EffectiveRunId(const RunConfig& config) {

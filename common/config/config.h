@@ -35,6 +35,10 @@ std::string EffectiveRunId(const RunConfig& config);
 // The effective text of just those defining fields: what a checkpoint is bound to (a resume with another seed,
 // task or budget is refused, one with other workers or another domain is not).
 std::string DefiningConfigText(const RunConfig& config);
+// DefiningConfigText of a config written as text by an earlier build (a checkpoint's header), read with today's
+// schema: fields added since then take their defaults, so a checkpoint stays resumable across a schema that only
+// grew. Text that does not parse comes back unchanged (and then matches nothing).
+std::string NormalizeDefiningConfigText(const std::string& text);
 
 // Text format of the config with every default filled in (what `lcerl config print` shows, config.pbtxt of a run).
 std::string EffectiveConfigText(const RunConfig& config);

@@ -119,10 +119,12 @@ StatusOr<CheckpointContents> ReadCheckpointFile(const std::string& path, const s
 }
 
 StatusOr<CheckpointContents> ReadCheckpointState(const std::string& path, const std::string& role, uint64_t sequence,
-                                                 const std::string& config_text, google::protobuf::MessageLite* state) {
+                                                 const std::string& config_text, google::protobuf::MessageLite* state,
+                                                 const std::function<std::string(const std::string&)>& normalize) {
   auto contents = ReadCheckpointFile(path, role, sequence);
   if (!contents.ok()) return contents.status();
-  if (contents->header.config_text() != config_text)
+  const std::string& saved = contents->header.config_text();
+  if (saved != config_text && (!normalize || normalize(saved) != config_text))
     return Status::InvalidArgument(path + ": a checkpoint of another run config (seed, task, budget, ...)");
   if (!state->ParseFromString(contents->state)) return Status::Corruption(path + ": " + role + " state does not parse");
   return contents;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,9 +46,12 @@ StatusOr<CheckpointContents> ReadCheckpointFile(const std::string& path, const s
                                                 uint64_t expected_sequence);
 
 // ReadCheckpointFile, then the header's config against config_text (InvalidArgument: "a checkpoint of another run
-// config") and record 1 parsed into *state (Corruption): what a resume reads.
-StatusOr<CheckpointContents> ReadCheckpointState(const std::string& path, const std::string& role, uint64_t sequence,
-                                                 const std::string& config_text, google::protobuf::MessageLite* state);
+// config") and record 1 parsed into *state (Corruption): what a resume reads. normalize, if given, maps the
+// header's text before the comparison (config::NormalizeDefiningConfigText: a config text of an earlier schema).
+StatusOr<CheckpointContents> ReadCheckpointState(
+    const std::string& path, const std::string& role, uint64_t sequence, const std::string& config_text,
+    google::protobuf::MessageLite* state,
+    const std::function<std::string(const std::string&)>& normalize = nullptr);
 
 // <dir>/<role>-<sequence>.ckpt
 std::string CheckpointPath(const std::string& dir, const std::string& role, uint64_t sequence);

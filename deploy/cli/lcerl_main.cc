@@ -1,7 +1,9 @@
 // lcerl: the front command. train | config print | eval (docs/cli.md).
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 
@@ -10,6 +12,7 @@
 #include "common/config/config.h"
 #include "common/config/config_flags.h"
 #include "common/env/registry.h"
+#include "common/io/checkpoint_file.h"
 #include "common/nn/actor_file.h"
 #include "common/nn/malloc_tuning.h"
 #include "common/nn/mlp.h"
@@ -18,6 +21,7 @@
 #include "deploy/cli/eval_command.h"
 #include "deploy/cli/launcher.h"
 #include "deploy/cli/report.h"
+#include "deploy/cli/sweep.h"
 #include "deploy/cli/memg_eval_command.h"
 #include "deploy/reference/reference_runner.h"
 #include "learner/evaluation.h"
@@ -26,6 +30,10 @@ namespace lcerl {
 namespace {
 
 using config::ConfigFlags;
+
+// Set by SIGINT/SIGTERM during an in-process (reference) run: it checkpoints and stops.
+std::atomic<bool> g_stop_requested{false};
+extern "C" void OnStopSignal(int) { g_stop_requested.store(true); }
 
 int ConfigPrint(int argc, char** argv) {
   ConfigFlags cf;
@@ -77,8 +85,9 @@ int Train(int argc, char** argv) {
               "Writes config.pbtxt, curve.csv, generations.jsonl, final_actor.pb (and for LCERL output.json,\n"
               "best_archive_actor.pb), metrics/, logs/, launches.jsonl and checkpoints/ into --out (default:\n"
               "output_dir of the config); refuses a directory that holds a run unless --overwrite. --resume DIR\n"
-              "continues a lockstep service run or a TD3/DDPG run from its newest checkpoint. Ctrl-C: a lockstep\n"
-              "run takes a checkpoint first (Ctrl-C again stops at once); exit 130.");
+              "continues a lockstep service run or a reference-runner run (LCERL, TD3, DDPG) from its newest\n"
+              "checkpoint (the runner that made it, found from its checkpoints). Ctrl-C or SIGTERM: a lockstep\n"
+              "or reference run takes a checkpoint first (service: Ctrl-C again stops at once); exit 130.");
   cf.AddTo(p);
   AddCommonFlags(p, &common);
   p.AddString("out", &out_dir, "output directory");
@@ -118,16 +127,18 @@ int Train(int argc, char** argv) {
                                          out_dir + " holds a run: --resume " + out_dir + " to continue it, --overwrite "
                                          "to start it afresh, or --out another directory"));
   const bool lcerl = config->algorithm() == config::LCERL;
-  if (runner.empty()) runner = lcerl ? "service" : "reference";
+  // A resume continues under the runner whose checkpoints the run directory holds.
+  const bool reference_checkpoints = !resume.empty() && !io::ListCheckpoints(out_dir + "/checkpoints", "reference").empty();
+  if (runner.empty()) runner = lcerl && !reference_checkpoints ? "service" : "reference";
+  if (runner == "service" && (config->lcerl().elite_exploration_noise() != 0 || config->lcerl().archive_reevaluation()))
+    return UsageError("lcerl train", Status::InvalidArgument(
+                                         "lcerl.elite_exploration_noise and lcerl.archive_reevaluation run under the "
+                                         "reference runner only (--runner reference)"));
   if (runner == "service" && !lcerl)
     return UsageError("lcerl train", Status::InvalidArgument("--runner service runs LCERL configs; " +
                                                              config::Algorithm_Name(config->algorithm()) +
                                                              " runs in the embedded trainer (--runner reference)"));
 
-  if (!resume.empty() && lcerl && runner != "service")
-    return UsageError("lcerl train", Status::InvalidArgument(
-                                         "--resume: LCERL runs resume under the service runner (lockstep); the "
-                                         "sequential reference runner takes no checkpoints"));
 
   std::error_code ec;
   if (overwrite)  // what a resume would read, or a new run would append to
@@ -163,8 +174,11 @@ int Train(int argc, char** argv) {
     }
   } else {
     nn::TuneMallocForTraining();
-    if (Status s = reference::RunReference(*config, out_dir, !resume.empty()); !s.ok())
-      return spdlog::error("{}", s.ToString()), 1;
+    std::signal(SIGINT, OnStopSignal);
+    std::signal(SIGTERM, OnStopSignal);
+    const Status s = reference::RunReference(*config, out_dir, !resume.empty(), &g_stop_requested);
+    if (s.code() == Status::Code::kCancelled) return spdlog::warn("interrupted: {}", s.message()), 130;
+    if (!s.ok()) return spdlog::error("{}", s.ToString()), 1;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   spdlog::info("done in {:.0f} s; learning curve in {}/curve.csv", seconds, out_dir);
@@ -179,7 +193,10 @@ int Main(int argc, char** argv) {
       "                  [--record-states FILE.csv]\n"
       "       lcerl eval --actor FILE|--baseline rule --task MEMG-v0 --split test [--config RUN/config.pbtxt]\n"
       "                  [--out DIR]\n"
-      "       lcerl report DIR... [--out DIR]\n"
+      "       lcerl sweep --config FILE [--set a.b=V ...] [--grid a.b=V1,V2 ...] [--arm NAME:FILE[:a.b=V;...] ...]\n"
+      "                   --seeds A-B --out DIR [--jobs N] [--baseline ARM] [--verbose]\n"
+      "       lcerl sweep --resume DIR [--jobs N] [--verbose]\n"
+      "       lcerl report DIR... [--out DIR] [--baseline ARM]\n"
       "LCERL (late-start clustering evolutionary RL) and its TD3/DDPG baselines. --help on each command.\n";
   if (argc < 2) return std::fprintf(stderr, "%s", usage), 2;
   const std::string command = argv[1];
@@ -187,6 +204,7 @@ int Main(int argc, char** argv) {
   if (command == "train") return Train(argc, argv);
   if (command == "eval") return RunEvalCommand(argc, argv);
   if (command == "report") return RunReportCommand(argc, argv);
+  if (command == "sweep") return RunSweepCommand(argc, argv);
   if (command == "config" && argc >= 3 && std::string(argv[2]) == "print") return ConfigPrint(argc, argv);
   std::fprintf(stderr, "lcerl: unknown command '%s'\n%s", command.c_str(), usage);
   return 2;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -20,6 +21,9 @@
 #include "common/io/svg_chart.h"
 #include "common/util/args.h"
 #include "deploy/cli/rank_sum.h"
+#include "deploy/cli/statistics.h"
+#include "deploy/cli/sweep_plan.pb.h"
+#include <google/protobuf/text_format.h>
 
 namespace lcerl {
 namespace {
@@ -48,9 +52,11 @@ struct GenerationRow {
 struct Run {
   std::string dir;
   std::string task;
-  std::string algorithm;  // with ablations, e.g. "LCERL (no late start)"
+  std::string algorithm;  // with ablations, e.g. "LCERL (no late start)"; a sweep's arm name
+  int order = 0;          // a sweep's arm index (the plan's order in tables); 0 otherwise"
   std::string counting;   // PAPER_LITERAL | EVERY_STEP: results of the two are not comparable
   uint64_t seed = 0;
+  int64_t budget = 0;           // budget.counted_steps
   std::vector<CurveRow> curve;  // at least one row
   std::vector<GenerationRow> generations;  // LCERL's generations.jsonl; empty for TD3/DDPG or without the file
 };
@@ -220,6 +226,7 @@ StatusOr<Run> LoadRun(const std::string& dir) {
   run.algorithm = AlgorithmLabel(config);
   run.counting = config::StepCounting_Name(config.budget().counting());
   run.seed = config.seed();
+  run.budget = config.budget().counted_steps();
   run.curve = std::move(*curve);
   const std::string generations_path = dir + "/generations.jsonl";
   if (fs::exists(generations_path)) {
@@ -248,20 +255,8 @@ StatusOr<std::vector<std::string>> FindRunDirs(const std::string& arg) {
   return dirs;
 }
 
-double Mean(const std::vector<double>& v) {
-  double sum = 0;
-  for (double x : v) sum += x;
-  return v.empty() ? NAN : sum / v.size();
-}
-
-// Sample standard deviation (n - 1): seeds are a sample of the algorithm's possible runs.
-double SampleStd(const std::vector<double>& v) {
-  if (v.size() < 2) return NAN;
-  const double m = Mean(v);
-  double ss = 0;
-  for (double x : v) ss += (x - m) * (x - m);
-  return std::sqrt(ss / (v.size() - 1));
-}
+using stats::Mean;
+using stats::SampleStd;
 
 std::string Format(const char* format, double v) {
   char buf[64];
@@ -375,8 +370,167 @@ struct FitnessChartLink {
   std::string caption, file;
 };
 
-std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count,
-                           const std::map<std::string, std::string>& charts,
+// The statistics of one group (task, arm) over its seeds.
+struct GroupStats {
+  const Group* group = nullptr;
+  std::vector<double> finals;     // per seed, in the group's order: the better of RL actor and best archive actor
+  std::vector<double> rl_finals;  // per seed: the RL actor alone
+  std::vector<uint64_t> seeds;
+  double iqm = NAN;
+  stats::Interval iqm_ci{NAN, NAN};
+  double rl_iqm = NAN;
+  double collapses = NAN;         // mean over seeds of the RL actor's collapse count
+  double auc = NAN;               // mean over seeds of the mean return over all evaluations
+  double total_env_steps = NAN, wall_seconds = NAN;  // means over seeds at the last row
+  std::optional<RankSumResult> vs_baseline;  // final returns against the baseline arm's, same task
+  std::string baseline;
+};
+
+std::vector<GroupStats> ComputeStatistics(const std::vector<Group>& groups, const ReportOptions& options) {
+  std::vector<GroupStats> out;
+  for (const Group& g : groups) {
+    GroupStats st;
+    st.group = &g;
+    std::vector<double> collapses, aucs;
+    for (const Run* r : g.runs) {
+      st.finals.push_back(r->curve.back().best());
+      st.rl_finals.push_back(r->curve.back().rl_return);
+      st.seeds.push_back(r->seed);
+      std::vector<int64_t> steps;
+      std::vector<double> rl, best;
+      for (const CurveRow& row : r->curve) {
+        steps.push_back(row.counted_steps);
+        rl.push_back(row.rl_return);
+        best.push_back(row.best());
+      }
+      const int64_t from = static_cast<int64_t>(std::llround(options.collapse_from_fraction * r->budget));
+      collapses.push_back(stats::CollapseCount(steps, rl, from));
+      aucs.push_back(stats::AreaUnderCurve(best));
+    }
+    st.iqm = stats::InterquartileMean(st.finals);
+    st.iqm_ci = stats::IqmBootstrapCi({st.finals}, options.bootstrap_replicates, 0.95, options.bootstrap_seed);
+    st.rl_iqm = stats::InterquartileMean(st.rl_finals);
+    st.collapses = Mean(collapses);
+    st.auc = Mean(aucs);
+    st.total_env_steps = Mean(FinalValues(g, [](const CurveRow& r) { return double(r.total_env_steps); }));
+    st.wall_seconds = Mean(FinalValues(g, [](const CurveRow& r) { return r.wall_seconds; }));
+    out.push_back(std::move(st));
+  }
+  // Each group against its task's baseline: the named arm, else (a sweep without one, or none named) the task's
+  // first group.
+  for (GroupStats& st : out) {
+    const GroupStats* base = nullptr;
+    for (const GroupStats& other : out) {
+      if (other.group->task != st.group->task) continue;
+      if (options.baseline.empty() ? base == nullptr : other.group->algorithm == options.baseline) base = &other;
+    }
+    if (base == nullptr || base == &st) continue;
+    st.baseline = base->group->algorithm;
+    auto test = RankSumTest(st.finals, base->finals);
+    if (test.ok()) st.vs_baseline = *test;
+  }
+  return out;
+}
+
+std::string JoinFinals(const GroupStats& st, const char* separator) {
+  std::string text;
+  for (size_t i = 0; i < st.finals.size(); ++i)
+    text += (i ? separator : "") + Format("%.1f", st.finals[i]);
+  return text;
+}
+
+std::string StatisticsMarkdown(const std::vector<GroupStats>& statistics, const ReportOptions& options) {
+  std::string md = "\n## Statistics over seeds\n\n";
+  md += "Final return as above (the last row's better of RL actor and best archive actor; TD3/DDPG: the RL actor). "
+        "IQM: interquartile mean (mean of the middle half of the seeds, floor(n/4) cut from each end), with a 95 % "
+        "percentile bootstrap CI (" + std::to_string(options.bootstrap_replicates) + " resamples of the seeds, "
+        "seed " + std::to_string(options.bootstrap_seed) + "; Agarwal et al. 2021). p: two-sided Wilcoxon rank-sum "
+        "test of the final returns against the baseline arm. Collapses: evaluations of the RL actor from " +
+        Format("%.0f", 100 * options.collapse_from_fraction) + " % of the budget on that fell below half of the best "
+        "evaluation before them, mean over seeds. AUC: mean return over all evaluations (the curve's average "
+        "height), mean over seeds. Wall time: mean over seeds, minutes.\n\n";
+  md += "| task | arm | seeds | final mean ± std | median | IQM [95 % CI] | per-seed finals | vs baseline: p | RL actor "
+        "final IQM | collapses | AUC | total env steps | wall time (min) |\n";
+  md += "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const GroupStats& st : statistics) {
+    const Group& g = *st.group;
+    std::string p = "(baseline)";
+    if (st.vs_baseline) p = Format("%.3g", st.vs_baseline->p_value) + " vs " + st.baseline;
+    else if (!st.baseline.empty()) p = "n/a";
+    md += "| " + g.task + " | " + g.algorithm + " | " + std::to_string(g.runs.size()) + " | " + MeanStd(st.finals) +
+          " | " + Format("%.1f", stats::Median(st.finals)) + " | " + Format("%.1f", st.iqm) + " [" +
+          Format("%.1f", st.iqm_ci.low) + ", " + Format("%.1f", st.iqm_ci.high) + "] | " + JoinFinals(st, " / ") +
+          " | " + p + " | " + Format("%.1f", st.rl_iqm) + " | " + Format("%.1f", st.collapses) + " | " +
+          Format("%.1f", st.auc) + " | " + Format("%.0f", st.total_env_steps) + " | " +
+          Format("%.1f", st.wall_seconds / 60) + " |\n";
+  }
+  return md;
+}
+
+// summary.csv: one row per task and arm; the columns of the statistics table, numbers in full.
+std::string SummaryCsv(const std::vector<GroupStats>& statistics) {
+  std::string csv =
+      "task,arm,counting,seeds,final_mean,final_std,final_median,final_iqm,final_iqm_ci_low,final_iqm_ci_high,"
+      "finals,baseline,p_vs_baseline,rl_final_mean,rl_final_iqm,collapses_mean,auc_mean,total_env_steps_mean,"
+      "wall_seconds_mean\n";
+  auto num = [](double v) { return std::isfinite(v) ? Format("%.17g", v) : std::string(); };
+  for (const GroupStats& st : statistics) {
+    const Group& g = *st.group;
+    std::string finals;
+    for (size_t i = 0; i < st.finals.size(); ++i) finals += (i ? ";" : "") + Format("%.17g", st.finals[i]);
+    csv += g.task + "," + g.algorithm + "," + g.counting + "," + std::to_string(g.runs.size()) + "," +
+           num(Mean(st.finals)) + "," + num(SampleStd(st.finals)) + "," + num(stats::Median(st.finals)) + "," +
+           num(st.iqm) + "," + num(st.iqm_ci.low) + "," + num(st.iqm_ci.high) + "," + finals + "," + st.baseline +
+           "," + (st.vs_baseline ? num(st.vs_baseline->p_value) : "") + "," + num(Mean(st.rl_finals)) + "," +
+           num(st.rl_iqm) + "," + num(st.collapses) + "," + num(st.auc) + "," + num(st.total_env_steps) + "," +
+           num(st.wall_seconds) + "\n";
+  }
+  return csv;
+}
+
+std::string HtmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
+}
+
+// report.html: the statistics table and the charts, for a browser.
+std::string HtmlReport(const std::vector<GroupStats>& statistics, const std::map<std::string, std::string>& charts) {
+  std::string html =
+      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>lcerl report</title><style>"
+      "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
+      "padding:4px 8px;text-align:right}td:nth-child(-n+2),th{text-align:left}</style></head><body>\n"
+      "<h1>Results</h1>\n<p>See report.md for what each column means.</p>\n<table>\n<tr><th>task</th><th>arm</th>"
+      "<th>seeds</th><th>final mean ± std</th><th>median</th><th>IQM [95 % CI]</th><th>per-seed finals</th>"
+      "<th>p vs baseline</th><th>RL actor final IQM</th><th>collapses</th><th>AUC</th><th>total env steps</th>"
+      "<th>wall time (min)</th></tr>\n";
+  for (const GroupStats& st : statistics) {
+    const Group& g = *st.group;
+    html += "<tr><td>" + HtmlEscape(g.task) + "</td><td>" + HtmlEscape(g.algorithm) + "</td><td>" +
+            std::to_string(g.runs.size()) + "</td><td>" + MeanStd(st.finals) + "</td><td>" +
+            Format("%.1f", stats::Median(st.finals)) + "</td><td>" + Format("%.1f", st.iqm) + " [" +
+            Format("%.1f", st.iqm_ci.low) + ", " + Format("%.1f", st.iqm_ci.high) + "]</td><td>" +
+            JoinFinals(st, " / ") + "</td><td>" +
+            (st.vs_baseline ? Format("%.3g", st.vs_baseline->p_value) + " vs " + HtmlEscape(st.baseline)
+                            : std::string(st.baseline.empty() ? "(baseline)" : "n/a")) +
+            "</td><td>" + Format("%.1f", st.rl_iqm) + "</td><td>" + Format("%.1f", st.collapses) + "</td><td>" +
+            Format("%.1f", st.auc) + "</td><td>" + Format("%.0f", st.total_env_steps) + "</td><td>" +
+            Format("%.1f", st.wall_seconds / 60) + "</td></tr>\n";
+  }
+  html += "</table>\n";
+  for (const auto& [task, file] : charts)
+    html += "<h2>" + HtmlEscape(task) + "</h2>\n<img src=\"" + HtmlEscape(file) + "\" alt=\"" + HtmlEscape(task) + "\">\n";
+  return html + "</body></html>\n";
+}
+
+std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count, const ReportOptions& options,
+                           const std::vector<GroupStats>& statistics, const std::map<std::string, std::string>& charts,
                            const std::vector<FitnessChartLink>& fitness_charts) {
   std::string md = "# Results\n\n";
   md += std::to_string(run_count) + " runs in " + std::to_string(groups.size()) +
@@ -401,6 +555,7 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count,
           " | " + Format("%.0f", Mean(FinalValues(g, [](const CurveRow& r) { return r.wall_seconds; }))) + " |\n";
   }
 
+  md += StatisticsMarkdown(statistics, options);
   md += "\n## Wilcoxon rank-sum tests\n\n";
   md += "Two-sided Wilcoxon rank-sum (Mann-Whitney U) test of the final returns over seeds, per task and pair of "
         "algorithms (the paper's Table IV). W: rank sum of A in the pooled sample (ties get mid-ranks); U = W - "
@@ -411,6 +566,9 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count,
   for (size_t i = 0; i < groups.size(); ++i)
     for (size_t j = i + 1; j < groups.size(); ++j) {
       if (groups[i].task != groups[j].task) continue;
+      // With a baseline, every arm against it (not every pair).
+      if (!options.baseline.empty() && groups[i].algorithm != options.baseline && groups[j].algorithm != options.baseline)
+        continue;
       auto r = RankSumTest(FinalValues(groups[i], [](const CurveRow& c) { return c.best(); }),
                            FinalValues(groups[j], [](const CurveRow& c) { return c.best(); }));
       if (!r.ok()) continue;  // a non-finite final return; the table above shows it
@@ -437,46 +595,91 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count,
 }  // namespace
 
 int RunReportCommand(int argc, char** argv) {
-  std::string out_dir = "report";
+  ReportOptions options;
+  options.out_dir = "report";
+  int64_t replicates = options.bootstrap_replicates, bootstrap_seed = 0;
   ArgParser p(kProgram,
-              "Results across runs and seeds: report.md (final returns, Wilcoxon rank-sum tests between\n"
-              "algorithms), one SVG learning-curve chart per task and one fitness-per-generation SVG per LCERL\n"
-              "run (from its generations.jsonl), written into --out. Each DIR is a run directory (config.pbtxt,\n"
-              "curve.csv, optionally generations.jsonl) or a directory holding run directories.");
-  p.AddString("out", &out_dir, "output directory");
+              "Results across runs and seeds: report.md (final returns; per task and arm mean, std, median, IQM\n"
+              "with a 95 % bootstrap CI, per-seed finals, Wilcoxon rank-sum p against the baseline, collapse count,\n"
+              "area under the curve, env steps and wall time; rank-sum tests), summary.csv, report.html, one SVG\n"
+              "learning-curve chart per task and one fitness-per-generation SVG per LCERL run, written into --out.\n"
+              "Each DIR is a run directory (config.pbtxt, curve.csv, optionally generations.jsonl), a directory\n"
+              "holding run directories, or a sweep directory (`lcerl sweep`: its arms, in its order; unfinished\n"
+              "runs left out).");
+  p.AddString("out", &options.out_dir, "output directory");
+  p.AddString("baseline", &options.baseline, "the arm (or algorithm) every other is tested against");
+  p.AddInt("bootstrap-replicates", &replicates, "resamples for the IQM's confidence interval (default 10000)");
+  p.AddInt("bootstrap-seed", &bootstrap_seed, "seed of the bootstrap's resampling (default 0)");
+  p.AddDouble("collapse-from", &options.collapse_from_fraction,
+              "collapses are counted from this fraction of the budget on (default 0.2, the paper's late start)");
   std::string unused;  // declared for --help only: the directories are taken out of argv below
   p.AddPositional("DIR...", &unused, "run directories, or directories holding them", false);
   // ArgParser's positionals are fixed in number; the run directories are not, so they are taken out first.
+  const std::set<std::string> valued = {"--out", "--baseline", "--bootstrap-replicates", "--bootstrap-seed",
+                                        "--collapse-from"};
   std::vector<char*> flags = {argv[0], argv[1]};
-  std::vector<std::string> dir_args;
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("-", 0) == 0) {
       flags.push_back(argv[i]);
-      if (arg == "--out" && i + 1 < argc) flags.push_back(argv[++i]);
+      if (valued.count(arg) && i + 1 < argc) flags.push_back(argv[++i]);
     } else {
-      dir_args.push_back(arg);
+      options.dirs.push_back(arg);
     }
   }
   if (auto exit_code = ParseCommandLine(p, kProgram, static_cast<int>(flags.size()), flags.data(), 2)) return *exit_code;
-  if (dir_args.empty()) return UsageError(kProgram, Status::InvalidArgument("no run directory given"));
+  if (options.dirs.empty()) return UsageError(kProgram, Status::InvalidArgument("no run directory given"));
+  if (replicates < 1) return UsageError(kProgram, Status::InvalidArgument("--bootstrap-replicates must be >= 1"));
+  if (bootstrap_seed < 0) return UsageError(kProgram, Status::InvalidArgument("--bootstrap-seed must be >= 0"));
+  if (!(options.collapse_from_fraction >= 0 && options.collapse_from_fraction <= 1))
+    return UsageError(kProgram, Status::InvalidArgument("--collapse-from must be in [0, 1]"));
+  options.bootstrap_replicates = static_cast<int>(replicates);
+  options.bootstrap_seed = static_cast<uint64_t>(bootstrap_seed);
+  return RunReport(options);
+}
 
+int RunReport(const ReportOptions& options) {
+  const std::vector<std::string>& dir_args = options.dirs;
+  const std::string& out_dir = options.out_dir;
   std::vector<Run> runs;
   std::set<std::string> seen;
+  size_t unfinished = 0;
   for (const std::string& arg : dir_args) {
     auto dirs = FindRunDirs(arg);
     if (!dirs.ok()) return UsageError(kProgram, dirs.status());
+    // A sweep directory: its runs are labelled by arm, in the plan's order, and only finished ones count.
+    std::map<std::string, int> arm_order;
+    if (fs::exists(arg + "/sweep.pbtxt")) {
+      auto text = ReadFile(arg + "/sweep.pbtxt");
+      sweep::SweepPlan plan;
+      if (!text.ok() || !google::protobuf::TextFormat::ParseFromString(*text, &plan))
+        return UsageError(kProgram, Status::InvalidArgument(arg + "/sweep.pbtxt: does not parse"));
+      for (int k = 0; k < plan.arm_size(); ++k) arm_order[plan.arm(k).name()] = k + 1;
+    }
     for (const std::string& dir : *dirs) {
       if (!seen.insert(fs::weakly_canonical(dir).string()).second) continue;  // named twice
       auto run = LoadRun(dir);
       if (!run.ok()) return UsageError(kProgram, run.status());
+      if (!arm_order.empty()) {
+        const std::string arm = fs::path(dir).parent_path().filename().string();
+        auto it = arm_order.find(arm);
+        if (it == arm_order.end()) continue;  // not one of the sweep's runs
+        if (run->curve.back().counted_steps < run->budget) {
+          ++unfinished;
+          continue;
+        }
+        run->algorithm = arm;
+        run->order = it->second;
+      }
       runs.push_back(std::move(*run));
     }
   }
+  if (runs.empty()) return UsageError(kProgram, Status::NotFound("no finished run in " + dir_args.front()));
 
-  std::map<std::tuple<std::string, std::string, std::string>, Group> by_key;  // sorted: task, then algorithm
+  // Sorted: task, then a sweep's arm order, then algorithm.
+  std::map<std::tuple<std::string, int, std::string, std::string>, Group> by_key;
   for (const Run& r : runs) {
-    Group& g = by_key[{r.task, r.algorithm, r.counting}];
+    Group& g = by_key[{r.task, r.order, r.algorithm, r.counting}];
     g.task = r.task, g.algorithm = r.algorithm, g.counting = r.counting;
     for (const Run* other : g.runs)
       if (other->seed == r.seed)
@@ -526,10 +729,15 @@ int RunReportCommand(int argc, char** argv) {
           !s.ok())
         return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;
     }
-  const std::string md = MarkdownReport(groups, runs.size(), charts, fitness_charts);
-  if (Status s = WriteFile(out_dir + "/report.md", md); !s.ok())
-    return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;
-  std::printf("%s", md.c_str());
+  const std::vector<GroupStats> statistics = ComputeStatistics(groups, options);
+  std::string md = MarkdownReport(groups, runs.size(), options, statistics, charts, fitness_charts);
+  if (unfinished > 0)
+    md += "(" + std::to_string(unfinished) + " unfinished run(s) of the sweep left out.)\n";
+  for (auto [file, text] : {std::pair{"/report.md", md}, std::pair{"/summary.csv", SummaryCsv(statistics)},
+                            std::pair{"/report.html", HtmlReport(statistics, charts)}})
+    if (Status s = WriteFile(out_dir + file, text); !s.ok())
+      return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;
+  if (options.print_markdown) std::printf("%s", md.c_str());
   std::fprintf(stderr, "%s: %zu runs; wrote %s/report.md, %zu learning-curve and %zu fitness chart(s)\n", kProgram,
                runs.size(), out_dir.c_str(), charts.size(), fitness_charts.size());
   return 0;

@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,10 +17,13 @@
 
 #include "common/config/config.h"
 #include "common/env/registry.h"
+#include "common/io/checkpoint_file.h"
 #include "common/io/eval_scalars.h"
 #include "common/io/metrics_writer.h"
 #include "common/nn/actor_file.h"
 #include "common/rng/rng.h"
+#include "common/util/test_hooks.h"
+#include "deploy/reference/reference_state.pb.h"
 #include "coordinator/archive.h"
 #include "coordinator/generation_selection.h"
 #include "coordinator/late_start_gate.h"
@@ -27,6 +32,7 @@
 #include "coordinator/step_accounting.h"
 #include "learner/embedded_trainer.h"
 #include "learner/evaluation.h"
+#include "learner/learner_state.pb.h"
 #include "learner/rl_trainer.h"
 #include "learner/sgd_mutation.h"
 #include "learner/state_sampling.h"
@@ -43,6 +49,7 @@ using coordinator::EpisodeKind;
 using coordinator::Num;
 
 constexpr double kProgressSeconds = 5.0;
+constexpr char kRole[] = "reference";
 
 std::string FormatDuration(double seconds) {
   const int64_t s = static_cast<int64_t>(std::max(0.0, seconds));
@@ -75,12 +82,27 @@ struct Actor {
   std::vector<float> params;
 };
 
+void ActorToProto(int64_t id, double fitness, const std::vector<float>& params, int evaluations,
+                  ReferenceActor* proto) {
+  proto->set_id(id);
+  proto->set_fitness(fitness);
+  proto->mutable_params()->Assign(params.begin(), params.end());
+  proto->set_evaluations(evaluations);
+}
+
+Actor ActorFromProto(const ReferenceActor& proto) {
+  return {proto.id(), proto.fitness(), std::vector<float>(proto.params().begin(), proto.params().end())};
+}
+
 class ReferenceRun {
  public:
-  ReferenceRun(const config::RunConfig& config, const std::string& out_dir)
+  ReferenceRun(const config::RunConfig& config, const std::string& out_dir, bool resume,
+               const std::atomic<bool>* stop)
       : config_(config),
         lcerl_(config.lcerl()),
         out_dir_(out_dir),
+        resume_(resume),
+        stop_(stop),
         budget_(config.budget().counted_steps()),
         gate_(coordinator::LateStartGate::FromConfig(config)),
         steps_(config.budget().counting()) {}
@@ -89,6 +111,11 @@ class ReferenceRun {
 
  private:
   Status Setup();
+  // The run's whole state at the top of Algorithm 1's loop; the newest two files kept.
+  Status SaveCheckpoint();
+  // The newest checkpoint that reads and fits; sets *curve_bytes / *generations_bytes to where the files end.
+  Status RestoreNewestCheckpoint(uint64_t* curve_bytes, uint64_t* generations_bytes);
+  Status Restore(const ReferenceState& state, const io::CheckpointContents& contents);
   void RlEpisode();
   void Generation();
   // Called after every counted-or-not step batch: curve rows at each multiple of eval.interval_steps reached.
@@ -98,11 +125,15 @@ class ReferenceRun {
   // One stored, counted (RL or elite) step; returns whether the budget allows another.
   bool OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind);
   double Fitness(const std::vector<float>& params, uint64_t generation);
-  double Seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  double Seconds() const {
+    return resumed_seconds_ + std::chrono::duration<double>(Clock::now() - start_).count();
+  }
 
   const config::RunConfig& config_;
   const config::LcerlConfig& lcerl_;
   std::string out_dir_;
+  bool resume_;
+  const std::atomic<bool>* stop_;
   int64_t budget_;
   coordinator::LateStartGate gate_;
   coordinator::StepAccounting steps_;
@@ -122,6 +153,10 @@ class ReferenceRun {
   Actor best_archive_;       // curve's "best archive actor" (best of the last E without an archive)
   std::vector<Actor> last_elites_;
   int64_t generation_ = 0;
+  int64_t next_checkpoint_ = -1;  // counted steps of the next periodic checkpoint; -1 = none
+  uint64_t checkpoint_sequence_ = 0;
+  double resumed_seconds_ = 0;    // wall time before this process took over the run
+  int64_t kill_at_ = -1;          // test hook: SIGKILL at this counted step
   Clock::time_point start_, last_progress_;
   int64_t progress_counted_ = 0;
 };
@@ -140,16 +175,131 @@ Status ReferenceRun::Setup() {
   td3_ = &trainer_->td3();
   archive_ = std::make_unique<coordinator::Archive>(lcerl_.archive_size());
 
+  const int64_t interval = config_.checkpoint().interval_steps();
+  next_checkpoint_ = interval > 0 ? interval : -1;
+
   std::error_code ec;
   std::filesystem::create_directories(out_dir_, ec);
   if (ec) return Status::IOError(out_dir_ + ": cannot create directory: " + ec.message());
-  curve_ = std::fopen((out_dir_ + "/curve.csv").c_str(), "w");
-  generations_ = std::fopen((out_dir_ + "/generations.jsonl").c_str(), "w");
+  const std::string curve_path = out_dir_ + "/curve.csv", generations_path = out_dir_ + "/generations.jsonl";
+  if (resume_) {
+    uint64_t curve_bytes = 0, generations_bytes = 0;
+    if (Status s = RestoreNewestCheckpoint(&curve_bytes, &generations_bytes); !s.ok()) return s;
+    // Rows and generations after the checkpoint are written again.
+    for (auto [path, bytes] : {std::pair{curve_path, curve_bytes}, std::pair{generations_path, generations_bytes}}) {
+      std::filesystem::resize_file(path, bytes, ec);
+      if (ec) return Status::IOError(path + ": cannot cut back to the checkpoint: " + ec.message());
+    }
+  }
+  curve_ = std::fopen(curve_path.c_str(), resume_ ? "a" : "w");
+  generations_ = std::fopen(generations_path.c_str(), resume_ ? "a" : "w");
   if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
-  std::fputs(coordinator::CurveHeader().c_str(), curve_);
+  if (!resume_) std::fputs(coordinator::CurveHeader().c_str(), curve_);
+  kill_at_ = TestHookStep("LCERL_TEST_REFERENCE_KILL_AT_STEP");
   auto metrics = io::MetricsWriter::Open(out_dir_, "reference");
   if (!metrics.ok()) return metrics.status();
   metrics_ = std::move(*metrics);
+  return Status::OK();
+}
+
+Status ReferenceRun::SaveCheckpoint() {
+  ReferenceState state;
+  std::vector<io::CheckpointBlob> blobs;
+  trainer_->SaveTo(state.mutable_trainer(), &blobs);
+  state.set_counted_steps(steps_.counted_steps());
+  state.set_total_env_steps(steps_.total_env_steps());
+  state.set_generation(generation_);
+  for (const coordinator::ArchiveEntry& e : archive_->entries())
+    ActorToProto(e.id, e.fitness, e.params, e.evaluations, state.add_archive());
+  if (best_archive_.id >= 0)
+    ActorToProto(best_archive_.id, best_archive_.fitness, best_archive_.params, 1, state.mutable_best_archive());
+  for (const Actor& a : last_elites_) ActorToProto(a.id, a.fitness, a.params, 1, state.add_last_elites());
+  state.set_next_eval_step(next_eval_);
+  state.set_last_row_step(last_row_);
+  state.set_last_rl_eval(last_rl_eval_);
+  state.set_last_best_eval(last_best_eval_);
+  state.set_wall_seconds(Seconds());
+  if (std::fflush(curve_) != 0 || std::fflush(generations_) != 0)
+    return Status::IOError(out_dir_ + ": cannot flush curve.csv / generations.jsonl");
+  state.set_curve_bytes(static_cast<uint64_t>(std::ftell(curve_)));
+  state.set_generations_bytes(static_cast<uint64_t>(std::ftell(generations_)));
+  state.set_next_checkpoint_step(next_checkpoint_);
+  io::CheckpointHeader header;
+  header.set_role(kRole);
+  header.set_sequence(++checkpoint_sequence_);
+  header.set_counted_steps(steps_.counted_steps());
+  header.set_config_text(config::DefiningConfigText(config_));
+  const std::string dir = out_dir_ + "/checkpoints";
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Status::IOError(dir + ": cannot create: " + ec.message());
+  if (Status s = io::WriteCheckpointFile(io::CheckpointPath(dir, kRole, checkpoint_sequence_), header, state, blobs);
+      !s.ok())
+    return s;
+  io::PruneCheckpoints(dir, kRole, 2);
+  return Status::OK();
+}
+
+Status ReferenceRun::RestoreNewestCheckpoint(uint64_t* curve_bytes, uint64_t* generations_bytes) {
+  const std::string dir = out_dir_ + "/checkpoints";
+  const std::vector<uint64_t> sequences = io::ListCheckpoints(dir, kRole);
+  const std::string config_text = config::DefiningConfigText(config_);
+  for (auto it = sequences.rbegin(); it != sequences.rend(); ++it) {
+    const std::string path = io::CheckpointPath(dir, kRole, *it);
+    ReferenceState state;
+    auto contents = io::ReadCheckpointState(path, kRole, *it, config_text, &state, config::NormalizeDefiningConfigText);
+    Status s = contents.status();
+    if (s.ok()) s = Restore(state, *contents).WithContext(path);
+    if (!s.ok()) {
+      spdlog::error("{}; trying the previous checkpoint", s.ToString());
+      continue;
+    }
+    checkpoint_sequence_ = *it;
+    *curve_bytes = state.curve_bytes();
+    *generations_bytes = state.generations_bytes();
+    spdlog::info("resumed from checkpoint {} at counted step {}", *it, state.counted_steps());
+    return Status::OK();
+  }
+  return Status::NotFound(dir + ": no reference checkpoint that reads");
+}
+
+Status ReferenceRun::Restore(const ReferenceState& state, const io::CheckpointContents& contents) {
+  if (Status s = trainer_->RestoreFrom(state.trainer(), contents); !s.ok()) return s;
+  const size_t actor_size = td3_->actor().size();
+  auto check = [actor_size](const ReferenceActor& a) {
+    return a.params_size() == static_cast<int>(actor_size)
+               ? Status::OK()
+               : Status::Corruption("actor " + std::to_string(a.id()) + " has " + std::to_string(a.params_size()) +
+                                    " parameters, the network " + std::to_string(actor_size));
+  };
+  archive_ = std::make_unique<coordinator::Archive>(lcerl_.archive_size());
+  if (state.archive_size() > lcerl_.archive_size())
+    return Status::Corruption("archive of " + std::to_string(state.archive_size()) + " entries, capacity " +
+                              std::to_string(lcerl_.archive_size()));
+  for (const ReferenceActor& a : state.archive()) {
+    if (Status s = check(a); !s.ok()) return s;
+    coordinator::ArchiveEntry entry{a.id(), a.fitness(), {a.params().begin(), a.params().end()}};
+    entry.evaluations = std::max(1, a.evaluations());
+    archive_->Insert(std::move(entry));  // within capacity: nothing evicted, order kept
+  }
+  best_archive_ = Actor{};
+  if (state.has_best_archive()) {
+    if (Status s = check(state.best_archive()); !s.ok()) return s;
+    best_archive_ = ActorFromProto(state.best_archive());
+  }
+  last_elites_.clear();
+  for (const ReferenceActor& a : state.last_elites()) {
+    if (Status s = check(a); !s.ok()) return s;
+    last_elites_.push_back(ActorFromProto(a));
+  }
+  steps_.Restore(state.counted_steps(), state.total_env_steps());
+  generation_ = state.generation();
+  next_eval_ = state.next_eval_step();
+  last_row_ = state.last_row_step();
+  last_rl_eval_ = state.last_rl_eval();
+  last_best_eval_ = state.last_best_eval();
+  resumed_seconds_ = state.wall_seconds();
+  next_checkpoint_ = state.next_checkpoint_step();
   return Status::OK();
 }
 
@@ -211,6 +361,7 @@ void ReferenceRun::MaybeProgress(const char* phase) {
 
 bool ReferenceRun::OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind) {
   steps_.Record(kind, 1);
+  if (steps_.counted_steps() == kill_at_) std::raise(SIGKILL);  // a crash mid-episode, for the resume tests
   // Algorithm 1 lines 7 and 31: one update per stored transition, after the random warm-up.
   trainer_->Train(step.obs, step.action, step.reward, step.next_obs, step.terminated, kind == EpisodeKind::kRl,
                   steps_.counted_steps());
@@ -312,14 +463,28 @@ void ReferenceRun::Generation() {
   }
   std::vector<double> elite_returns;
   std::vector<int64_t> elite_steps;
+  const double elite_noise_std = lcerl_.elite_exploration_noise() * spec_.action_high.at(0);
   for (size_t e = 0; e < last_elites_.size() && steps_.counted_steps() < budget_; ++e) {
     rollout_worker::ActorPolicy policy(actor_shape, last_elites_[e].params.data(), spec_);
-    Rng reset_rng = Rng::Stream(seed, "elite-reset", g * static_cast<uint64_t>(n) + e);
+    const uint64_t elite_task = g * static_cast<uint64_t>(n) + e;
+    Rng reset_rng = Rng::Stream(seed, "elite-reset", elite_task);
+    Rng noise_rng = Rng::Stream(seed, "elite-noise", elite_task);
     const rollout_worker::EpisodeResult episode = rollout_worker::RunEpisode(
-        *rollout_env_, reset_rng, [&policy](const float* obs, float* action) { policy(obs, action); },
+        *rollout_env_, reset_rng,
+        [&](const float* obs, float* action) {
+          policy(obs, action);
+          if (elite_noise_std <= 0) return;  // Algorithm 1 line 28: the elite as it is
+          for (int i = 0; i < spec_.action_dim; ++i) {
+            const double noisy = action[i] + noise_rng.Normal(0.0, elite_noise_std);
+            action[i] = static_cast<float>(std::clamp(noisy, spec_.action_low[i], spec_.action_high[i]));
+          }
+        },
         [this](const rollout_worker::StepRecord& step) { return OnTrainingStep(step, EpisodeKind::kElite); });
     elite_returns.push_back(episode.episode_return);
     elite_steps.push_back(episode.steps);
+    // A whole elite episode is one more evaluation of an archive entry (an episode the budget cut is not).
+    if (lcerl_.archive_reevaluation() && !episode.stopped && archive_->AddEvaluation(last_elites_[e].id, episode.episode_return))
+      last_elites_[e].fitness = archive_->Find(last_elites_[e].id)->fitness;
   }
 
   // The curve's best archive actor: the archive's best, or (no archive) the best of this E.
@@ -368,11 +533,32 @@ void ReferenceRun::Generation() {
 Status ReferenceRun::Run() {
   if (Status s = Setup(); !s.ok()) return s;
   start_ = last_progress_ = Clock::now();
-  spdlog::info("LCERL reference run: {} seed {}, budget {} counted steps ({}), EA from j = {}{}", spec_.name,
+  progress_counted_ = steps_.counted_steps();
+  spdlog::info("LCERL reference run: {} seed {}, budget {} counted steps ({}), EA from j = {}{}{}", spec_.name,
                config_.seed(), budget_, config::StepCounting_Name(steps_.mode()), gate_.late_start_step(),
-               gate_.early_stop_step() >= 0 ? " until j = " + std::to_string(gate_.early_stop_step()) : "");
-  MaybeEvaluate();  // the row at j = 0
+               gate_.early_stop_step() >= 0 ? " until j = " + std::to_string(gate_.early_stop_step()) : "",
+               resume_ ? ", resumed at j = " + std::to_string(steps_.counted_steps()) : "");
+  if (!resume_) MaybeEvaluate();  // the row at j = 0
   while (steps_.counted_steps() < budget_) {
+    // Checkpoints go here, between two RL episodes: no episode is under way and every curve row is written.
+    const int64_t j = steps_.counted_steps();
+    const bool stopping = stop_ != nullptr && stop_->load();
+    if (stopping || (next_checkpoint_ > 0 && j >= next_checkpoint_)) {
+      if (!stopping || j >= next_checkpoint_) {
+        const int64_t interval = config_.checkpoint().interval_steps();
+        if (interval > 0) next_checkpoint_ = (j / interval + 1) * interval;
+      }
+      const Status saved = SaveCheckpoint();
+      if (saved.ok()) spdlog::info("checkpoint {} at counted step {}", checkpoint_sequence_, j);
+      else spdlog::error("checkpoint {} not taken: {}", checkpoint_sequence_, saved.ToString());
+      if (stopping) {
+        std::fclose(curve_);
+        std::fclose(generations_);
+        if (!saved.ok()) return Status::Cancelled("stopped at counted step " + std::to_string(j) + " without a checkpoint");
+        return Status::Cancelled("stopped at counted step " + std::to_string(j) + "; checkpoint " +
+                                 std::to_string(checkpoint_sequence_) + " continues it (lcerl train --resume)");
+      }
+    }
     RlEpisode();
     if (steps_.counted_steps() < budget_ && gate_.IsOpen(steps_.counted_steps())) Generation();
   }
@@ -435,21 +621,24 @@ Status ReferenceRun::Run() {
 
 }  // namespace
 
-Status RunReference(const config::RunConfig& config, const std::string& out_dir, bool resume) {
-  if (resume && config.algorithm() == config::LCERL)
-    return Status::InvalidArgument("the reference runner takes no checkpoints: LCERL runs resume under the service");
+Status RunReference(const config::RunConfig& config, const std::string& out_dir, bool resume,
+                    const std::atomic<bool>* stop) {
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return Status::IOError(out_dir + ": cannot create directory: " + ec.message());
-  if (Status s = WriteText(out_dir + "/config.pbtxt", config::EffectiveConfigText(config)); !s.ok()) return s;
+  // A resume keeps the config.pbtxt it was started with (its defining fields are what the checkpoint checks).
+  if (!resume)
+    if (Status s = WriteText(out_dir + "/config.pbtxt", config::EffectiveConfigText(config)); !s.ok()) return s;
   if (config.algorithm() != config::LCERL) {
     // TD3/DDPG: no EA, so the embedded trainer is Algorithm 1 without lines 10-35.
-    if (Status s = WriteText(out_dir + "/generations.jsonl", ""); !s.ok()) return s;
+    if (!resume)
+      if (Status s = WriteText(out_dir + "/generations.jsonl", ""); !s.ok()) return s;
     learner::TrainerOptions options = learner::TrainerOptionsFromConfig(config);
     options.resume = resume;
+    options.stop = stop;
     return learner::TrainEmbedded(options, out_dir);
   }
-  ReferenceRun run(config, out_dir);
+  ReferenceRun run(config, out_dir, resume, stop);
   return run.Run();
 }
 
