@@ -172,6 +172,11 @@ StatusOr<sweep::SweepPlan> MakePlan(const std::string& base_file, const std::vec
   for (const std::string& spec : grid_specs) {
     auto axis = ParseGrid(spec);
     if (!axis.ok()) return axis.status();
+    for (const std::string& value : axis->values) {  // the field and each value's type, named as given
+      config::RunConfig probe;
+      if (Status s = config::ApplyOverride(axis->field + "=" + value, &probe); !s.ok())
+        return Status::InvalidArgument("--grid " + spec + ": " + s.message());
+    }
     grid.push_back(std::move(*axis));
   }
   size_t cells = 1;
@@ -415,9 +420,12 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
     if (Status s = WriteFileAtomically(arm_dir + "/arm.pbtxt", config::EffectiveConfigText(parsed.configs[a])); !s.ok())
       return spdlog::error("{}", s.ToString()), 1;
   }
-  // Seed-major, so that an interrupted sweep has as many seeds of every arm as it can.
-  for (uint64_t seed : plan.seed())
-    for (int a = 0; a < plan.arm_size(); ++a) {
+  // The plan's order (sweep_plan.proto, Order): seed-major or arm-major.
+  const bool arm_major = plan.order() == sweep::SweepPlan::ARMS;
+  const int arms = plan.arm_size(), seeds = plan.seed_size();
+  for (int k = 0; k < arms * seeds; ++k) {
+      const int a = arm_major ? k / seeds : k % arms;
+      const uint64_t seed = plan.seed(arm_major ? k % seeds : k / arms);
       const sweep::SweepArm& arm = plan.arm(a);
       Run run;
       run.arm = arm.name();
@@ -561,6 +569,7 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
     return 130;
   }
   ReportOptions report;
+  report.print_markdown = false;
   report.dirs = {dir};
   report.out_dir = dir + "/report";
   report.baseline = plan.baseline();
@@ -575,7 +584,7 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
 }  // namespace
 
 int RunSweepCommand(int argc, char** argv) {
-  std::string config_path, seeds_text, out_dir, resume, baseline, log_level = "info";
+  std::string config_path, seeds_text, out_dir, resume, baseline, order = "seeds", log_level = "info";
   std::vector<std::string> sets, grids, arms;
   int64_t jobs = 0;
   bool verbose = false;
@@ -596,6 +605,7 @@ int RunSweepCommand(int argc, char** argv) {
   p.AddString("resume", &resume, "continue the sweep in this directory (its own plan)");
   p.AddInt("jobs", &jobs, "runs at once (default: the CPU count)");
   p.AddString("baseline", &baseline, "the arm the report tests every other against (default: the first)");
+  p.AddString("order", &order, "seeds (every arm's seed 0 first; default) or arms (every seed of the first arm first)");
   p.AddBool("verbose", &verbose, "a progress line per running run too");
   p.AddDouble("progress-seconds", &progress_seconds, "seconds between progress lines (default 10)");
   p.AddString("log-level", &log_level, "trace|debug|info|warn|error");
@@ -608,10 +618,10 @@ int RunSweepCommand(int argc, char** argv) {
   std::string dir;
   if (!resume.empty()) {
     if (!config_path.empty() || !sets.empty() || !grids.empty() || !arms.empty() || !seeds_text.empty() ||
-        !baseline.empty())
+        !baseline.empty() || order != "seeds")
       return UsageError(kProgram, Status::InvalidArgument(
                                       "--resume takes the sweep's own plan: no --config, --set, --grid, --arm, "
-                                      "--seeds or --baseline with it"));
+                                      "--seeds, --order or --baseline with it"));
     if (!out_dir.empty() && fs::path(out_dir) != fs::path(resume))
       return UsageError(kProgram, Status::InvalidArgument("--resume " + resume + " works in " + resume + ", not --out " + out_dir));
     auto read = ReadPlan(resume);
@@ -627,6 +637,9 @@ int RunSweepCommand(int argc, char** argv) {
     sweep::SweepPlan& proto = *made;
     for (uint64_t s : *seeds) proto.add_seed(s);
     proto.set_jobs(static_cast<int32_t>(jobs));
+    if (order != "seeds" && order != "arms")
+      return UsageError(kProgram, Status::InvalidArgument("--order must be seeds or arms, got '" + order + "'"));
+    proto.set_order(order == "arms" ? sweep::SweepPlan::ARMS : sweep::SweepPlan::SEEDS);
     if (!baseline.empty()) {
       const bool known = std::any_of(proto.arm().begin(), proto.arm().end(),
                                      [&](const sweep::SweepArm& a) { return a.name() == baseline; });

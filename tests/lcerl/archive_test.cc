@@ -50,6 +50,23 @@ TEST(Archive, KeepsParametersAndFindsById) {
   EXPECT_EQ(archive.Find(8), nullptr);
 }
 
+TEST(Archive, AddEvaluationKeepsTheMeanOfEveryEvaluation) {
+  Archive archive(3);
+  archive.Insert({0, 300.0, {}});  // a lucky first evaluation
+  archive.Insert({1, 200.0, {}});
+  EXPECT_EQ(archive.Best()->id, 0);
+  EXPECT_TRUE(archive.AddEvaluation(0, 100.0));  // (300 + 100) / 2
+  EXPECT_DOUBLE_EQ(archive.Find(0)->fitness, 200.0);
+  EXPECT_TRUE(archive.AddEvaluation(0, 50.0));   // (300 + 100 + 50) / 3
+  EXPECT_DOUBLE_EQ(archive.Find(0)->fitness, 150.0);
+  EXPECT_EQ(archive.Find(0)->evaluations, 3);
+  EXPECT_EQ(archive.Best()->id, 1);  // the steadier entry is the best now
+  EXPECT_FALSE(archive.AddEvaluation(7, 1.0));
+  // The re-evaluated fitness is what eviction sees.
+  archive.Insert({2, 180.0, {}});
+  EXPECT_EQ(archive.Insert({3, 175.0, {}}), std::vector<int64_t>{0});
+}
+
 TEST(EliteSelection, ArchiveElitesThenTopOfPopulationSkippingDuplicates) {
   const std::vector<RankedActor> population = {{20, 1.0}, {21, 8.0}, {22, 3.0}, {23, 8.0}, {24, 5.0}, {25, 2.0}};
   // E_K holds 23 (also in the population) and two older archive actors.
