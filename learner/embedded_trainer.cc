@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "common/util/text.h"
 #include "common/config/config.h"
 #include "common/io/checkpoint_file.h"
 #include "common/io/eval_scalars.h"
@@ -41,14 +42,6 @@ Status ValidateOptions(const TrainerOptions& o) {
 StatusOr<std::unique_ptr<env::Env>> MakeTaskEnv(const TrainerOptions& o) {
   if (o.env_factory) return o.env_factory();
   return env::MakeEnv(o.task, o.task_options);
-}
-
-std::string FormatDuration(double seconds) {
-  const int64_t s = static_cast<int64_t>(std::max(0.0, seconds));
-  char text[32];
-  std::snprintf(text, sizeof(text), "%lldh%02lldm%02llds", static_cast<long long>(s / 3600),
-                static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
-  return text;
 }
 
 // What a checkpoint restores besides the networks and the buffer.

@@ -17,6 +17,7 @@
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 
+#include "common/util/text.h"
 #include "common/config/config.h"
 #include "common/io/svg_chart.h"
 #include "common/util/args.h"
@@ -66,14 +67,6 @@ struct Group {
   std::string task, algorithm, counting;
   std::vector<const Run*> runs;
 };
-
-StatusOr<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::NotFound(path + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // Ablations run as LCERL with switches (deploy/configs/lcerl_*.pbtxt); grouping them with LCERL would average
 // different algorithms.
@@ -212,11 +205,11 @@ StatusOr<std::vector<GenerationRow>> ParseGenerations(const std::string& text, c
 
 StatusOr<Run> LoadRun(const std::string& dir) {
   const std::string config_path = dir + "/config.pbtxt", curve_path = dir + "/curve.csv";
-  auto config_text = ReadFile(config_path);
+  auto config_text = ReadTextFile(config_path);
   if (!config_text.ok()) return config_text.status();
   config::RunConfig config;
   if (Status s = config::ParseRunConfigText(*config_text, config_path, &config); !s.ok()) return s;
-  auto curve_text = ReadFile(curve_path);
+  auto curve_text = ReadTextFile(curve_path);
   if (!curve_text.ok()) return curve_text.status();
   auto curve = ParseCurve(*curve_text, curve_path);
   if (!curve.ok()) return curve.status();
@@ -230,7 +223,7 @@ StatusOr<Run> LoadRun(const std::string& dir) {
   run.curve = std::move(*curve);
   const std::string generations_path = dir + "/generations.jsonl";
   if (fs::exists(generations_path)) {
-    auto generations_text = ReadFile(generations_path);
+    auto generations_text = ReadTextFile(generations_path);
     if (!generations_text.ok()) return generations_text.status();
     auto generations = ParseGenerations(*generations_text, generations_path);
     if (!generations.ok()) return generations.status();
@@ -650,7 +643,7 @@ int RunReport(const ReportOptions& options) {
     // A sweep directory: its runs are labelled by arm, in the plan's order, and only finished ones count.
     std::map<std::string, int> arm_order;
     if (fs::exists(arg + "/sweep.pbtxt")) {
-      auto text = ReadFile(arg + "/sweep.pbtxt");
+      auto text = ReadTextFile(arg + "/sweep.pbtxt");
       sweep::SweepPlan plan;
       if (!text.ok() || !google::protobuf::TextFormat::ParseFromString(*text, &plan))
         return UsageError(kProgram, Status::InvalidArgument(arg + "/sweep.pbtxt: does not parse"));

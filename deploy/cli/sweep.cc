@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/util/text.h"
 #include "common/config/config.h"
 #include "common/io/checkpoint_file.h"
 #include "common/util/args.h"
@@ -48,22 +49,6 @@ std::vector<std::string> Split(const std::string& text, char separator) {
   while (std::getline(in, part, separator)) parts.push_back(part);
   if (!text.empty() && text.back() == separator) parts.push_back("");
   return parts;
-}
-
-std::string FormatDuration(double seconds) {
-  const int64_t s = static_cast<int64_t>(std::max(0.0, seconds));
-  char text[32];
-  std::snprintf(text, sizeof(text), "%lldh%02lldm%02llds", static_cast<long long>(s / 3600),
-                static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
-  return text;
-}
-
-StatusOr<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::NotFound(path + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 Status WriteFileAtomically(const std::string& path, const std::string& text) {
@@ -238,7 +223,7 @@ struct Plan {
 
 StatusOr<Plan> ReadPlan(const std::string& dir) {
   const std::string path = dir + "/sweep.pbtxt";
-  auto text = ReadFile(path);
+  auto text = ReadTextFile(path);
   if (!text.ok()) return Status::NotFound(path + ": not found: " + dir + " holds no sweep");
   sweep::SweepPlan plan;
   if (!google::protobuf::TextFormat::ParseFromString(*text, &plan)) return Status::Corruption(path + ": does not parse");
@@ -309,7 +294,7 @@ bool Finished(const Run& run) {
 Status Inspect(Run* run) {
   const std::string config_path = run->dir + "/config.pbtxt";
   if (!fs::exists(config_path)) return Status::OK();  // fresh
-  auto text = ReadFile(config_path);
+  auto text = ReadTextFile(config_path);
   config::RunConfig found;
   if (!text.ok() || !config::ParseRunConfigText(*text, config_path, &found).ok()) {
     spdlog::warn("{}: unreadable; the run starts afresh", config_path);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/util/text.h"
 #include "common/config/config.h"
 #include "common/env/registry.h"
 #include "common/io/checkpoint_file.h"
@@ -50,14 +51,6 @@ using coordinator::Num;
 
 constexpr double kProgressSeconds = 5.0;
 constexpr char kRole[] = "reference";
-
-std::string FormatDuration(double seconds) {
-  const int64_t s = static_cast<int64_t>(std::max(0.0, seconds));
-  char text[32];
-  std::snprintf(text, sizeof(text), "%lldh%02lldm%02llds", static_cast<long long>(s / 3600),
-                static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
-  return text;
-}
 
 Status WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -1,0 +1,17 @@
+// Small text helpers every command shares: a duration as people read it, and a whole file as a string.
+// Thread-safe: no shared state.
+#pragma once
+
+#include <string>
+
+#include "common/util/status.h"
+
+namespace lcerl {
+
+// "1h02m03s" (hours uncapped; negative durations print as 0h00m00s): progress lines' ETAs and run times.
+std::string FormatDuration(double seconds);
+
+// The whole file; NotFound naming the path if it cannot be opened.
+StatusOr<std::string> ReadTextFile(const std::string& path);
+
+}  // namespace lcerl
