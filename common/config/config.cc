@@ -278,6 +278,8 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   check.Positive(l.final_eval_episodes(), "lcerl.final_eval_episodes");
   check.Require(std::isfinite(l.elite_exploration_noise()) && l.elite_exploration_noise() >= 0,
                 "lcerl.elite_exploration_noise", "must be >= 0 (0 = noise-free elites)");
+  if (l.archive_reevaluation())
+    check.Require(l.clustering(), "lcerl.archive_reevaluation", "needs lcerl.clustering (without it there is no archive)");
 
   check.Positive(c.budget().counted_steps(), "budget.counted_steps");
   check.Positive(c.eval().interval_steps(), "eval.interval_steps");

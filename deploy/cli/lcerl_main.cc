@@ -31,9 +31,12 @@ namespace {
 
 using config::ConfigFlags;
 
-// Set by SIGINT/SIGTERM during an in-process (reference) run: it checkpoints and stops.
+// Set by SIGINT/SIGTERM during an in-process (reference) run: it checkpoints and stops; a second signal ends the
+// process at once (the run continues from its last checkpoint).
 std::atomic<bool> g_stop_requested{false};
-extern "C" void OnStopSignal(int) { g_stop_requested.store(true); }
+extern "C" void OnStopSignal(int) {
+  if (g_stop_requested.exchange(true)) std::_Exit(130);
+}
 
 int ConfigPrint(int argc, char** argv) {
   ConfigFlags cf;
@@ -87,7 +90,7 @@ int Train(int argc, char** argv) {
               "output_dir of the config); refuses a directory that holds a run unless --overwrite. --resume DIR\n"
               "continues a lockstep service run or a reference-runner run (LCERL, TD3, DDPG) from its newest\n"
               "checkpoint (the runner that made it, found from its checkpoints). Ctrl-C or SIGTERM: a lockstep\n"
-              "or reference run takes a checkpoint first (service: Ctrl-C again stops at once); exit 130.");
+              "or reference run takes a checkpoint first (Ctrl-C again stops at once); exit 130.");
   cf.AddTo(p);
   AddCommonFlags(p, &common);
   p.AddString("out", &out_dir, "output directory");
@@ -128,7 +131,11 @@ int Train(int argc, char** argv) {
                                          "to start it afresh, or --out another directory"));
   const bool lcerl = config->algorithm() == config::LCERL;
   // A resume continues under the runner whose checkpoints the run directory holds.
-  const bool reference_checkpoints = !resume.empty() && !io::ListCheckpoints(out_dir + "/checkpoints", "reference").empty();
+  const std::string checkpoint_dir = out_dir + "/checkpoints";
+  const bool reference_checkpoints = !resume.empty() && !io::ListCheckpoints(checkpoint_dir, "reference").empty();
+  if (!resume.empty() && lcerl && !reference_checkpoints && io::ListCheckpoints(checkpoint_dir, "coordinator").empty())
+    return UsageError("lcerl train", Status::NotFound(checkpoint_dir + ": no checkpoint: " + resume + " cannot be "
+                                                      "continued (--overwrite starts it afresh)"));
   if (runner.empty()) runner = lcerl && !reference_checkpoints ? "service" : "reference";
   if (runner == "service" && (config->lcerl().elite_exploration_noise() != 0 || config->lcerl().archive_reevaluation()))
     return UsageError("lcerl train", Status::InvalidArgument(

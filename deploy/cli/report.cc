@@ -467,13 +467,20 @@ std::string SummaryCsv(const std::vector<GroupStats>& statistics) {
       "finals,baseline,p_vs_baseline,rl_final_mean,rl_final_iqm,collapses_mean,auc_mean,total_env_steps_mean,"
       "wall_seconds_mean\n";
   auto num = [](double v) { return std::isfinite(v) ? Format("%.17g", v) : std::string(); };
+  // A label with a comma ("LCERL (no late start, no cluster)") is quoted, RFC 4180.
+  auto text = [](const std::string& v) {
+    if (v.find_first_of(",\"") == std::string::npos) return v;
+    std::string quoted = "\"";
+    for (char c : v) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return quoted + "\"";
+  };
   for (const GroupStats& st : statistics) {
     const Group& g = *st.group;
     std::string finals;
     for (size_t i = 0; i < st.finals.size(); ++i) finals += (i ? ";" : "") + Format("%.17g", st.finals[i]);
-    csv += g.task + "," + g.algorithm + "," + g.counting + "," + std::to_string(g.runs.size()) + "," +
+    csv += text(g.task) + "," + text(g.algorithm) + "," + g.counting + "," + std::to_string(g.runs.size()) + "," +
            num(Mean(st.finals)) + "," + num(SampleStd(st.finals)) + "," + num(stats::Median(st.finals)) + "," +
-           num(st.iqm) + "," + num(st.iqm_ci.low) + "," + num(st.iqm_ci.high) + "," + finals + "," + st.baseline +
+           num(st.iqm) + "," + num(st.iqm_ci.low) + "," + num(st.iqm_ci.high) + "," + finals + "," + text(st.baseline) +
            "," + (st.vs_baseline ? num(st.vs_baseline->p_value) : "") + "," + num(Mean(st.rl_finals)) + "," +
            num(st.rl_iqm) + "," + num(st.collapses) + "," + num(st.auc) + "," + num(st.total_env_steps) + "," +
            num(st.wall_seconds) + "\n";
@@ -652,6 +659,10 @@ int RunReport(const ReportOptions& options) {
     for (const std::string& dir : *dirs) {
       if (!seen.insert(fs::weakly_canonical(dir).string()).second) continue;  // named twice
       auto run = LoadRun(dir);
+      if (!run.ok() && !arm_order.empty()) {  // a sweep's run that has just started (no row yet): unfinished
+        ++unfinished;
+        continue;
+      }
       if (!run.ok()) return UsageError(kProgram, run.status());
       if (!arm_order.empty()) {
         const std::string arm = fs::path(dir).parent_path().filename().string();
@@ -690,6 +701,13 @@ int RunReport(const ReportOptions& options) {
                      static_cast<long long>(g.runs.front()->curve.back().counted_steps), r->dir.c_str(),
                      static_cast<long long>(r->curve.back().counted_steps));
     groups.push_back(std::move(g));
+  }
+  if (!options.baseline.empty() &&
+      std::none_of(groups.begin(), groups.end(), [&](const Group& g) { return g.algorithm == options.baseline; })) {
+    std::string names;
+    for (const Group& g : groups) names += (names.empty() ? "" : ", ") + g.algorithm;
+    return UsageError(kProgram, Status::InvalidArgument("--baseline " + options.baseline + ": no such arm or algorithm "
+                                                        "among the runs (" + names + ")"));
   }
 
   std::error_code ec;

@@ -11,10 +11,13 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -87,12 +90,13 @@ StatusOr<std::vector<uint64_t>> ParseSeeds(const std::string& spec) {
   return seeds;
 }
 
+bool ValidArmChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '=' || c == '+';
+}
+
 bool ValidArmName(const std::string& name) {
   if (name.empty() || name == "." || name == ".." || name == "logs" || name == "report") return false;
-  for (char c : name)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '=' || c == '+'))
-      return false;
-  return true;
+  return std::all_of(name.begin(), name.end(), ValidArmChar);
 }
 
 // One arm as given on the command line, before the grid.
@@ -186,7 +190,7 @@ StatusOr<sweep::SweepPlan> MakePlan(const std::string& base_file, const std::vec
         name += "_" + axis.field.substr(dot == std::string::npos ? 0 : dot + 1) + "=" + value;
       }
       for (char& c : name)
-        if (!ValidArmName(std::string(1, c))) c = '_';
+        if (!ValidArmChar(c)) c = '_';
       auto config = config::LoadRunConfig(arm.file, sets);
       if (!config.ok()) return config.status().WithContext("arm " + name);
       for (const sweep::SweepArm& other : plan.arm())
@@ -208,6 +212,7 @@ std::string PlanText(const sweep::SweepPlan& plan) {
 // What decides the runs: arms, configs, seeds (not jobs, baseline or the command that made it).
 std::string DefiningPlanText(sweep::SweepPlan plan) {
   plan.clear_jobs();
+  plan.clear_order();
   plan.clear_baseline();
   plan.clear_command();
   for (sweep::SweepArm& arm : *plan.mutable_arm())
@@ -345,13 +350,25 @@ Status Start(Run* run, int cpu, const std::string& self, const std::string& arm_
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   const pid_t parent = getpid();
+  // A stop signal between fork and exec must reach the run, not the sweep's handler copied into the child: blocked
+  // around the fork, back to the default in the child before it is unblocked (delivered then, it ends the child,
+  // which has not started anything yet).
+  sigset_t stop_signals, previous;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  sigprocmask(SIG_BLOCK, &stop_signals, &previous);
   const pid_t pid = fork();
   if (pid < 0) {
+    sigprocmask(SIG_SETMASK, &previous, nullptr);
     ::close(log_fd);
     return Status::Internal("fork failed");
   }
   if (pid == 0) {
     // The child: its own CPU, stopped (with a checkpoint) if the sweep dies, output to the run's log.
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    sigprocmask(SIG_SETMASK, &previous, nullptr);
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(1);
     cpu_set_t set;
@@ -363,23 +380,13 @@ Status Start(Run* run, int cpu, const std::string& self, const std::string& arm_
     execv(argv[0], argv.data());
     _exit(127);
   }
+  sigprocmask(SIG_SETMASK, &previous, nullptr);
   ::close(log_fd);
   run->pid = pid;
   run->cpu = cpu;
   run->state = Run::State::kRunning;
   run->started = Clock::now();
   return Status::OK();
-}
-
-const char* StateName(Run::State s) {
-  switch (s) {
-    case Run::State::kPending: return "pending";
-    case Run::State::kRunning: return "running";
-    case Run::State::kDone: return "done";
-    case Run::State::kFailed: return "failed";
-    case Run::State::kStopped: return "stopped";
-  }
-  return "?";
 }
 
 int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool verbose, double progress_seconds) {
@@ -389,11 +396,14 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
   if (ec) return spdlog::error("{}/logs: cannot create: {}", dir, ec.message()), 1;
   if (Status s = AlsoLogToFile(dir + "/logs/sweep.log"); !s.ok()) spdlog::warn("{}", s.ToString());
 
-  // One sweep process per directory.
+  // One sweep per directory. The runs inherit the lock (no O_CLOEXEC), so that a sweep restarted while the runs of
+  // one that died are still stopping cannot start them a second time.
   const std::string lock_path = dir + "/sweep.lock";
-  const int lock_fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd < 0 || flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
-    return spdlog::error("{}: another lcerl sweep is running on {}", lock_path, dir), 1;
+  const int lock_fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT, 0644);
+  if (lock_fd < 0) return spdlog::error("{}: cannot open: {}", lock_path, std::strerror(errno)), 1;
+  if (flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
+    return spdlog::error("{}: held: another lcerl sweep, or runs of one that stopped, are still working in {}",
+                         lock_path, dir), 1;
 
   std::vector<Run> runs;
   std::map<std::string, std::string> arm_config_paths;
@@ -474,9 +484,13 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
           double rl = NAN;
           LastCurveRow(r.dir, &counted, &rl);
           spdlog::info("finished {}/seed{} in {:.1f} min: final RL return {:.1f}", r.arm, r.seed, minutes, rl);
-        } else if (code == 130 || g_signals.load() > 0) {
+        } else if (g_signals.load() > 0) {
           r.state = Run::State::kStopped;
           spdlog::info("stopped {}/seed{} (exit {}); a resume continues it from its checkpoint", r.arm, r.seed, code);
+        } else if (code == 130) {
+          r.state = Run::State::kFailed;
+          spdlog::error("{}/seed{} was stopped from outside the sweep (exit 130); a resume continues it; its log: {}",
+                        r.arm, r.seed, r.log);
         } else {
           r.state = Run::State::kFailed;
           spdlog::error("{}/seed{} failed (exit {}) after {:.1f} min; its log: {}", r.arm, r.seed, code, minutes, r.log);
@@ -521,7 +535,7 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
         double rl = NAN;
         if (r.state != Run::State::kDone) LastCurveRow(r.dir, &counted, &rl);
         made += std::max<int64_t>(0, counted - r.counted_at_start);
-        left += r.budget - counted;
+        if (r.state != Run::State::kFailed) left += r.budget - counted;
         done += r.state == Run::State::kDone;
         failed += r.state == Run::State::kFailed;
         pending += r.state == Run::State::kPending;
@@ -642,6 +656,8 @@ int RunSweepCommand(int argc, char** argv) {
                                         dir + " holds another sweep (its sweep.pbtxt has other arms, configs or "
                                         "seeds): --resume " + dir + " to continue it, or --out another directory"));
       spdlog::info("{} holds this sweep already: resuming it", dir);
+      if (existing->proto.baseline() != proto.baseline() || existing->proto.order() != proto.order())
+        spdlog::warn("{}/sweep.pbtxt: its own baseline ('{}') and order are kept", dir, existing->proto.baseline());
       plan = std::move(*existing);
     } else {
       std::error_code ec;

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "common/util/text.h"
 #include "common/config/config.h"
 #include "common/env/registry.h"
@@ -180,6 +182,11 @@ Status ReferenceRun::Setup() {
     if (Status s = RestoreNewestCheckpoint(&curve_bytes, &generations_bytes); !s.ok()) return s;
     // Rows and generations after the checkpoint are written again.
     for (auto [path, bytes] : {std::pair{curve_path, curve_bytes}, std::pair{generations_path, generations_bytes}}) {
+      // Shorter than the checkpoint says (lost in a crash of the host): resize_file would pad it with zeros.
+      const uintmax_t size = std::filesystem::file_size(path, ec);
+      if (ec || size < bytes)
+        return Status::Corruption(path + ": shorter than the checkpoint recorded (" + std::to_string(bytes) +
+                                  " bytes): the run cannot continue from it; start it afresh");
       std::filesystem::resize_file(path, bytes, ec);
       if (ec) return Status::IOError(path + ": cannot cut back to the checkpoint: " + ec.message());
     }
@@ -188,6 +195,7 @@ Status ReferenceRun::Setup() {
   generations_ = std::fopen(generations_path.c_str(), resume_ ? "a" : "w");
   if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
   if (!resume_) std::fputs(coordinator::CurveHeader().c_str(), curve_);
+  std::fflush(curve_);  // a reader (lcerl report, lcerl sweep) sees the header from the start
   kill_at_ = TestHookStep("LCERL_TEST_REFERENCE_KILL_AT_STEP");
   auto metrics = io::MetricsWriter::Open(out_dir_, "reference");
   if (!metrics.ok()) return metrics.status();
@@ -212,7 +220,9 @@ Status ReferenceRun::SaveCheckpoint() {
   state.set_last_rl_eval(last_rl_eval_);
   state.set_last_best_eval(last_best_eval_);
   state.set_wall_seconds(Seconds());
-  if (std::fflush(curve_) != 0 || std::fflush(generations_) != 0)
+  // On disk before the checkpoint that records their lengths.
+  if (std::fflush(curve_) != 0 || std::fflush(generations_) != 0 || fsync(fileno(curve_)) != 0 ||
+      fsync(fileno(generations_)) != 0)
     return Status::IOError(out_dir_ + ": cannot flush curve.csv / generations.jsonl");
   state.set_curve_bytes(static_cast<uint64_t>(std::ftell(curve_)));
   state.set_generations_bytes(static_cast<uint64_t>(std::ftell(generations_)));
@@ -500,7 +510,9 @@ void ReferenceRun::Generation() {
   record.total_env_steps_end = steps_.total_env_steps();
   record.f_before = f_before;
   for (const Child& c : population) {
-    coordinator::ChildRecord child{c.id, c.op};
+    coordinator::ChildRecord child;
+    child.id = c.id;
+    child.op = c.op;
     if (c.mutation) {
       child.mutated = true;
       child.winner = rollout_worker::MutationWinnerName(c.mutation->winner);
