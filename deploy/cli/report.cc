@@ -376,7 +376,8 @@ struct GroupStats {
   double auc = NAN;               // mean over seeds of the mean return over all evaluations
   double total_env_steps = NAN, wall_seconds = NAN;  // means over seeds at the last row
   std::optional<RankSumResult> vs_baseline;  // final returns against the baseline arm's, same task
-  std::string baseline;
+  std::string baseline;     // the baseline's name when there is one to test against
+  bool is_baseline = false;
 };
 
 std::vector<GroupStats> ComputeStatistics(const std::vector<Group>& groups, const ReportOptions& options) {
@@ -417,6 +418,7 @@ std::vector<GroupStats> ComputeStatistics(const std::vector<Group>& groups, cons
       if (other.group->task != st.group->task) continue;
       if (options.baseline.empty() ? base == nullptr : other.group->algorithm == options.baseline) base = &other;
     }
+    if (base == &st) st.is_baseline = true;
     if (base == nullptr || base == &st) continue;
     st.baseline = base->group->algorithm;
     auto test = RankSumTest(st.finals, base->finals);
@@ -447,7 +449,7 @@ std::string StatisticsMarkdown(const std::vector<GroupStats>& statistics, const 
   md += "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n";
   for (const GroupStats& st : statistics) {
     const Group& g = *st.group;
-    std::string p = "(baseline)";
+    std::string p = st.is_baseline ? "(baseline)" : "n/a (no baseline runs)";
     if (st.vs_baseline) p = Format("%.3g", st.vs_baseline->p_value) + " vs " + st.baseline;
     else if (!st.baseline.empty()) p = "n/a";
     md += "| " + g.task + " | " + g.algorithm + " | " + std::to_string(g.runs.size()) + " | " + MeanStd(st.finals) +
@@ -518,7 +520,7 @@ std::string HtmlReport(const std::vector<GroupStats>& statistics, const std::map
             Format("%.1f", st.iqm_ci.low) + ", " + Format("%.1f", st.iqm_ci.high) + "]</td><td>" +
             JoinFinals(st, " / ") + "</td><td>" +
             (st.vs_baseline ? Format("%.3g", st.vs_baseline->p_value) + " vs " + HtmlEscape(st.baseline)
-                            : std::string(st.baseline.empty() ? "(baseline)" : "n/a")) +
+                            : std::string(st.is_baseline ? "(baseline)" : "n/a")) +
             "</td><td>" + Format("%.1f", st.rl_iqm) + "</td><td>" + Format("%.1f", st.collapses) + "</td><td>" +
             Format("%.1f", st.auc) + "</td><td>" + Format("%.0f", st.total_env_steps) + "</td><td>" +
             Format("%.1f", st.wall_seconds / 60) + "</td></tr>\n";
@@ -644,6 +646,7 @@ int RunReport(const ReportOptions& options) {
   std::vector<Run> runs;
   std::set<std::string> seen;
   size_t unfinished = 0;
+  std::set<std::string> planned_arms;  // every arm of the sweeps given, finished runs or not
   for (const std::string& arg : dir_args) {
     auto dirs = FindRunDirs(arg);
     if (!dirs.ok()) return UsageError(kProgram, dirs.status());
@@ -654,7 +657,10 @@ int RunReport(const ReportOptions& options) {
       sweep::SweepPlan plan;
       if (!text.ok() || !google::protobuf::TextFormat::ParseFromString(*text, &plan))
         return UsageError(kProgram, Status::InvalidArgument(arg + "/sweep.pbtxt: does not parse"));
-      for (int k = 0; k < plan.arm_size(); ++k) arm_order[plan.arm(k).name()] = k + 1;
+      for (int k = 0; k < plan.arm_size(); ++k) {
+        arm_order[plan.arm(k).name()] = k + 1;
+        planned_arms.insert(plan.arm(k).name());
+      }
     }
     for (const std::string& dir : *dirs) {
       if (!seen.insert(fs::weakly_canonical(dir).string()).second) continue;  // named twice
@@ -702,7 +708,7 @@ int RunReport(const ReportOptions& options) {
                      static_cast<long long>(r->curve.back().counted_steps));
     groups.push_back(std::move(g));
   }
-  if (!options.baseline.empty() &&
+  if (!options.baseline.empty() && !planned_arms.count(options.baseline) &&
       std::none_of(groups.begin(), groups.end(), [&](const Group& g) { return g.algorithm == options.baseline; })) {
     std::string names;
     for (const Group& g : groups) names += (names.empty() ? "" : ", ") + g.algorithm;
