@@ -198,6 +198,8 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
       Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress.wall_seconds));
   auto seconds_since_start = [&start] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   EvalResult last_eval = progress.last_eval;
+  double last_critic_loss = 0, last_mean_q = 0;  // for metrics only
+  int64_t updates_here = 0;
   auto evaluate = [&](int64_t counted) {
     last_eval = EvaluatePolicy(eval_env, greedy, eval_seed, options.eval_episodes);
     // Evaluation episodes are neither counted nor stored (spec): total env steps = counted steps here.
@@ -210,7 +212,10 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     point.total_env_steps = counted;
     point.wall_seconds = seconds_since_start();
     // Metrics are for watching; a full disk shows in curve.csv's own writes, so a failure here only warns.
-    if (Status s = (*metrics)->Write(counted, io::EvalScalars(point)); !s.ok()) spdlog::warn("{}", s.ToString());
+    std::vector<io::Scalar> scalars = io::EvalScalars(point);
+    // Only once this process has updated (a resumed run's first row would show the figures' zero start).
+    if (updates_here > 0) io::AppendLearnerScalars(td3.updates(), last_critic_loss, last_mean_q, &scalars);
+    if (Status s = (*metrics)->Write(counted, scalars); !s.ok()) spdlog::warn("{}", s.ToString());
   };
 
   std::vector<double> obs(obs_dim), next_obs(obs_dim), action(act_dim);
@@ -245,7 +250,12 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     buffer.Add(obs_f.data(), action_f.data(), static_cast<float>(step.reward), next_obs_f.data(), step.terminated);
     episode_return += step.reward;
     ++counted;
-    if (counted >= options.start_steps) td3.Update(buffer);
+    if (counted >= options.start_steps) {
+      const Td3UpdateStats stats = td3.Update(buffer);
+      last_critic_loss = stats.critic_loss;
+      if (stats.actor_updated) last_mean_q = -stats.actor_loss;
+      ++updates_here;
+    }
     if (counted == kill_at) std::raise(SIGKILL);
 
     if (step.done()) {

@@ -18,4 +18,10 @@ std::vector<Scalar> EvalScalars(const EvalPoint& p) {
   return s;
 }
 
+void AppendLearnerScalars(int64_t updates, double critic_loss, double mean_q, std::vector<Scalar>* scalars) {
+  scalars->push_back({"learner/updates", static_cast<double>(updates)});
+  scalars->push_back({"learner/critic_loss", critic_loss});
+  scalars->push_back({"learner/mean_q", mean_q});
+}
+
 }  // namespace lcerl::io

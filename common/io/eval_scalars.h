@@ -24,4 +24,9 @@ struct EvalPoint {
 
 std::vector<Scalar> EvalScalars(const EvalPoint& point);
 
+// The learner's state at an evaluation, under the service learner's tags (coordinator/run_metrics.cc), so that a
+// collapse of the curve can be read against the critic: learner/updates, learner/critic_loss (the latest update's,
+// summed over critics), learner/mean_q (the latest actor update's mean Q1(s, pi(s))). Appended to *scalars.
+void AppendLearnerScalars(int64_t updates, double critic_loss, double mean_q, std::vector<Scalar>* scalars);
+
 }  // namespace lcerl::io

@@ -334,7 +334,10 @@ void ReferenceRun::WriteCurveRow(int64_t counted_label) {
                             row.has_best_archive ? row.best_archive_return_std : NAN, row.total_env_steps,
                             row.wall_seconds};
   // Metrics are for watching; a full disk shows in curve.csv's own writes, so a failure here only warns.
-  if (Status s = metrics_->Write(counted_label, io::EvalScalars(point)); !s.ok()) spdlog::warn("{}", s.ToString());
+  std::vector<io::Scalar> scalars = io::EvalScalars(point);
+  if (td3_->updates() > 0)
+    io::AppendLearnerScalars(td3_->updates(), trainer_->last_critic_loss(), trainer_->last_mean_q(), &scalars);
+  if (Status s = metrics_->Write(counted_label, scalars); !s.ok()) spdlog::warn("{}", s.ToString());
   last_row_ = counted_label;
 }
 

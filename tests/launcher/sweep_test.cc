@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -143,6 +144,21 @@ TEST_F(SweepTest, CompletesWithOneRowPerArmInTheReport) {
   EXPECT_TRUE(fs::exists(uninterrupted_ + "/report/report.html"));
   EXPECT_TRUE(fs::exists(uninterrupted_ + "/report/curves_Hopper-v4.svg"));
   EXPECT_NE(ReadFile(uninterrupted_ + "/logs/sweep.log").find("counted steps/s; ETA"), std::string::npos);
+
+  // The critic beside every evaluation from the warm-up's end on (the first update is at j = 1,000, before that
+  // row: rows 1,000 .. 4,000 of the tiny run), in both runners' metrics, under the service learner's tags.
+  for (const std::string& csv : {uninterrupted_ + "/lcerl_tiny/seed0/metrics/reference.csv",
+                                 uninterrupted_ + "/td3_tiny/seed0/metrics/trainer.csv"}) {
+    std::istringstream rows(ReadFile(csv));
+    int critic_rows = 0;
+    for (std::string row; std::getline(rows, row);)
+      if (row.find(",learner/critic_loss,") != std::string::npos) {
+        const double loss = std::stod(row.substr(row.rfind(',') + 1));
+        EXPECT_TRUE(std::isfinite(loss) && loss >= 0) << row;
+        ++critic_rows;
+      }
+    EXPECT_EQ(critic_rows, 4) << csv;
+  }
 
   // The same command again finds every run finished and starts none.
   ASSERT_EQ(RunToEnd(SweepArgs(uninterrupted_)), 0);
