@@ -443,7 +443,7 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
 
   const std::vector<int> cpus = AllowedCpus();
   int64_t jobs = jobs_flag > 0 ? jobs_flag : plan.jobs() > 0 ? plan.jobs() : static_cast<int64_t>(cpus.size());
-  std::vector<bool> cpu_busy(cpus.size(), false);
+  std::vector<int> cpu_runs(cpus.size(), 0);  // runs on each CPU (more than one when --jobs exceeds the CPUs)
   const std::string self = SelfPath();
   size_t done_before = 0;
   for (const Run& r : runs) done_before += r.state == Run::State::kDone;
@@ -476,7 +476,7 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
         if (r.pid != pid || r.state != Run::State::kRunning) continue;
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
         for (size_t k = 0; k < cpus.size(); ++k)
-          if (cpus[k] == r.cpu) cpu_busy[k] = false;
+          if (cpus[k] == r.cpu && cpu_runs[k] > 0) --cpu_runs[k];
         const double minutes = std::chrono::duration<double>(Clock::now() - r.started).count() / 60;
         if (code == 0 && Finished(r)) {
           r.state = Run::State::kDone;
@@ -509,15 +509,14 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
       for (Run& r : runs) {
         if (running() >= jobs) break;
         if (r.state != Run::State::kPending) continue;
-        size_t k = 0;
-        while (k < cpus.size() && cpu_busy[k]) ++k;
-        if (k == cpus.size()) k = static_cast<size_t>(running()) % cpus.size();  // more jobs than CPUs
+        // The CPU with the fewest runs (the first of them).
+        const size_t k = static_cast<size_t>(std::min_element(cpu_runs.begin(), cpu_runs.end()) - cpu_runs.begin());
         if (Status s = Start(&r, cpus[k], self, arm_config_paths[r.arm]); !s.ok()) {
           r.state = Run::State::kFailed;
           spdlog::error("{}/seed{}: {}", r.arm, r.seed, s.ToString());
           continue;
         }
-        cpu_busy[k] = true;
+        ++cpu_runs[k];
         spdlog::info("started {}/seed{} on CPU {}{}", r.arm, r.seed, r.cpu, r.resume ? " (resumed from its checkpoint)" : "");
       }
     }

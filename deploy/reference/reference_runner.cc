@@ -54,11 +54,16 @@ using coordinator::Num;
 constexpr double kProgressSeconds = 5.0;
 constexpr char kRole[] = "reference";
 
+// Whole or not at all (a temp file renamed over path): output.json's presence marks a finished run (lcerl sweep).
 Status WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  const std::string temp = path + ".tmp";
+  std::ofstream out(temp, std::ios::binary | std::ios::trunc);
   out << text;
   out.close();
-  if (!out) return Status::IOError(path + ": cannot write");
+  if (!out) return Status::IOError(temp + ": cannot write");
+  std::error_code ec;
+  std::filesystem::rename(temp, path, ec);
+  if (ec) return Status::IOError(path + ": cannot write: " + ec.message());
   return Status::OK();
 }
 
