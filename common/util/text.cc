@@ -24,4 +24,14 @@ StatusOr<std::string> ReadTextFile(const std::string& path) {
   return text.str();
 }
 
+Status WriteTextFileAtomically(const std::string& path, const std::string& text) {
+  const std::string temp = path + ".tmp";
+  std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) return Status::IOError(temp + ": cannot write");
+  if (std::rename(temp.c_str(), path.c_str()) != 0) return Status::IOError(path + ": cannot replace");
+  return Status::OK();
+}
+
 }  // namespace lcerl

@@ -14,4 +14,7 @@ std::string FormatDuration(double seconds);
 // The whole file; NotFound naming the path if it cannot be opened.
 StatusOr<std::string> ReadTextFile(const std::string& path);
 
+// Writes text to path whole or not at all (a temp file beside it, renamed over path); IOError naming the path.
+Status WriteTextFileAtomically(const std::string& path, const std::string& text);
+
 }  // namespace lcerl

@@ -54,20 +54,6 @@ std::vector<std::string> Split(const std::string& text, char separator) {
   return parts;
 }
 
-Status WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string temp = path + ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) return Status::IOError(temp + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(temp, path, ec);
-  if (ec) return Status::IOError(path + ": cannot replace: " + ec.message());
-  return Status::OK();
-}
-
 // "0-4", "3", "0,2,7-9": ascending order of first mention, no repeats.
 StatusOr<std::vector<uint64_t>> ParseSeeds(const std::string& spec) {
   std::vector<uint64_t> seeds;
@@ -412,7 +398,7 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
     fs::create_directories(arm_dir, ec);
     if (ec) return spdlog::error("{}: cannot create: {}", arm_dir, ec.message()), 1;
     arm_config_paths[plan.arm(a).name()] = arm_dir + "/arm.pbtxt";
-    if (Status s = WriteFileAtomically(arm_dir + "/arm.pbtxt", config::EffectiveConfigText(parsed.configs[a])); !s.ok())
+    if (Status s = WriteTextFileAtomically(arm_dir + "/arm.pbtxt", config::EffectiveConfigText(parsed.configs[a])); !s.ok())
       return spdlog::error("{}", s.ToString()), 1;
   }
   // The plan's order (sweep_plan.proto, Order): seed-major or arm-major.
@@ -662,7 +648,7 @@ int RunSweepCommand(int argc, char** argv) {
       std::error_code ec;
       fs::create_directories(dir, ec);
       if (ec) return spdlog::error("{}: cannot create: {}", dir, ec.message()), 1;
-      if (Status s = WriteFileAtomically(dir + "/sweep.pbtxt", PlanText(proto)); !s.ok())
+      if (Status s = WriteTextFileAtomically(dir + "/sweep.pbtxt", PlanText(proto)); !s.ok())
         return spdlog::error("{}", s.ToString()), 1;
       auto written = ReadPlan(dir);
       if (!written.ok()) return spdlog::error("{}", written.status().ToString()), 1;

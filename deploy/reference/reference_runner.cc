@@ -54,19 +54,6 @@ using coordinator::Num;
 constexpr double kProgressSeconds = 5.0;
 constexpr char kRole[] = "reference";
 
-// Whole or not at all (a temp file renamed over path): output.json's presence marks a finished run (lcerl sweep).
-Status WriteText(const std::string& path, const std::string& text) {
-  const std::string temp = path + ".tmp";
-  std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) return Status::IOError(temp + ": cannot write");
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) return Status::IOError(path + ": cannot write: " + ec.message());
-  return Status::OK();
-}
-
 // One member of a generation's new population.
 struct Child {
   int64_t id = 0;
@@ -623,7 +610,7 @@ Status ReferenceRun::Run() {
   out.updates = trainer_->td3().updates();
   out.update_seconds = trainer_->update_seconds();
   const std::string summary = coordinator::OutputJson(out);
-  if (Status s = WriteText(out_dir_ + "/output.json", summary); !s.ok()) return s;
+  if (Status s = WriteTextFileAtomically(out_dir_ + "/output.json", summary); !s.ok()) return s;
   spdlog::info("LCERL {} seed {}: done in {}, {} generations, {} counted / {} total env steps, output {} "
                "(rl {:.1f}, best elite {:.1f})",
                spec_.name, config_.seed(), FormatDuration(Seconds()), generation_, steps_.counted_steps(),
@@ -641,11 +628,11 @@ Status RunReference(const config::RunConfig& config, const std::string& out_dir,
   if (ec) return Status::IOError(out_dir + ": cannot create directory: " + ec.message());
   // A resume keeps the config.pbtxt it was started with (its defining fields are what the checkpoint checks).
   if (!resume)
-    if (Status s = WriteText(out_dir + "/config.pbtxt", config::EffectiveConfigText(config)); !s.ok()) return s;
+    if (Status s = WriteTextFileAtomically(out_dir + "/config.pbtxt", config::EffectiveConfigText(config)); !s.ok()) return s;
   if (config.algorithm() != config::LCERL) {
     // TD3/DDPG: no EA, so the embedded trainer is Algorithm 1 without lines 10-35.
     if (!resume)
-      if (Status s = WriteText(out_dir + "/generations.jsonl", ""); !s.ok()) return s;
+      if (Status s = WriteTextFileAtomically(out_dir + "/generations.jsonl", ""); !s.ok()) return s;
     learner::TrainerOptions options = learner::TrainerOptionsFromConfig(config);
     options.resume = resume;
     options.stop = stop;
