@@ -1,9 +1,12 @@
-# lcerl_coordinator: the control-flow units of Algorithm 1 (late-start gate, step accounting, archive, clustering
-# selection, elite set, output choice). Plain data in and out: called by the reference runner and the DDS service.
+# lcerl_coordinator: Algorithm 1's driver (lcerl_driver.h: the loop and a generation's steps, over ports) and its
+# control-flow units (late-start gate, step accounting, archive, clustering selection, elite set, output choice).
+# Plain data in and out: the reference runner and the DDS service implement the ports.
+lcerl_protoc(LCERL_DRIVER_PROTO lcerl_driver_state.proto)  # coordinator/lcerl_driver_state.pb.h
 add_library(lcerl_coordinator STATIC
   late_start_gate.cc archive.cc clustering.cc elite_selection.cc output_choice.cc run_records.cc
-  generation_selection.cc)
-target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_rng lcerl_util)
+  generation_selection.cc lcerl_driver.cc ${LCERL_DRIVER_PROTO})
+target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_rng lcerl_util spdlog::spdlog
+  protobuf::libprotobuf)
 target_compile_options(lcerl_coordinator PRIVATE -Wno-maybe-uninitialized)
 
 # The role process (docs/architecture.md).

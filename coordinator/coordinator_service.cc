@@ -24,11 +24,11 @@
 #include "common/nn/actor_file.h"
 #include "common/util/latency.h"
 #include "common/util/test_hooks.h"
+#include "common/nn/flat_params.h"
+#include "common/rng/lcerl_streams.h"
 #include "coordinator/archive.h"
 #include "coordinator/coordinator_state.pb.h"
-#include "coordinator/generation_selection.h"
-#include "coordinator/late_start_gate.h"
-#include "coordinator/output_choice.h"
+#include "coordinator/lcerl_driver.h"
 #include "coordinator/run_metrics.h"
 #include "coordinator/run_records.h"
 
@@ -37,11 +37,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct Actor {
-  int64_t id = -1;
-  double fitness = 0;
-  std::vector<float> params;
-};
+using Actor = DriverActor;
 
 // A best-archive actor's learning-curve measurement, taken once per actor (EvaluatePolicy is a pure function of
 // the actor and the evaluation seed, so every row that shows this actor shows the same numbers).
@@ -87,12 +83,33 @@ struct TaskState {
 
 }  // namespace
 
-class CoordinatorService::Impl {
+// Algorithm 1's ports (lcerl_driver.h) over DDS: the learner trains, workers run episodes, this process schedules.
+class CoordinatorService::Impl : public LcerlPorts {
  public:
   Impl(dds::RoleProcess& role, const CoordinatorOptions& options)
       : role_(role), options_(options), config_(role.config()), lcerl_(config_.lcerl()),
-        gate_(LateStartGate::FromConfig(config_)) {}
+        driver_(config_, config_.output_dir(), this) {}
   Status Run();
+
+  // LcerlPorts
+  StepCounts Counts() const override { return {counted_, counted_ + fitness_steps_}; }
+  const nn::MlpShape& ActorShape() const override { return shape_; }
+  bool TrainingDone() const override;
+  Status BetweenEpisodes(const LcerlDriver& driver) override;
+  Status RlPhase() override;
+  Status AwaitRlProgress() override;
+  Status RlActor(DriverActor* actor) override;
+  Status Fitness(uint64_t generation, const std::vector<float>& params, double* fitness) override;
+  Status MakeChildren(uint64_t generation, const std::vector<float>& parent, double f_before,
+                      std::vector<DriverChild>* children) override;
+  Status ClusterStates(uint64_t generation, std::vector<float>* states) override;
+  Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites,
+                   std::vector<EliteEpisode>* episodes) override;
+  void BestArchiveChanged(const DriverActor& best) override;
+  Status GenerationDone(const GenerationRecord& record, double seconds) override;
+  Status EndTraining() override;
+  Status MeasureOutput(const DriverActor* best_elite, OutputMeasurement* out) override;
+  RunTotals Totals() const override;
 
  private:
   Status Setup();
@@ -106,16 +123,13 @@ class CoordinatorService::Impl {
   void SaveState(CoordinatorState* state);
   Status RestoreState(const CoordinatorState& state);
   std::string CheckpointDir() const { return out_dir_ + "/checkpoints"; }
-  Status Generation();
   Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report,
                  uint64_t checkpoint_sequence = 0);
   uint64_t SendCommand(std::string_view kind, const std::vector<uint64_t>& elites, uint64_t checkpoint_sequence = 0);
-  Status LockstepLoop();
-  Status LockstepElites(const std::vector<uint64_t>& elite_tasks, std::vector<double>* elite_returns,
-                        std::vector<int64_t>* elite_steps);
-  // Async mode: RUN_ASYNC, then generations back to back once the gate is open while the learner trains on
-  // whatever has arrived; ends when the learner reports the budget reached.
-  Status AsyncLoop();
+  // Elites in lockstep: the learner applies their transitions in E's order; the budget cut checked.
+  Status LockstepElites(const std::vector<uint64_t>& elite_tasks, std::vector<EliteEpisode>* episodes);
+  // A fitness evaluation of generation g (f_before, SGD children).
+  msg::Task FitnessTask(uint64_t generation) const;
   // Async: rows from the learner's progress reports, its j, and the exactly-once check of completed elites.
   void TakeProgress();
   void AddRows(const msg::LearnerReport& report);
@@ -123,7 +137,6 @@ class CoordinatorService::Impl {
   Status RlActor(uint64_t version, Actor* actor);
   uint64_t Submit(msg::Task task, const Actor& actor, std::string_view origin);
   Status TakeResult(uint64_t task_id, msg::TaskResult* result);
-  Status Finish();
   Status WriteServiceJson();
   // Waits until done() (called under mu_) holds; Unavailable when stopped or failed.
   Status WaitFor(const std::function<bool()>& done);
@@ -137,21 +150,19 @@ class CoordinatorService::Impl {
   const CoordinatorOptions options_;
   const config::RunConfig& config_;
   const config::LcerlConfig& lcerl_;
-  LateStartGate gate_;
+  LcerlDriver driver_;  // Algorithm 1; calls back into this object's ports
+  // Async mode: the RUN_ASYNC command, answered by the learner's final report when it reached the budget.
+  uint64_t run_async_command_ = 0;
   std::string out_dir_;
   int64_t budget_ = 0;
   int64_t counted_ = 0, fitness_steps_ = 0;  // PAPER_LITERAL: total env steps = counted_ + fitness_steps_
-  int64_t generation_ = 0;
   uint64_t next_task_ = 1, next_request_ = 1, next_command_ = 1, rl_version_ = 0;
   uint64_t checkpoint_sequence_ = 0, checkpoint_requests_seen_ = 0;
   int64_t next_checkpoint_ = 0;  // counted steps of the next periodic checkpoint
   // Test hook (LCERL_TEST_COORDINATOR_KILL_AT_STEP=j): SIGKILL itself before the first RL episode from j on.
   int64_t kill_at_step_ = -1;
   nn::MlpShape shape_;
-  std::unique_ptr<Archive> archive_;
-  Actor best_archive_;
   std::shared_ptr<BestMeasure> best_measure_;
-  std::vector<Actor> last_elites_;
   std::deque<PendingRow> rows_;
   int64_t last_row_ = -1;
   double last_eval_ = 0;
@@ -174,7 +185,7 @@ class CoordinatorService::Impl {
   std::unique_ptr<dds::TopicReader<msg::WorkerStatus>> workers_reader_;
   std::unique_ptr<dds::TopicReader<msg::LearnerStatus>> learner_status_reader_;  // for metrics only
 
-  std::mutex mu_;
+  mutable std::mutex mu_;
   std::condition_variable cv_;
   std::map<std::string, WorkerInfo> workers_;
   std::map<uint64_t, TaskState> task_states_;  // submitted, not yet taken: at most a generation's worth
@@ -298,7 +309,6 @@ Status CoordinatorService::Impl::Setup() {
     text << config::EffectiveConfigText(config_);
     if (!text) return Status::IOError(out_dir_ + "/config.pbtxt: cannot write");
   }
-  archive_ = std::make_unique<Archive>(lcerl_.archive_size());
   return options_.resume ? Status::OK() : OpenRunFiles(/*fresh=*/true, 0, 0);
 }
 
@@ -334,14 +344,15 @@ void CoordinatorService::Impl::PublishStatusLocked() {
   s.counted_steps(static_cast<uint64_t>(counted_));
   s.total_env_steps(static_cast<uint64_t>(counted_ + fitness_steps_));
   s.budget_steps(static_cast<uint64_t>(budget_));
-  s.generation(static_cast<uint32_t>(generation_));
-  s.archive_size(static_cast<uint32_t>(archive_ ? archive_->size() : 0));
-  if (archive_ && !archive_->empty()) {
-    double lo = archive_->entries()[0].fitness, hi = lo, sum = 0;
-    for (const ArchiveEntry& e : archive_->entries()) lo = std::min(lo, e.fitness), hi = std::max(hi, e.fitness), sum += e.fitness;
+  s.generation(static_cast<uint32_t>(driver_.generation()));
+  const Archive& archive = driver_.archive();
+  s.archive_size(static_cast<uint32_t>(archive.size()));
+  if (!archive.empty()) {
+    double lo = archive.entries()[0].fitness, hi = lo, sum = 0;
+    for (const ArchiveEntry& e : archive.entries()) lo = std::min(lo, e.fitness), hi = std::max(hi, e.fitness), sum += e.fitness;
     s.archive_min_fitness(lo);
     s.archive_max_fitness(hi);
-    s.archive_mean_fitness(sum / archive_->size());
+    s.archive_mean_fitness(sum / archive.size());
     s.best_fitness(hi);
   }
   s.last_eval_return(last_eval_);
@@ -457,7 +468,7 @@ uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std:
   const uint64_t id = next_command_++;
   c.command_id(id);
   c.kind(std::string(kind));
-  c.generation(static_cast<uint32_t>(generation_));
+  c.generation(static_cast<uint32_t>(driver_.generation()));
   c.elite_task_ids(elites);
   c.checkpoint_sequence(checkpoint_sequence);
   while (!commands_->Write(c).ok() && !role_.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -533,9 +544,6 @@ Status CoordinatorService::Impl::Run() {
   if (config_.algorithm() != config::LCERL) return Status::InvalidArgument("the service runs LCERL configs only");
   if (config_.budget().counting() != config::PAPER_LITERAL)
     return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
-  if (config_.lcerl().elite_exploration_noise() != 0 || config_.lcerl().archive_reevaluation())
-    return Status::InvalidArgument("lcerl.elite_exploration_noise and lcerl.archive_reevaluation run under the "
-                                   "reference runner only (--runner reference)");
   async_ = config_.service().mode() == config::ASYNC;
   budget_ = config_.budget().counted_steps();
   kill_at_step_ = TestHookStep("LCERL_TEST_COORDINATOR_KILL_AT_STEP");
@@ -559,31 +567,67 @@ Status CoordinatorService::Impl::Run() {
   } else if (async_ && interval > 0) {
     spdlog::info("async mode takes no checkpoints (checkpoint.interval_steps is for lockstep runs)");
   }
-  spdlog::info("run {}: {} counted steps, EA from j = {} ({})", role_.run_id(), budget_, gate_.late_start_step(),
-               async_ ? "async" : "lockstep");
-  if (Status s = async_ ? AsyncLoop() : LockstepLoop(); !s.ok()) return s;
-  return Finish();
+  spdlog::info("run {}: {} counted steps, EA from j = {} ({})", role_.run_id(), budget_,
+               driver_.gate().late_start_step(), async_ ? "async" : "lockstep");
+  // Async: the learner trains on whatever has arrived while generations run back to back once the gate is open;
+  // it reports the budget reached in answer to RUN_ASYNC.
+  if (async_) run_async_command_ = SendCommand(dds::learner_command::kRunAsync, {});
+  if (Status s = driver_.Run(); !s.ok()) return s;
+
+  if (Status s = WriteServiceJson(); !s.ok()) return s;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    phase_ = "done";
+    last_status_ = Clock::time_point();
+    PublishStatusLocked();
+  }
+  const OutputRecord& out = driver_.output();
+  spdlog::info("done in {:.1f} s: {} generations, {} counted / {} total env steps, output {} (rl {:.1f})",
+               out.wall_seconds, out.generations, out.counted_steps, out.total_env_steps, out.output,
+               out.rl_return_mean);
+  msg::RunControl stop;
+  stop.run_id(role_.run_id());
+  stop.command_id(1);
+  stop.command(std::string(dds::control::kStop));
+  stop.issuer("coordinator " + role_.process_id());
+  control_->Write(stop);
+  control_->WaitForAcknowledgments(std::chrono::seconds(2));
+  return Status::OK();
 }
 
-Status CoordinatorService::Impl::LockstepLoop() {
-  while (counted_ < budget_) {
-    if (CheckpointDue())
-      if (Status s = Checkpoint(); !s.ok()) return s;
-    if (kill_at_step_ >= 0 && counted_ >= kill_at_step_) {
-      spdlog::warn("test hook: killing this coordinator at j = {}", counted_);
-      std::raise(SIGKILL);
-    }
-    phase_ = counted_ < config_.td3().start_steps() ? "warmup" : "rl-only";
-    msg::LearnerReport report;
-    if (Status s = Command(dds::learner_command::kRlEpisode, {}, &report); !s.ok()) return s;
-    AddRows(report);
-    if (Status s = FlushRows(false); !s.ok()) return s;
-    if (counted_ < budget_ && gate_.IsOpen(counted_)) {
-      phase_ = "evolution";
-      if (Status s = Generation(); !s.ok()) return s;
-    }
+bool CoordinatorService::Impl::TrainingDone() const {
+  if (!async_) return counted_ >= budget_;
+  std::lock_guard<std::mutex> lock(mu_);
+  return reports_.count(run_async_command_) > 0;
+}
+
+Status CoordinatorService::Impl::BetweenEpisodes(const LcerlDriver&) {
+  if (async_) return Status::OK();
+  if (CheckpointDue())
+    if (Status s = Checkpoint(); !s.ok()) return s;
+  if (kill_at_step_ >= 0 && counted_ >= kill_at_step_) {
+    spdlog::warn("test hook: killing this coordinator at j = {}", counted_);
+    std::raise(SIGKILL);
   }
   return Status::OK();
+}
+
+Status CoordinatorService::Impl::RlPhase() {
+  if (async_) {
+    TakeProgress();
+    return FlushRows(false);
+  }
+  phase_ = counted_ < config_.td3().start_steps() ? "warmup" : "rl-only";
+  msg::LearnerReport report;
+  if (Status s = Command(dds::learner_command::kRlEpisode, {}, &report); !s.ok()) return s;
+  AddRows(report);
+  return FlushRows(false);
+}
+
+Status CoordinatorService::Impl::AwaitRlProgress() {
+  if (!async_) return Status::OK();
+  phase_ = counted_ < config_.td3().start_steps() ? "warmup" : "rl-only";
+  return WaitFor([&] { return progress_news_ || reports_.count(run_async_command_) > 0; });
 }
 
 void CoordinatorService::Impl::TakeProgress() {
@@ -613,67 +657,40 @@ void CoordinatorService::Impl::TakeProgress() {
   AddRows(p);
 }
 
-Status CoordinatorService::Impl::AsyncLoop() {
-  const uint64_t run = SendCommand(dds::learner_command::kRunAsync, {});
-  for (;;) {
-    TakeProgress();
-    if (Status s = FlushRows(false); !s.ok()) return s;
-    bool finished;
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      finished = reports_.count(run) > 0;
-    }
-    if (finished) break;
-    if (gate_.IsOpen(counted_)) {
-      phase_ = "evolution";
-      if (Status s = Generation(); !s.ok()) return s;
-      continue;
-    }
-    phase_ = counted_ < config_.td3().start_steps() ? "warmup" : "rl-only";
-    if (Status s = WaitFor([&] { return progress_news_ || reports_.count(run) > 0; }); !s.ok()) return s;
-  }
-  msg::LearnerReport report;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    report = std::move(reports_[run]);
-    reports_.erase(run);
-  }
-  TakeProgress();  // progress written before the final report
-  counted_ = static_cast<int64_t>(report.counted_steps());
-  rl_version_ = report.actor_version();
-  AddRows(report);
-  return FlushRows(false);
+msg::Task CoordinatorService::Impl::FitnessTask(uint64_t generation) const {
+  msg::Task t;
+  t.kind(std::string(dds::task_kind::kEvaluate));
+  t.generation(static_cast<uint32_t>(generation));
+  t.episodes(static_cast<uint32_t>(lcerl_.fitness_episodes()));
+  return t;
 }
 
-Status CoordinatorService::Impl::Generation() {
-  const uint64_t seed = config_.seed(), g = static_cast<uint64_t>(generation_);
-  const int n = lcerl_.population_size();
-  const int64_t counted_start = counted_, total_start = counted_ + fitness_steps_;
-  const Clock::time_point generation_start = Clock::now();
-  Actor parent;
-  if (Status s = RlActor(rl_version_, &parent); !s.ok()) return s;  // async: the latest published
+Status CoordinatorService::Impl::RlActor(DriverActor* actor) {
+  phase_ = "evolution";
+  return RlActor(rl_version_, actor);  // async: the latest published
+}
 
-  // Step 1: f_before.
-  msg::Task fitness_task;
-  fitness_task.kind(std::string(dds::task_kind::kEvaluate));
-  fitness_task.generation(static_cast<uint32_t>(g));
-  fitness_task.episodes(static_cast<uint32_t>(lcerl_.fitness_episodes()));
+Status CoordinatorService::Impl::Fitness(uint64_t generation, const std::vector<float>& params, double* fitness) {
   msg::TaskResult r;
-  if (Status s = TakeResult(Submit(fitness_task, parent, dds::origin::kRl), &r); !s.ok()) return s;
-  const double f_before = r.fitness();
+  if (Status s = TakeResult(Submit(FitnessTask(generation), Actor{-1, 0, params}, dds::origin::kRl), &r); !s.ok())
+    return s;
+  *fitness = r.fitness();
   fitness_steps_ += static_cast<int64_t>(r.env_steps());
+  return Status::OK();
+}
 
-  // Step 2: the children; even i proximal (states from P), odd i SGD (made by the learner). Requests go out at
-  // once; each child's task goes to a worker as soon as its input is in.
-  std::vector<ChildRecord> children(n);
-  std::vector<std::vector<float>> params(n);
+// Even i proximal (states from P), odd i SGD (made by the learner). Requests go out at once; each child's task
+// goes to a worker as soon as its input is in.
+Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<float>& parent_params, double f_before,
+                                              std::vector<DriverChild>* population) {
+  std::vector<DriverChild>& children = *population;
+  const int n = static_cast<int>(children.size());
+  const Actor parent{-1, 0, parent_params};
   std::vector<uint64_t> request(n), task(n, 0);
   for (int i = 0; i < n; ++i) {
-    const uint64_t child_id = g * static_cast<uint64_t>(n) + static_cast<uint64_t>(i);
-    children[i].id = static_cast<int64_t>(child_id);
+    const uint64_t child_id = static_cast<uint64_t>(children[i].record.id);
     request[i] = next_request_++;
-    if (i % 2 == 0) {
-      children[i].op = lcerl_.mutation() == config::DOPM ? "dopm" : "proximal";
+    if (children[i].record.op != "sgd") {
       msg::StateSampleRequest q;
       q.run_id(role_.run_id());
       q.request_id(request[i]);
@@ -681,10 +698,9 @@ Status CoordinatorService::Impl::Generation() {
       q.count(static_cast<uint32_t>(lcerl_.sensitivity_states()));
       q.seed(child_id);
       q.without_replacement(true);
-      q.stream("sensitivity-states");
+      q.stream(streams::kSensitivityStates);
       while (!state_requests_->Write(q).ok()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     } else {
-      children[i].op = "sgd";
       msg::SgdChildRequest q;
       q.run_id(role_.run_id());
       q.request_id(request[i]);
@@ -705,15 +721,16 @@ Status CoordinatorService::Impl::Generation() {
       return s;
     for (int i = 0; i < n; ++i) {
       if (task[i] != 0) continue;
+      const bool proximal = children[i].record.op != "sgd";
       std::unique_lock<std::mutex> lock(mu_);
-      if (i % 2 == 0 && replies_.count(request[i])) {
+      if (proximal && replies_.count(request[i])) {
         msg::StateSampleReply reply = std::move(replies_[request[i]]);
         replies_.erase(request[i]);
         lock.unlock();
         msg::Task t;
         t.kind(std::string(dds::task_kind::kMutate));
         t.generation(static_cast<uint32_t>(g));
-        t.seed(static_cast<uint64_t>(children[i].id));
+        t.seed(static_cast<uint64_t>(children[i].record.id));
         t.episodes(static_cast<uint32_t>(lcerl_.fitness_episodes()));
         t.mutation(std::string(lcerl_.mutation() == config::DOPM ? dds::mutation::kDopm : dds::mutation::kProximal));
         t.sigma(lcerl_.mutation_sigma());
@@ -722,56 +739,55 @@ Status CoordinatorService::Impl::Generation() {
         t.states(reply.states());
         task[i] = Submit(t, parent, dds::origin::kRl);
         ++submitted;
-      } else if (i % 2 == 1 && sgd_children_.count(request[i])) {
+      } else if (!proximal && sgd_children_.count(request[i])) {
         msg::ActorWeights child = std::move(sgd_children_[request[i]]);
         sgd_children_.erase(request[i]);
         lock.unlock();
-        params[i] = child.parameters();
-        Actor a{children[i].id, 0, params[i]};
-        task[i] = Submit(fitness_task, a, dds::origin::kSgd);
+        children[i].params = child.parameters();
+        task[i] = Submit(FitnessTask(g), Actor{children[i].record.id, 0, children[i].params}, dds::origin::kSgd);
         ++submitted;
       }
     }
   }
   for (int i = 0; i < n; ++i) {
+    msg::TaskResult r;
     if (Status s = TakeResult(task[i], &r); !s.ok()) return s;
     fitness_steps_ += static_cast<int64_t>(r.env_steps());
-    children[i].fitness = r.fitness();
-    if (i % 2 == 0) {
-      children[i].mutated = true;
-      children[i].winner = r.mutation_winner();
+    ChildRecord& record = children[i].record;
+    record.fitness = r.fitness();
+    if (record.op != "sgd") {
+      record.mutated = true;
+      record.winner = r.mutation_winner();
       for (size_t k = 0; k < r.round_sigma().size(); ++k)
-        children[i].rounds.push_back({r.round_sigma()[k], r.round_alpha()[k], r.round_f_plus()[k], r.round_f_minus()[k]});
-      params[i] = r.actor_parameters();
+        record.rounds.push_back({r.round_sigma()[k], r.round_alpha()[k], r.round_f_plus()[k], r.round_f_minus()[k]});
+      children[i].params = r.actor_parameters();
     }
   }
+  return Status::OK();
+}
 
-  // Steps 3-4: archive, clustering selection, E.
-  std::vector<float> cluster_states;
-  if (lcerl_.clustering()) {
-    msg::StateSampleRequest q;
-    q.run_id(role_.run_id());
-    const uint64_t id = next_request_++;
-    q.request_id(id);
-    q.source(std::string(dds::state_source::kReplay));
-    q.count(static_cast<uint32_t>(lcerl_.cluster_states()));
-    q.seed(g);
-    q.without_replacement(true);
-    q.stream("cluster-states");
-    while (!state_requests_->Write(q).ok()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    if (Status s = WaitFor([&] { return replies_.count(id) > 0; }); !s.ok()) return s;
-    std::lock_guard<std::mutex> lock(mu_);
-    cluster_states = std::move(replies_[id].states());
-    replies_.erase(id);
-  }
-  std::vector<PopulationMember> members;
-  for (int i = 0; i < n; ++i) members.push_back({children[i].id, children[i].fitness, &params[i]});
-  const GenerationSelection selection =
-      SelectGeneration(lcerl_, shape_, members, cluster_states, seed, g, archive_.get());
+Status CoordinatorService::Impl::ClusterStates(uint64_t g, std::vector<float>* states) {
+  msg::StateSampleRequest q;
+  q.run_id(role_.run_id());
+  const uint64_t id = next_request_++;
+  q.request_id(id);
+  q.source(std::string(dds::state_source::kReplay));
+  q.count(static_cast<uint32_t>(lcerl_.cluster_states()));
+  q.seed(g);
+  q.without_replacement(true);
+  q.stream(streams::kClusterStates);
+  while (!state_requests_->Write(q).ok()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  if (Status s = WaitFor([&] { return replies_.count(id) > 0; }); !s.ok()) return s;
+  std::lock_guard<std::mutex> lock(mu_);
+  *states = std::move(replies_[id].states());
+  replies_.erase(id);
+  return Status::OK();
+}
 
-  // Step 5: the elites' episodes on workers; the learner applies their transitions in E's order.
-  last_elites_.clear();
-  std::vector<uint64_t> elite_tasks;
+// The elites' episodes on workers; the learner applies their transitions in E's order.
+Status CoordinatorService::Impl::RunElites(uint64_t g, const std::vector<DriverActor>& elites,
+                                           std::vector<EliteEpisode>* episodes) {
+  const int n = lcerl_.population_size();
   if (async_) {
     // Bounded lag: this generation's elites wait until the learner applied the previous generation's (or
     // reached the budget); meanwhile it trains on those, and this generation's children ran on the workers.
@@ -781,91 +797,54 @@ Status CoordinatorService::Impl::Generation() {
         !s.ok())
       return s;
   }
-  for (size_t e = 0; e < selection.elites.size(); ++e) {
-    const int64_t id = selection.elites[e];
-    Actor actor;
-    actor.id = id;
-    if (id >= children[0].id && id < children[0].id + n) {
-      actor.fitness = children[id - children[0].id].fitness;
-      actor.params = params[id - children[0].id];
-    } else {
-      const ArchiveEntry* entry = archive_->Find(id);
-      actor.fitness = entry->fitness;
-      actor.params = entry->params;
-    }
+  std::vector<uint64_t> elite_tasks;
+  for (size_t e = 0; e < elites.size(); ++e) {
     msg::Task t;
     t.kind(std::string(dds::task_kind::kElite));
     t.generation(static_cast<uint32_t>(g));
-    t.seed(g * static_cast<uint64_t>(n) + e);
+    t.seed(streams::EliteTask(g, n, static_cast<int>(e)));
     t.episodes(1);
-    const uint64_t task_id = Submit(t, actor, dds::origin::kDopm);
+    const uint64_t task_id = Submit(t, elites[e], dds::origin::kDopm);
     elite_tasks.push_back(task_id);
-    last_elites_.push_back(std::move(actor));
     if (async_) {
       std::lock_guard<std::mutex> lock(mu_);
       unapplied_elites_.insert(task_id);
     }
   }
-  std::vector<double> elite_returns;
-  std::vector<int64_t> elite_steps;
-  if (async_) {
-    // The learner takes the transitions as they come; the record keeps each elite's whole episode.
-    for (uint64_t task_id : elite_tasks) {
-      if (Status s = TakeResult(task_id, &r); !s.ok()) return s;
-      const int64_t steps = static_cast<int64_t>(r.step_returns().size());
-      elite_returns.push_back(steps > 0 ? r.step_returns()[steps - 1] : 0.0);
-      elite_steps.push_back(steps);
-      std::lock_guard<std::mutex> lock(mu_);
-      elite_episode_[task_id] = steps;
-    }
-    TakeProgress();
-  } else if (Status s = LockstepElites(elite_tasks, &elite_returns, &elite_steps); !s.ok()) {
-    return s;
+  if (!async_) return LockstepElites(elite_tasks, episodes);
+  // The learner takes the transitions as they come; the record keeps each elite's whole episode.
+  for (uint64_t task_id : elite_tasks) {
+    msg::TaskResult r;
+    if (Status s = TakeResult(task_id, &r); !s.ok()) return s;
+    const int64_t steps = static_cast<int64_t>(r.step_returns().size());
+    episodes->push_back({steps > 0 ? r.step_returns()[steps - 1] : 0.0, steps, /*whole=*/true});
+    std::lock_guard<std::mutex> lock(mu_);
+    elite_episode_[task_id] = steps;
   }
+  TakeProgress();
+  return Status::OK();
+}
 
-  if (lcerl_.clustering()) {
-    const ArchiveEntry* best = archive_->Best();
-    best_archive_ = {best->id, best->fitness, best->params};
-  } else {
-    const Actor* best = nullptr;
-    for (const Actor& a : last_elites_)
-      if (best == nullptr || BetterActor(a.fitness, a.id, best->fitness, best->id)) best = &a;
-    if (best != nullptr) best_archive_ = *best;
-  }
-  if (!best_measure_ || best_measure_->actor.id != best_archive_.id) {
+void CoordinatorService::Impl::BestArchiveChanged(const DriverActor& best) {
+  if (!best_measure_ || best_measure_->actor.id != best.id) {
     best_measure_ = std::make_shared<BestMeasure>();
-    best_measure_->actor = best_archive_;
+    best_measure_->actor = best;
   }
+}
 
-  GenerationRecord record;
-  record.generation = generation_;
-  record.counted_steps = counted_start;
-  record.total_env_steps = total_start;
-  record.counted_steps_end = counted_;
-  record.total_env_steps_end = counted_ + fitness_steps_;
-  record.f_before = f_before;
-  record.children = std::move(children);
-  for (const ArchiveEntry& e : archive_->entries()) record.archive.push_back({e.id, e.fitness});
-  record.assignment = selection.assignment;
-  record.evicted = selection.evicted;
-  record.archive_elites = selection.archive_elites;
-  record.elites = selection.elites;
-  record.elite_returns = std::move(elite_returns);
-  record.elite_steps = std::move(elite_steps);
+Status CoordinatorService::Impl::GenerationDone(const GenerationRecord& record, double seconds) {
   std::fputs(GenerationJson(record).c_str(), generations_);
-  metrics_.Generation(record, std::chrono::duration<double>(Clock::now() - generation_start).count());
+  metrics_.Generation(record, seconds);
   std::fflush(generations_);
-  ++generation_;
-  spdlog::info("generation {} done: j = {}, f_before {:.1f}, archive {}", generation_ - 1, counted_, f_before,
-               archive_->size());
+  spdlog::info("generation {} done: j = {}, f_before {:.1f}, archive {}", record.generation, counted_,
+               record.f_before, driver_.archive().size());
   return FlushRows(false);
 }
 
 // Lockstep step 5: the learner applies the elites' transitions in E's order (ELITES); the budget cut is replayed
 // on the elites' per-step returns, and the learner's counts are checked against it.
 Status CoordinatorService::Impl::LockstepElites(const std::vector<uint64_t>& elite_tasks,
-                                                std::vector<double>* elite_returns,
-                                                std::vector<int64_t>* elite_steps) {
+                                                std::vector<EliteEpisode>* episodes) {
   const int64_t counted_before_elites = counted_;
   msg::TaskResult r;
   msg::LearnerReport report;
@@ -875,9 +854,9 @@ Status CoordinatorService::Impl::LockstepElites(const std::vector<uint64_t>& eli
   for (size_t e = 0; e < elite_tasks.size(); ++e) {
     if (Status s = TakeResult(elite_tasks[e], &r); !s.ok()) return s;
     if (j >= budget_) continue;  // the budget ended E before this elite (its result is dropped)
-    const int64_t steps = std::min<int64_t>(static_cast<int64_t>(r.step_returns().size()), budget_ - j);
-    elite_returns->push_back(steps > 0 ? r.step_returns()[steps - 1] : 0.0);
-    elite_steps->push_back(steps);
+    const int64_t episode_steps = static_cast<int64_t>(r.step_returns().size());
+    const int64_t steps = std::min<int64_t>(episode_steps, budget_ - j);
+    episodes->push_back({steps > 0 ? r.step_returns()[steps - 1] : 0.0, steps, steps == episode_steps});
     j += steps;
     // Exactly once: the learner applied as many of this elite's transitions as its episode had within the
     // budget, whichever workers (one that died, the one that re-ran it) delivered them.
@@ -894,79 +873,53 @@ Status CoordinatorService::Impl::LockstepElites(const std::vector<uint64_t>& eli
   return Status::OK();
 }
 
-Status CoordinatorService::Impl::Finish() {
+Status CoordinatorService::Impl::EndTraining() {
+  if (async_) {
+    msg::LearnerReport report;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      report = std::move(reports_[run_async_command_]);
+      reports_.erase(run_async_command_);
+    }
+    TakeProgress();  // progress written before the final report
+    counted_ = static_cast<int64_t>(report.counted_steps());
+    rl_version_ = report.actor_version();
+    AddRows(report);
+    if (Status s = FlushRows(false); !s.ok()) return s;
+  }
   phase_ = "final-eval";
   msg::LearnerReport report;
   if (Status s = Command(dds::learner_command::kFinish, {}, &report); !s.ok()) return s;
   counters_.last_report = report;
   AddRows(report);
   if (Status s = FlushRows(true); !s.ok()) return s;
-  std::fclose(curve_);
-  std::fclose(generations_);
+  const bool closed = std::fclose(curve_) == 0 && std::fclose(generations_) == 0;
   curve_ = generations_ = nullptr;
+  return closed ? Status::OK() : Status::IOError(out_dir_ + ": cannot write curve.csv / generations.jsonl");
+}
 
-  // Output (Algorithm 1 lines 37-38): the RL actor or the best-fitness actor of the last E, by fresh evaluations.
+Status CoordinatorService::Impl::MeasureOutput(const DriverActor* best_elite, OutputMeasurement* out) {
   Actor rl;
   if (Status s = RlActor(rl_version_, &rl); !s.ok()) return s;
   msg::Task measure;
   measure.kind(std::string(dds::task_kind::kMeasure));
   measure.seed(config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset()));
   measure.episodes(static_cast<uint32_t>(lcerl_.final_eval_episodes()));
-  const Actor* best_elite = nullptr;
-  for (const Actor& a : last_elites_)
-    if (best_elite == nullptr || BetterActor(a.fitness, a.id, best_elite->fitness, best_elite->id)) best_elite = &a;
   const uint64_t rl_task = Submit(measure, rl, dds::origin::kRl);
   const uint64_t elite_task = best_elite ? Submit(measure, *best_elite, dds::origin::kDopm) : 0;
   msg::TaskResult rl_eval, elite_eval;
   if (Status s = TakeResult(rl_task, &rl_eval); !s.ok()) return s;
   if (best_elite)
     if (Status s = TakeResult(elite_task, &elite_eval); !s.ok()) return s;
-  const OutputActor choice = ChooseOutput(rl_eval.fitness(), best_elite != nullptr, elite_eval.fitness());
-  const std::vector<float>& output = choice == OutputActor::kBestElite ? best_elite->params : rl.params;
-  if (Status s = nn::SaveActor(out_dir_ + "/final_actor.pb", shape_, output.data()); !s.ok()) return s;
-  // The best-fitness actor the archive ever held at the end (its learning-curve rows' best_archive columns).
-  if (best_archive_.id >= 0)
-    if (Status s = nn::SaveActor(out_dir_ + "/best_archive_actor.pb", shape_, best_archive_.params.data()); !s.ok())
-      return s;
-  OutputRecord out;
-  out.output = OutputActorName(choice);
-  out.rl_return_mean = rl_eval.fitness();
-  out.rl_return_std = rl_eval.return_std();
-  out.has_best_elite = best_elite != nullptr;
-  if (best_elite) {
-    out.best_elite_id = best_elite->id;
-    out.best_elite_return_mean = elite_eval.fitness();
-    out.best_elite_return_std = elite_eval.return_std();
-  }
-  out.counted_steps = counted_;
-  out.total_env_steps = counted_ + fitness_steps_;
-  out.generations = generation_;
-  out.counting = config::StepCounting_Name(config_.budget().counting());
-  out.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-  out.updates = static_cast<int64_t>(counters_.last_report.updates());
-  out.update_seconds = counters_.last_report.update_seconds();
-  {
-    std::ofstream text(out_dir_ + "/output.json", std::ios::trunc);
-    text << OutputJson(out);
-    if (!text) return Status::IOError(out_dir_ + "/output.json: cannot write");
-  }
-  if (Status s = WriteServiceJson(); !s.ok()) return s;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    phase_ = "done";
-    last_status_ = Clock::time_point();
-    PublishStatusLocked();
-  }
-  spdlog::info("done in {:.1f} s: {} generations, {} counted / {} total env steps, output {} (rl {:.1f})",
-               out.wall_seconds, generation_, counted_, out.total_env_steps, out.output, out.rl_return_mean);
-  msg::RunControl stop;
-  stop.run_id(role_.run_id());
-  stop.command_id(1);
-  stop.command(std::string(dds::control::kStop));
-  stop.issuer("coordinator " + role_.process_id());
-  control_->Write(stop);
-  control_->WaitForAcknowledgments(std::chrono::seconds(2));
+  out->rl_params = std::move(rl.params);
+  out->rl = {rl_eval.fitness(), rl_eval.return_std()};
+  out->best_elite = {elite_eval.fitness(), elite_eval.return_std()};
   return Status::OK();
+}
+
+RunTotals CoordinatorService::Impl::Totals() const {
+  return {std::chrono::duration<double>(Clock::now() - start_).count(),
+          static_cast<int64_t>(counters_.last_report.updates()), counters_.last_report.update_seconds()};
 }
 
 Status CoordinatorService::Impl::WriteServiceJson() {
@@ -1040,15 +993,13 @@ bool CoordinatorService::Impl::CheckpointDue() const {
 void CoordinatorService::Impl::SaveState(CoordinatorState* state) {
   state->set_counted_steps(counted_);
   state->set_fitness_steps(fitness_steps_);
-  state->set_generation(generation_);
   state->set_next_task_id(next_task_);
   state->set_next_request_id(next_request_);
   state->set_next_command_id(next_command_);
   state->set_rl_actor_version(rl_version_);
   for (int size : shape_.sizes) state->add_actor_layer_sizes(size);
   state->set_actor_max_action(shape_.max_action);
-  for (const ArchiveEntry& e : archive_->entries()) SaveActorRecord(e.id, e.fitness, e.params, state->add_archive());
-  SaveActorRecord(best_archive_.id, best_archive_.fitness, best_archive_.params, state->mutable_best_archive());
+  driver_.SaveTo(state->mutable_driver());
   if (best_measure_) {
     BestMeasureState* b = state->mutable_best_measure();
     SaveActorRecord(best_measure_->actor.id, best_measure_->actor.fitness, best_measure_->actor.params, b->mutable_actor());
@@ -1056,7 +1007,6 @@ void CoordinatorService::Impl::SaveState(CoordinatorState* state) {
     b->set_mean(best_measure_->mean);
     b->set_std(best_measure_->std);
   }
-  for (const Actor& a : last_elites_) SaveActorRecord(a.id, a.fitness, a.params, state->add_last_elites());
   state->set_last_row_step(last_row_);
   state->set_last_eval_return(last_eval_);
   state->set_wall_seconds(std::chrono::duration<double>(Clock::now() - start_).count());
@@ -1075,7 +1025,6 @@ void CoordinatorService::Impl::SaveState(CoordinatorState* state) {
 Status CoordinatorService::Impl::RestoreState(const CoordinatorState& state) {
   counted_ = state.counted_steps();
   fitness_steps_ = state.fitness_steps();
-  generation_ = state.generation();
   next_task_ = state.next_task_id();
   next_request_ = state.next_request_id();
   rl_version_ = state.rl_actor_version();
@@ -1083,12 +1032,10 @@ Status CoordinatorService::Impl::RestoreState(const CoordinatorState& state) {
   shape_.output = nn::OutputActivation::kTanhScaled;
   shape_.max_action = state.actor_max_action();
   if (Status s = shape_.Validate(); !s.ok()) return Status::Corruption("actor shape: " + s.message());
-  archive_ = std::make_unique<Archive>(lcerl_.archive_size());
-  for (const ActorRecord& r : state.archive()) archive_->Insert({r.id(), r.fitness(), {r.params().begin(), r.params().end()}});
-  if (archive_->size() != state.archive_size())
-    return Status::Corruption("archive of " + std::to_string(state.archive_size()) + " actors for capacity " +
-                              std::to_string(lcerl_.archive_size()));
-  best_archive_ = ActorOfRecord(state.best_archive());
+  if (!state.has_driver())
+    return Status::Corruption("no Algorithm 1 state (a checkpoint of an lcerl before the one driver): start the run "
+                              "afresh");
+  if (Status s = driver_.RestoreFrom(state.driver(), static_cast<size_t>(nn::ParamCount(shape_))); !s.ok()) return s;
   best_measure_.reset();
   if (state.has_best_measure()) {
     best_measure_ = std::make_shared<BestMeasure>();
@@ -1098,8 +1045,6 @@ Status CoordinatorService::Impl::RestoreState(const CoordinatorState& state) {
     best_measure_->std = state.best_measure().std();
     best_measure_->task_id = best_measure_->done ? 1 : 0;  // measured: never submitted again
   }
-  last_elites_.clear();
-  for (const ActorRecord& r : state.last_elites()) last_elites_.push_back(ActorOfRecord(r));
   last_row_ = state.last_row_step();
   last_eval_ = state.last_eval_return();
   start_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(state.wall_seconds()));
@@ -1145,7 +1090,7 @@ Status CoordinatorService::Impl::Checkpoint() {
     return Status::OK();
   }
   io::PruneCheckpoints(dir, "coordinator", 2);
-  spdlog::info("checkpoint {} at j = {}, generation {}: {}", sequence, counted_, generation_, path);
+  spdlog::info("checkpoint {} at j = {}, generation {}: {}", sequence, counted_, driver_.generation(), path);
   return Status::OK();
 }
 
@@ -1175,8 +1120,8 @@ Status CoordinatorService::Impl::Resume() {
     if (Status r = RestoreState(state); !r.ok()) return r.WithContext(path);
     if (Status f = OpenRunFiles(/*fresh=*/false, state.curve_bytes(), state.generations_bytes()); !f.ok()) return f;
     checkpoint_sequence_ = *it;
-    spdlog::info("resumed from checkpoint {}: j = {}, generation {}, archive {}", *it, counted_, generation_,
-                 archive_->size());
+    spdlog::info("resumed from checkpoint {}: j = {}, generation {}, archive {}", *it, counted_,
+                 driver_.generation(), driver_.archive().size());
     return Status::OK();
   }
   return Status::NotFound(dir + ": no checkpoint that both the coordinator and the learner can read");

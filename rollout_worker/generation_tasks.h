@@ -11,7 +11,9 @@
 #include "common/config/lcerl_config.pb.h"
 #include "common/env/env.h"
 #include "common/nn/mlp_shape.h"
+#include "common/rng/rng.h"
 #include "rollout_worker/dopm.h"
+#include "rollout_worker/episode_runner.h"
 
 namespace lcerl::rollout_worker {
 
@@ -24,6 +26,23 @@ double GenerationFitness(env::Env& env, const nn::MlpShape& shape, const float* 
 MutationResult MutateChild(const nn::MlpShape& shape, const std::vector<float>& parent,
                            const std::vector<float>& states, double f_before, const MutationOptions& options,
                            uint64_t seed, uint64_t child_id, const FitnessFn& fitness);
+
+// An elite's episode (Algorithm 1 lines 27-34): reset from ("elite-reset", elite task), actions from the actor as
+// it is, or (lcerl.elite_exploration_noise > 0) plus N(0, (noise * action bound)^2) from ("elite-noise", elite task),
+// clipped to the bounds. params must outlive it. Not thread-safe.
+class ElitePolicy {
+ public:
+  ElitePolicy(const nn::MlpShape& shape, const float* params, const env::TaskSpec& spec,
+              double exploration_noise, uint64_t seed, uint64_t elite_task);
+  void operator()(const float* obs, float* action);
+  Rng& reset_rng() { return reset_rng_; }
+
+ private:
+  ActorPolicy policy_;
+  const env::TaskSpec& spec_;
+  double noise_std_;
+  Rng reset_rng_, noise_rng_;
+};
 
 // lcerl.mutation / mutation_sigma / secondary_sigma_factor.
 MutationOptions MutationOptionsFromConfig(const config::LcerlConfig& lcerl);

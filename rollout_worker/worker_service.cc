@@ -314,10 +314,10 @@ void WorkerService::Impl::RunElite(const msg::Task& task, const dds::WireActor& 
   };
   batch.first_step(0);
   batch.count(0);
-  ActorPolicy policy(actor.shape, actor.params.data(), spec);
-  Rng reset_rng = Rng::Stream(config_.seed(), "elite-reset", task.seed());
+  ElitePolicy policy(actor.shape, actor.params.data(), spec, config_.lcerl().elite_exploration_noise(),
+                     config_.seed(), task.seed());
   const EpisodeResult episode = RunEpisode(
-      env, reset_rng, [&policy](const float* obs, float* action) { policy(obs, action); },
+      env, policy.reset_rng(), [&policy](const float* obs, float* action) { policy(obs, action); },
       [&](const StepRecord& s) {
         batch.obs().insert(batch.obs().end(), s.obs, s.obs + spec.obs_dim);
         batch.actions().insert(batch.actions().end(), s.action, s.action + spec.action_dim);

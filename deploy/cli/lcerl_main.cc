@@ -137,10 +137,6 @@ int Train(int argc, char** argv) {
     return UsageError("lcerl train", Status::NotFound(checkpoint_dir + ": no checkpoint: " + resume + " cannot be "
                                                       "continued (--overwrite starts it afresh)"));
   if (runner.empty()) runner = lcerl && !reference_checkpoints ? "service" : "reference";
-  if (runner == "service" && (config->lcerl().elite_exploration_noise() != 0 || config->lcerl().archive_reevaluation()))
-    return UsageError("lcerl train", Status::InvalidArgument(
-                                         "lcerl.elite_exploration_noise and lcerl.archive_reevaluation run under the "
-                                         "reference runner only (--runner reference)"));
   if (runner == "service" && !lcerl)
     return UsageError("lcerl train", Status::InvalidArgument("--runner service runs LCERL configs; " +
                                                              config::Algorithm_Name(config->algorithm()) +

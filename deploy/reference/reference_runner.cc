@@ -27,10 +27,8 @@
 #include "common/rng/rng.h"
 #include "common/util/test_hooks.h"
 #include "deploy/reference/reference_state.pb.h"
-#include "coordinator/archive.h"
-#include "coordinator/generation_selection.h"
-#include "coordinator/late_start_gate.h"
-#include "coordinator/output_choice.h"
+#include "coordinator/lcerl_driver.h"
+#include "common/rng/lcerl_streams.h"
 #include "coordinator/run_records.h"
 #include "coordinator/step_accounting.h"
 #include "learner/embedded_trainer.h"
@@ -48,40 +46,14 @@ namespace lcerl::reference {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using coordinator::DriverActor;
 using coordinator::EpisodeKind;
-using coordinator::Num;
 
 constexpr double kProgressSeconds = 5.0;
 constexpr char kRole[] = "reference";
 
-// One member of a generation's new population.
-struct Child {
-  int64_t id = 0;
-  const char* op = "";  // "dopm" | "proximal" | "sgd"
-  std::vector<float> params;
-  double fitness = 0;
-  std::optional<rollout_worker::MutationResult> mutation;  // DOPM/proximal details
-};
-
-struct Actor {
-  int64_t id = -1;
-  double fitness = 0;
-  std::vector<float> params;
-};
-
-void ActorToProto(int64_t id, double fitness, const std::vector<float>& params, int evaluations,
-                  ReferenceActor* proto) {
-  proto->set_id(id);
-  proto->set_fitness(fitness);
-  proto->mutable_params()->Assign(params.begin(), params.end());
-  proto->set_evaluations(evaluations);
-}
-
-Actor ActorFromProto(const ReferenceActor& proto) {
-  return {proto.id(), proto.fitness(), std::vector<float>(proto.params().begin(), proto.params().end())};
-}
-
-class ReferenceRun {
+// Algorithm 1 in one process: the driver's ports (coordinator/lcerl_driver.h) over an in-process trainer and envs.
+class ReferenceRun : public coordinator::LcerlPorts {
  public:
   ReferenceRun(const config::RunConfig& config, const std::string& out_dir, bool resume,
                const std::atomic<bool>* stop)
@@ -91,10 +63,32 @@ class ReferenceRun {
         resume_(resume),
         stop_(stop),
         budget_(config.budget().counted_steps()),
-        gate_(coordinator::LateStartGate::FromConfig(config)),
-        steps_(config.budget().counting()) {}
+        steps_(config.budget().counting()),
+        driver_(config, out_dir, this) {}
 
   Status Run();
+
+  // coordinator::LcerlPorts
+  coordinator::StepCounts Counts() const override { return {steps_.counted_steps(), steps_.total_env_steps()}; }
+  const nn::MlpShape& ActorShape() const override { return td3_->actor_shape(); }
+  bool TrainingDone() const override { return steps_.counted_steps() >= budget_; }
+  Status BetweenEpisodes(const coordinator::LcerlDriver& driver) override;
+  Status RlPhase() override;
+  Status AwaitRlProgress() override { return Status::OK(); }
+  Status RlActor(DriverActor* actor) override;
+  Status Fitness(uint64_t generation, const std::vector<float>& params, double* fitness) override;
+  Status MakeChildren(uint64_t generation, const std::vector<float>& parent, double f_before,
+                      std::vector<coordinator::DriverChild>* children) override;
+  Status ClusterStates(uint64_t generation, std::vector<float>* states) override;
+  Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites,
+                   std::vector<coordinator::EliteEpisode>* episodes) override;
+  void BestArchiveChanged(const DriverActor&) override {}  // the next curve row reads driver_.best_archive()
+  Status GenerationDone(const coordinator::GenerationRecord& record, double seconds) override;
+  Status EndTraining() override;
+  Status MeasureOutput(const DriverActor* best_elite, coordinator::OutputMeasurement* out) override;
+  coordinator::RunTotals Totals() const override {
+    return {Seconds(), trainer_->td3().updates(), trainer_->update_seconds()};
+  }
 
  private:
   Status Setup();
@@ -103,15 +97,14 @@ class ReferenceRun {
   // The newest checkpoint that reads and fits; sets *curve_bytes / *generations_bytes to where the files end.
   Status RestoreNewestCheckpoint(uint64_t* curve_bytes, uint64_t* generations_bytes);
   Status Restore(const ReferenceState& state, const io::CheckpointContents& contents);
-  void RlEpisode();
-  void Generation();
   // Called after every counted-or-not step batch: curve rows at each multiple of eval.interval_steps reached.
   void MaybeEvaluate();
   void WriteCurveRow(int64_t counted_label);
   void MaybeProgress(const char* phase);
   // One stored, counted (RL or elite) step; returns whether the budget allows another.
   bool OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind);
-  double Fitness(const std::vector<float>& params, uint64_t generation);
+  double FitnessOf(const std::vector<float>& params, uint64_t generation);
+  learner::EvalResult Evaluate(const float* actor_params, int episodes);
   double Seconds() const {
     return resumed_seconds_ + std::chrono::duration<double>(Clock::now() - start_).count();
   }
@@ -122,14 +115,13 @@ class ReferenceRun {
   bool resume_;
   const std::atomic<bool>* stop_;
   int64_t budget_;
-  coordinator::LateStartGate gate_;
   coordinator::StepAccounting steps_;
+  coordinator::LcerlDriver driver_;
 
   std::unique_ptr<env::Env> rl_env_, rollout_env_, eval_env_;
   env::TaskSpec spec_;
   std::unique_ptr<learner::RlTrainer> trainer_;
   learner::Td3* td3_ = nullptr;  // trainer_'s
-  std::unique_ptr<coordinator::Archive> archive_;
   std::FILE* curve_ = nullptr;
   std::FILE* generations_ = nullptr;
   std::unique_ptr<io::MetricsWriter> metrics_;  // curve rows again, for TensorBoard
@@ -137,9 +129,6 @@ class ReferenceRun {
   int64_t last_row_ = -1;
   double last_rl_eval_ = std::nan("");
   double last_best_eval_ = std::nan("");
-  Actor best_archive_;       // curve's "best archive actor" (best of the last E without an archive)
-  std::vector<Actor> last_elites_;
-  int64_t generation_ = 0;
   int64_t next_checkpoint_ = -1;  // counted steps of the next periodic checkpoint; -1 = none
   uint64_t checkpoint_sequence_ = 0;
   double resumed_seconds_ = 0;    // wall time before this process took over the run
@@ -160,7 +149,6 @@ Status ReferenceRun::Setup() {
   if (!made.ok()) return made.status();
   trainer_ = std::move(*made);
   td3_ = &trainer_->td3();
-  archive_ = std::make_unique<coordinator::Archive>(lcerl_.archive_size());
 
   const int64_t interval = config_.checkpoint().interval_steps();
   next_checkpoint_ = interval > 0 ? interval : -1;
@@ -201,12 +189,7 @@ Status ReferenceRun::SaveCheckpoint() {
   trainer_->SaveTo(state.mutable_trainer(), &blobs);
   state.set_counted_steps(steps_.counted_steps());
   state.set_total_env_steps(steps_.total_env_steps());
-  state.set_generation(generation_);
-  for (const coordinator::ArchiveEntry& e : archive_->entries())
-    ActorToProto(e.id, e.fitness, e.params, e.evaluations, state.add_archive());
-  if (best_archive_.id >= 0)
-    ActorToProto(best_archive_.id, best_archive_.fitness, best_archive_.params, 1, state.mutable_best_archive());
-  for (const Actor& a : last_elites_) ActorToProto(a.id, a.fitness, a.params, 1, state.add_last_elites());
+  driver_.SaveTo(state.mutable_driver());
   state.set_next_eval_step(next_eval_);
   state.set_last_row_step(last_row_);
   state.set_last_rl_eval(last_rl_eval_);
@@ -259,36 +242,12 @@ Status ReferenceRun::RestoreNewestCheckpoint(uint64_t* curve_bytes, uint64_t* ge
 }
 
 Status ReferenceRun::Restore(const ReferenceState& state, const io::CheckpointContents& contents) {
+  if (!state.has_driver())
+    return Status::Corruption("no Algorithm 1 state (a checkpoint of an lcerl before the one driver): start the run "
+                              "afresh");
   if (Status s = trainer_->RestoreFrom(state.trainer(), contents); !s.ok()) return s;
-  const size_t actor_size = td3_->actor().size();
-  auto check = [actor_size](const ReferenceActor& a) {
-    return a.params_size() == static_cast<int>(actor_size)
-               ? Status::OK()
-               : Status::Corruption("actor " + std::to_string(a.id()) + " has " + std::to_string(a.params_size()) +
-                                    " parameters, the network " + std::to_string(actor_size));
-  };
-  archive_ = std::make_unique<coordinator::Archive>(lcerl_.archive_size());
-  if (state.archive_size() > lcerl_.archive_size())
-    return Status::Corruption("archive of " + std::to_string(state.archive_size()) + " entries, capacity " +
-                              std::to_string(lcerl_.archive_size()));
-  for (const ReferenceActor& a : state.archive()) {
-    if (Status s = check(a); !s.ok()) return s;
-    coordinator::ArchiveEntry entry{a.id(), a.fitness(), {a.params().begin(), a.params().end()}};
-    entry.evaluations = std::max(1, a.evaluations());
-    archive_->Insert(std::move(entry));  // within capacity: nothing evicted, order kept
-  }
-  best_archive_ = Actor{};
-  if (state.has_best_archive()) {
-    if (Status s = check(state.best_archive()); !s.ok()) return s;
-    best_archive_ = ActorFromProto(state.best_archive());
-  }
-  last_elites_.clear();
-  for (const ReferenceActor& a : state.last_elites()) {
-    if (Status s = check(a); !s.ok()) return s;
-    last_elites_.push_back(ActorFromProto(a));
-  }
+  if (Status s = driver_.RestoreFrom(state.driver(), td3_->actor().size()); !s.ok()) return s;
   steps_.Restore(state.counted_steps(), state.total_env_steps());
-  generation_ = state.generation();
   next_eval_ = state.next_eval_step();
   last_row_ = state.last_row_step();
   last_rl_eval_ = state.last_rl_eval();
@@ -298,11 +257,20 @@ Status ReferenceRun::Restore(const ReferenceState& state, const io::CheckpointCo
   return Status::OK();
 }
 
-void ReferenceRun::WriteCurveRow(int64_t counted_label) {
+learner::EvalResult ReferenceRun::Evaluate(const float* actor_params, int episodes) {
   const uint64_t eval_seed = config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset());
+  if (actor_params == nullptr) {  // the RL actor, through TD3's own forward pass
+    const learner::Policy rl = [this](const float* obs, float* action) { td3_->Act(obs, action); };
+    return learner::EvaluatePolicy(*eval_env_, rl, eval_seed, episodes);
+  }
+  rollout_worker::ActorPolicy actor(td3_->actor_shape(), actor_params, spec_);
+  const learner::Policy policy = [&actor](const float* obs, float* action) { actor(obs, action); };
+  return learner::EvaluatePolicy(*eval_env_, policy, eval_seed, episodes);
+}
+
+void ReferenceRun::WriteCurveRow(int64_t counted_label) {
   const int episodes = config_.eval().episodes();
-  const learner::Policy rl = [this](const float* obs, float* action) { td3_->Act(obs, action); };
-  const learner::EvalResult rl_eval = learner::EvaluatePolicy(*eval_env_, rl, eval_seed, episodes);
+  const learner::EvalResult rl_eval = Evaluate(nullptr, episodes);
   last_rl_eval_ = rl_eval.return_mean;
   coordinator::CurveRow row;
   row.counted_steps = counted_label;
@@ -310,10 +278,9 @@ void ReferenceRun::WriteCurveRow(int64_t counted_label) {
   row.wall_seconds = Seconds();
   row.rl_return_mean = rl_eval.return_mean;
   row.rl_return_std = rl_eval.return_std;
-  if (best_archive_.id >= 0) {
-    rollout_worker::ActorPolicy actor(td3_->actor_shape(), best_archive_.params.data(), spec_);
-    const learner::Policy best = [&actor](const float* obs, float* action) { actor(obs, action); };
-    const learner::EvalResult best_eval = learner::EvaluatePolicy(*eval_env_, best, eval_seed, episodes);
+  const DriverActor& best_archive = driver_.best_archive();
+  if (best_archive.id >= 0) {
+    const learner::EvalResult best_eval = Evaluate(best_archive.params.data(), episodes);
     last_best_eval_ = best_eval.return_mean;
     row.has_best_archive = true;
     row.best_archive_return_mean = best_eval.return_mean;
@@ -351,7 +318,7 @@ void ReferenceRun::MaybeProgress(const char* phase) {
   spdlog::info("LCERL {} seed {}: {} counted {}/{} ({:.1f}%), total env steps {}, {:.0f} counted steps/s, "
                "generation {}, last eval rl {:.1f} best-archive {:.1f}, ETA {}",
                spec_.name, config_.seed(), phase, counted, budget_, 100.0 * counted / budget_,
-               steps_.total_env_steps(), rate, generation_, last_rl_eval_, last_best_eval_,
+               steps_.total_env_steps(), rate, driver_.generation(), last_rl_eval_, last_best_eval_,
                FormatDuration((budget_ - counted) / std::max(rate, 1e-9)));
   last_progress_ = now;
   progress_counted_ = counted;
@@ -369,18 +336,43 @@ bool ReferenceRun::OnTrainingStep(const rollout_worker::StepRecord& step, Episod
   return steps_.counted_steps() < budget_;
 }
 
-void ReferenceRun::RlEpisode() {
+Status ReferenceRun::BetweenEpisodes(const coordinator::LcerlDriver&) {
+  const int64_t j = steps_.counted_steps();
+  const bool stopping = stop_ != nullptr && stop_->load();
+  if (!stopping && (next_checkpoint_ <= 0 || j < next_checkpoint_)) return Status::OK();
+  if (!stopping || j >= next_checkpoint_) {
+    const int64_t interval = config_.checkpoint().interval_steps();
+    if (interval > 0) next_checkpoint_ = (j / interval + 1) * interval;
+  }
+  const Status saved = SaveCheckpoint();
+  if (saved.ok()) spdlog::info("checkpoint {} at counted step {}", checkpoint_sequence_, j);
+  else spdlog::error("checkpoint {} not taken: {}", checkpoint_sequence_, saved.ToString());
+  if (!stopping) return Status::OK();
+  std::fclose(curve_);
+  std::fclose(generations_);
+  if (!saved.ok()) return Status::Cancelled("stopped at counted step " + std::to_string(j) + " without a checkpoint");
+  return Status::Cancelled("stopped at counted step " + std::to_string(j) + "; checkpoint " +
+                           std::to_string(checkpoint_sequence_) + " continues it (lcerl train --resume)");
+}
+
+Status ReferenceRun::RlPhase() {
   const rollout_worker::ActionFn act = [this](const float* obs, float* action) {
     trainer_->RlAction(steps_.counted_steps(), obs, action);
   };
   rollout_worker::RunEpisode(*rl_env_, trainer_->rl_reset_rng(), act, [this](const rollout_worker::StepRecord& step) {
     return OnTrainingStep(step, EpisodeKind::kRl);
   });
+  return Status::OK();
+}
+
+Status ReferenceRun::RlActor(DriverActor* actor) {
+  *actor = {-1, 0, td3_->actor()};
+  return Status::OK();
 }
 
 // Every fitness evaluation of generation g starts from the same initial states (stream "fitness-reset", g), so
 // f_before and the candidates are compared on common random numbers [R].
-double ReferenceRun::Fitness(const std::vector<float>& params, uint64_t generation) {
+double ReferenceRun::FitnessOf(const std::vector<float>& params, uint64_t generation) {
   int64_t env_steps = 0;
   const double f = rollout_worker::GenerationFitness(*rollout_env_, td3_->actor_shape(), params.data(),
                                                      config_.seed(), generation, lcerl_.fitness_episodes(),
@@ -390,233 +382,101 @@ double ReferenceRun::Fitness(const std::vector<float>& params, uint64_t generati
   return f;
 }
 
-void ReferenceRun::Generation() {
+Status ReferenceRun::Fitness(uint64_t generation, const std::vector<float>& params, double* fitness) {
+  *fitness = FitnessOf(params, generation);
+  return Status::OK();
+}
+
+Status ReferenceRun::MakeChildren(uint64_t generation, const std::vector<float>& parent, double f_before,
+                                  std::vector<coordinator::DriverChild>* children) {
   const uint64_t seed = config_.seed();
-  const uint64_t g = static_cast<uint64_t>(generation_);
-  const int n = lcerl_.population_size();
   const nn::MlpShape& actor_shape = td3_->actor_shape();
-  const int64_t counted_start = steps_.counted_steps(), total_start = steps_.total_env_steps();
-
-  // Step 1: f_before of the current RL actor.
-  const std::vector<float> parent = td3_->actor();
-  const double f_before = Fitness(parent, g);
-
-  // Step 2: the new population; even i proximal (DOPM or the ablation), odd i SGD (Algorithm 1 lines 11-18).
   const rollout_worker::MutationOptions mutation = rollout_worker::MutationOptionsFromConfig(lcerl_);
   const learner::SgdMutationOptions sgd = learner::SgdMutationOptionsFromConfig(lcerl_);
-  std::vector<Child> population(n);
-  for (int i = 0; i < n; ++i) {
-    const uint64_t task_id = g * static_cast<uint64_t>(n) + static_cast<uint64_t>(i);
-    Child& child = population[i];
-    child.id = static_cast<int64_t>(task_id);
-    if (i % 2 == 0) {
-      Rng state_rng = Rng::Stream(seed, "sensitivity-states", task_id);
+  for (coordinator::DriverChild& child : *children) {
+    const uint64_t child_id = static_cast<uint64_t>(child.record.id);
+    if (child.record.op != "sgd") {
+      Rng state_rng = Rng::Stream(seed, streams::kSensitivityStates, child_id);
       const std::vector<float> states = learner::SampleStates(trainer_->personal(), lcerl_.sensitivity_states(),
                                                               /*with_replacement=*/false, state_rng);
-      child.mutation = rollout_worker::MutateChild(
-          actor_shape, parent, states, f_before, mutation, seed, task_id,
-          [this, g](const std::vector<float>& params) { return Fitness(params, g); });
-      child.op = lcerl_.mutation() == config::DOPM ? "dopm" : "proximal";
-      child.params = child.mutation->params;
-      child.fitness = child.mutation->fitness;
+      rollout_worker::MutationResult result = rollout_worker::MutateChild(
+          actor_shape, parent, states, f_before, mutation, seed, child_id,
+          [this, generation](const std::vector<float>& params) { return FitnessOf(params, generation); });
+      child.record.mutated = true;
+      child.record.winner = rollout_worker::MutationWinnerName(result.winner);
+      for (const rollout_worker::MutationRound& r : result.rounds)
+        child.record.rounds.push_back({r.sigma, r.alpha, r.f_plus, r.f_minus});
+      child.record.fitness = result.fitness;
+      child.params = std::move(result.params);
     } else {
-      child.op = "sgd";
       child.params = parent;
-      Rng sgd_rng = Rng::Stream(seed, "sgd-mutation", task_id);
+      Rng sgd_rng = Rng::Stream(seed, streams::kSgdMutation, child_id);
       learner::SgdMutate(actor_shape, td3_->critic_shape(), td3_->critic(0), trainer_->replay(), sgd, sgd_rng,
                          &child.params, &td3_->lanes());
-      child.fitness = Fitness(child.params, g);
+      child.record.fitness = FitnessOf(child.params, generation);
     }
     MaybeProgress("mutation");
   }
+  return Status::OK();
+}
 
-  // Steps 3-4: archive insertion, clustering selection E_K, then E = E_K + top of the population.
-  std::vector<float> cluster_states;
-  if (lcerl_.clustering()) {
-    Rng state_rng = Rng::Stream(seed, "cluster-states", g);
-    cluster_states =
-        learner::SampleStates(trainer_->replay(), lcerl_.cluster_states(), /*with_replacement=*/false, state_rng);
-  }
-  std::vector<coordinator::PopulationMember> members;
-  for (const Child& c : population) members.push_back({c.id, c.fitness, &c.params});
-  const coordinator::GenerationSelection selection =
-      coordinator::SelectGeneration(lcerl_, actor_shape, members, cluster_states, seed, g, archive_.get());
-  const std::vector<int64_t>& elites = selection.elites;
+Status ReferenceRun::ClusterStates(uint64_t generation, std::vector<float>* states) {
+  Rng state_rng = Rng::Stream(config_.seed(), streams::kClusterStates, generation);
+  *states = learner::SampleStates(trainer_->replay(), lcerl_.cluster_states(), /*with_replacement=*/false, state_rng);
+  return Status::OK();
+}
 
-  // Step 5: each elite's noise-free episode, stored and trained on step by step, in E's order.
-  last_elites_.clear();
-  for (int64_t id : elites) {
-    Actor actor;
-    actor.id = id;
-    auto in_population = std::find_if(population.begin(), population.end(), [id](const Child& c) { return c.id == id; });
-    if (in_population != population.end()) {
-      actor.fitness = in_population->fitness;
-      actor.params = in_population->params;
-    } else {
-      const coordinator::ArchiveEntry* entry = archive_->Find(id);
-      actor.fitness = entry->fitness;
-      actor.params = entry->params;
-    }
-    last_elites_.push_back(std::move(actor));
-  }
-  std::vector<double> elite_returns;
-  std::vector<int64_t> elite_steps;
-  const double elite_noise_std = lcerl_.elite_exploration_noise() * spec_.action_high.at(0);
-  for (size_t e = 0; e < last_elites_.size() && steps_.counted_steps() < budget_; ++e) {
-    rollout_worker::ActorPolicy policy(actor_shape, last_elites_[e].params.data(), spec_);
-    const uint64_t elite_task = g * static_cast<uint64_t>(n) + e;
-    Rng reset_rng = Rng::Stream(seed, "elite-reset", elite_task);
-    Rng noise_rng = Rng::Stream(seed, "elite-noise", elite_task);
+Status ReferenceRun::RunElites(uint64_t generation, const std::vector<DriverActor>& elites,
+                               std::vector<coordinator::EliteEpisode>* episodes) {
+  const int n = lcerl_.population_size();
+  for (size_t e = 0; e < elites.size() && steps_.counted_steps() < budget_; ++e) {
+    rollout_worker::ElitePolicy policy(td3_->actor_shape(), elites[e].params.data(), spec_,
+                                       lcerl_.elite_exploration_noise(), config_.seed(),
+                                       streams::EliteTask(generation, n, static_cast<int>(e)));
     const rollout_worker::EpisodeResult episode = rollout_worker::RunEpisode(
-        *rollout_env_, reset_rng,
-        [&](const float* obs, float* action) {
-          policy(obs, action);
-          if (elite_noise_std <= 0) return;  // Algorithm 1 line 28: the elite as it is
-          for (int i = 0; i < spec_.action_dim; ++i) {
-            const double noisy = action[i] + noise_rng.Normal(0.0, elite_noise_std);
-            action[i] = static_cast<float>(std::clamp(noisy, spec_.action_low[i], spec_.action_high[i]));
-          }
-        },
+        *rollout_env_, policy.reset_rng(), [&policy](const float* obs, float* action) { policy(obs, action); },
         [this](const rollout_worker::StepRecord& step) { return OnTrainingStep(step, EpisodeKind::kElite); });
-    elite_returns.push_back(episode.episode_return);
-    elite_steps.push_back(episode.steps);
-    // A whole elite episode is one more evaluation of an archive entry (an episode the budget cut is not).
-    if (lcerl_.archive_reevaluation() && !episode.stopped && archive_->AddEvaluation(last_elites_[e].id, episode.episode_return))
-      last_elites_[e].fitness = archive_->Find(last_elites_[e].id)->fitness;
+    episodes->push_back({episode.episode_return, episode.steps, !episode.stopped});
   }
+  return Status::OK();
+}
 
-  // The curve's best archive actor: the archive's best, or (no archive) the best of this E.
-  if (lcerl_.clustering()) {
-    const coordinator::ArchiveEntry* best = archive_->Best();
-    best_archive_ = {best->id, best->fitness, best->params};
-  } else {
-    const Actor* best = nullptr;
-    for (const Actor& a : last_elites_) {
-      if (best == nullptr || coordinator::BetterActor(a.fitness, a.id, best->fitness, best->id)) best = &a;
-    }
-    if (best != nullptr) best_archive_ = *best;
-  }
-
-  coordinator::GenerationRecord record;
-  record.generation = generation_;
-  record.counted_steps = counted_start;
-  record.total_env_steps = total_start;
-  record.counted_steps_end = steps_.counted_steps();
-  record.total_env_steps_end = steps_.total_env_steps();
-  record.f_before = f_before;
-  for (const Child& c : population) {
-    coordinator::ChildRecord child;
-    child.id = c.id;
-    child.op = c.op;
-    if (c.mutation) {
-      child.mutated = true;
-      child.winner = rollout_worker::MutationWinnerName(c.mutation->winner);
-      for (const rollout_worker::MutationRound& r : c.mutation->rounds)
-        child.rounds.push_back({r.sigma, r.alpha, r.f_plus, r.f_minus});
-    }
-    child.fitness = c.fitness;
-    record.children.push_back(std::move(child));
-  }
-  for (const coordinator::ArchiveEntry& e : archive_->entries()) record.archive.push_back({e.id, e.fitness});
-  record.assignment = selection.assignment;
-  record.evicted = selection.evicted;
-  record.archive_elites = selection.archive_elites;
-  record.elites = elites;
-  record.elite_returns = elite_returns;
-  record.elite_steps = elite_steps;
-  const std::string json = coordinator::GenerationJson(record);
-  std::fputs(json.c_str(), generations_);
+Status ReferenceRun::GenerationDone(const coordinator::GenerationRecord& record, double) {
+  std::fputs(coordinator::GenerationJson(record).c_str(), generations_);
   std::fflush(generations_);
-  ++generation_;
+  return Status::OK();
+}
+
+Status ReferenceRun::EndTraining() {
+  if (last_row_ != budget_) WriteCurveRow(budget_);
+  const bool closed = std::fclose(curve_) == 0 && std::fclose(generations_) == 0;
+  curve_ = generations_ = nullptr;
+  return closed ? Status::OK() : Status::IOError(out_dir_ + ": cannot write curve.csv / generations.jsonl");
+}
+
+Status ReferenceRun::MeasureOutput(const DriverActor* best_elite, coordinator::OutputMeasurement* out) {
+  const int episodes = lcerl_.final_eval_episodes();
+  out->rl_params = td3_->actor();
+  const learner::EvalResult rl = Evaluate(nullptr, episodes);
+  out->rl = {rl.return_mean, rl.return_std};
+  if (best_elite != nullptr) {
+    const learner::EvalResult elite = Evaluate(best_elite->params.data(), episodes);
+    out->best_elite = {elite.return_mean, elite.return_std};
+  }
+  return Status::OK();
 }
 
 Status ReferenceRun::Run() {
   if (Status s = Setup(); !s.ok()) return s;
   start_ = last_progress_ = Clock::now();
   progress_counted_ = steps_.counted_steps();
+  const coordinator::LateStartGate& gate = driver_.gate();
   spdlog::info("LCERL reference run: {} seed {}, budget {} counted steps ({}), EA from j = {}{}{}", spec_.name,
-               config_.seed(), budget_, config::StepCounting_Name(steps_.mode()), gate_.late_start_step(),
-               gate_.early_stop_step() >= 0 ? " until j = " + std::to_string(gate_.early_stop_step()) : "",
+               config_.seed(), budget_, config::StepCounting_Name(steps_.mode()), gate.late_start_step(),
+               gate.early_stop_step() >= 0 ? " until j = " + std::to_string(gate.early_stop_step()) : "",
                resume_ ? ", resumed at j = " + std::to_string(steps_.counted_steps()) : "");
   if (!resume_) MaybeEvaluate();  // the row at j = 0
-  while (steps_.counted_steps() < budget_) {
-    // Checkpoints go here, between two RL episodes: no episode is under way and every curve row is written.
-    const int64_t j = steps_.counted_steps();
-    const bool stopping = stop_ != nullptr && stop_->load();
-    if (stopping || (next_checkpoint_ > 0 && j >= next_checkpoint_)) {
-      if (!stopping || j >= next_checkpoint_) {
-        const int64_t interval = config_.checkpoint().interval_steps();
-        if (interval > 0) next_checkpoint_ = (j / interval + 1) * interval;
-      }
-      const Status saved = SaveCheckpoint();
-      if (saved.ok()) spdlog::info("checkpoint {} at counted step {}", checkpoint_sequence_, j);
-      else spdlog::error("checkpoint {} not taken: {}", checkpoint_sequence_, saved.ToString());
-      if (stopping) {
-        std::fclose(curve_);
-        std::fclose(generations_);
-        if (!saved.ok()) return Status::Cancelled("stopped at counted step " + std::to_string(j) + " without a checkpoint");
-        return Status::Cancelled("stopped at counted step " + std::to_string(j) + "; checkpoint " +
-                                 std::to_string(checkpoint_sequence_) + " continues it (lcerl train --resume)");
-      }
-    }
-    RlEpisode();
-    if (steps_.counted_steps() < budget_ && gate_.IsOpen(steps_.counted_steps())) Generation();
-  }
-  if (last_row_ != budget_) WriteCurveRow(budget_);
-  std::fclose(curve_);
-  std::fclose(generations_);
-
-  // Output (Algorithm 1 lines 37-38): the RL actor or the best-fitness actor of the last E, by fresh evaluations.
-  const uint64_t eval_seed = config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset());
-  const int episodes = lcerl_.final_eval_episodes();
-  const learner::Policy rl = [this](const float* obs, float* action) { td3_->Act(obs, action); };
-  const learner::EvalResult rl_eval = learner::EvaluatePolicy(*eval_env_, rl, eval_seed, episodes);
-  const Actor* best_elite = nullptr;
-  for (const Actor& a : last_elites_) {
-    if (best_elite == nullptr || coordinator::BetterActor(a.fitness, a.id, best_elite->fitness, best_elite->id)) {
-      best_elite = &a;
-    }
-  }
-  learner::EvalResult elite_eval;
-  if (best_elite != nullptr) {
-    rollout_worker::ActorPolicy actor(td3_->actor_shape(), best_elite->params.data(), spec_);
-    const learner::Policy policy = [&actor](const float* obs, float* action) { actor(obs, action); };
-    elite_eval = learner::EvaluatePolicy(*eval_env_, policy, eval_seed, episodes);
-  }
-  const coordinator::OutputActor choice =
-      coordinator::ChooseOutput(rl_eval.return_mean, best_elite != nullptr, elite_eval.return_mean);
-  const std::vector<float>& output =
-      choice == coordinator::OutputActor::kBestElite ? best_elite->params : td3_->actor();
-  if (Status s = nn::SaveActor(out_dir_ + "/final_actor.pb", td3_->actor_shape(), output.data()); !s.ok()) return s;
-  if (best_archive_.id >= 0)  // the service writes the same file (coordinator_service.cc, Finish)
-    if (Status s = nn::SaveActor(out_dir_ + "/best_archive_actor.pb", td3_->actor_shape(), best_archive_.params.data());
-        !s.ok())
-      return s;
-  coordinator::OutputRecord out;
-  out.output = coordinator::OutputActorName(choice);
-  out.rl_return_mean = rl_eval.return_mean;
-  out.rl_return_std = rl_eval.return_std;
-  out.has_best_elite = best_elite != nullptr;
-  if (best_elite != nullptr) {
-    out.best_elite_id = best_elite->id;
-    out.best_elite_return_mean = elite_eval.return_mean;
-    out.best_elite_return_std = elite_eval.return_std;
-  }
-  out.counted_steps = steps_.counted_steps();
-  out.total_env_steps = steps_.total_env_steps();
-  out.generations = generation_;
-  out.counting = config::StepCounting_Name(steps_.mode());
-  out.wall_seconds = Seconds();
-  out.updates = trainer_->td3().updates();
-  out.update_seconds = trainer_->update_seconds();
-  const std::string summary = coordinator::OutputJson(out);
-  if (Status s = WriteTextFileAtomically(out_dir_ + "/output.json", summary); !s.ok()) return s;
-  spdlog::info("LCERL {} seed {}: done in {}, {} generations, {} counted / {} total env steps, output {} "
-               "(rl {:.1f}, best elite {:.1f})",
-               spec_.name, config_.seed(), FormatDuration(Seconds()), generation_, steps_.counted_steps(),
-               steps_.total_env_steps(), coordinator::OutputActorName(choice), rl_eval.return_mean,
-               elite_eval.return_mean);
-  return Status::OK();
+  return driver_.Run();
 }
 
 }  // namespace

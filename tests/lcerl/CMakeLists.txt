@@ -1,6 +1,6 @@
 # Tests of LCERL's operators (coordinator/, rollout_worker/, learner/ additions) and the reference runner.
 lcerl_add_test(lcerl_test
-  SOURCES gate_and_accounting_test.cc archive_test.cc clustering_test.cc dopm_test.cc sgd_mutation_test.cc side_thread_test.cc
+  SOURCES gate_and_accounting_test.cc archive_test.cc lcerl_driver_test.cc clustering_test.cc dopm_test.cc sgd_mutation_test.cc side_thread_test.cc
     reference_runner_test.cc
   LIBS lcerl_reference lcerl_coordinator lcerl_rollout_worker lcerl_learner lcerl_config lcerl_nn
   TIMEOUT 180)

@@ -41,17 +41,19 @@ std::string TempDir(const std::string& name) {
   return dir;
 }
 
-const std::string& ReferenceDir() {
-  static const std::string dir = [] {
-    const std::string out = TempDir("reference");
-    setenv("LCERL_MODEL_DIR", LCERL_TEST_MODEL_DIR, /*overwrite=*/0);  // the reference runs in this process
-    auto config = config::LoadRunConfig(SourcePath("tests/service/tiny_lockstep.pbtxt"), {});
+// The reference run of tiny_lockstep.pbtxt with these overrides, run once in this process.
+const std::string& ReferenceDir(const std::vector<std::string>& sets = {}) {
+  static std::map<std::vector<std::string>, std::string> dirs;
+  auto [it, fresh] = dirs.try_emplace(sets);
+  if (fresh) {
+    it->second = TempDir("reference" + std::to_string(dirs.size()));
+    setenv("LCERL_MODEL_DIR", LCERL_TEST_MODEL_DIR, /*overwrite=*/0);
+    auto config = config::LoadRunConfig(SourcePath("tests/service/tiny_lockstep.pbtxt"), sets);
     EXPECT_TRUE(config.ok()) << config.status().ToString();
-    const Status s = reference::RunReference(*config, out);
+    const Status s = reference::RunReference(*config, it->second);
     EXPECT_TRUE(s.ok()) << s.ToString();
-    return out;
-  }();
-  return dir;
+  }
+  return it->second;
 }
 
 struct ServiceRun {
@@ -157,8 +159,8 @@ std::string WorkerResults(const std::string& json) {
   return json.substr(from + key.size(), json.find('}', from) - from - key.size());
 }
 
-void ExpectSameAsReference(const std::string& out) {
-  const std::string& ref = ReferenceDir();
+void ExpectSameAsReference(const std::string& out, const std::vector<std::string>& sets = {}) {
+  const std::string& ref = ReferenceDir(sets);
   EXPECT_EQ(CurveWithoutWallTime(out + "/curve.csv"), CurveWithoutWallTime(ref + "/curve.csv"));
   EXPECT_EQ(ReadFile(out + "/generations.jsonl"), ReadFile(ref + "/generations.jsonl"));
   const std::string actor = ReadFile(out + "/final_actor.pb");
@@ -283,6 +285,17 @@ TEST(ServiceLockstep, TwoWorkersMatchReferenceBitForBit) {
   ASSERT_EQ(RunService(2, 171, out), 0);
   ExpectSameAsReference(out);
   ExpectServiceMetrics(out, 2, 3000);
+}
+
+// The study's variants run in the one driver, so the service runs them too: re-evaluated archive entries (their
+// evaluation counts in the checkpoint-free run) and elites with exploration noise (drawn on the workers).
+TEST(ServiceLockstep, StudyVariantsMatchReferenceBitForBit) {
+  ServiceRun run;
+  run.domain = 178;
+  run.out = TempDir("variants");
+  run.sets = {"lcerl.archive_reevaluation=true", "lcerl.elite_exploration_noise=0.1"};
+  ASSERT_EQ(RunService(run), 0);
+  ExpectSameAsReference(run.out, run.sets);
 }
 
 TEST(ServiceLockstep, ThreeWorkersMatchReferenceBitForBit) {

@@ -1,0 +1,235 @@
+#include "coordinator/lcerl_driver.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <utility>
+
+#include "common/nn/actor_file.h"
+#include "common/rng/lcerl_streams.h"
+#include "common/util/text.h"
+#include "coordinator/generation_selection.h"
+#include "coordinator/output_choice.h"
+
+namespace lcerl::coordinator {
+namespace {
+
+void ActorToState(int64_t id, double fitness, const std::vector<float>& params, int evaluations,
+                  DriverActorState* out) {
+  out->set_id(id);
+  out->set_fitness(fitness);
+  out->mutable_params()->Assign(params.begin(), params.end());
+  out->set_evaluations(evaluations);
+}
+
+DriverActor ActorOfState(const DriverActorState& s) {
+  return {s.id(), s.fitness(), std::vector<float>(s.params().begin(), s.params().end())};
+}
+
+// The best of `actors` by BetterActor; nullptr if empty.
+const DriverActor* BestOf(const std::vector<DriverActor>& actors) {
+  const DriverActor* best = nullptr;
+  for (const DriverActor& a : actors)
+    if (best == nullptr || BetterActor(a.fitness, a.id, best->fitness, best->id)) best = &a;
+  return best;
+}
+
+}  // namespace
+
+LcerlDriver::LcerlDriver(const config::RunConfig& config, std::string out_dir, LcerlPorts* ports)
+    : config_(config),
+      lcerl_(config.lcerl()),
+      out_dir_(std::move(out_dir)),
+      ports_(ports),
+      gate_(LateStartGate::FromConfig(config)),
+      archive_(std::make_unique<Archive>(config.lcerl().archive_size())) {}
+
+Status LcerlDriver::Run() {
+  while (!ports_->TrainingDone()) {
+    if (Status s = ports_->BetweenEpisodes(*this); !s.ok()) return s;
+    if (Status s = ports_->RlPhase(); !s.ok()) return s;
+    if (ports_->TrainingDone()) break;
+    // Line 10: the EA part runs after an RL episode once the gate is open.
+    Status s = gate_.IsOpen(ports_->Counts().counted_steps) ? Generation() : ports_->AwaitRlProgress();
+    if (!s.ok()) return s;
+  }
+  if (Status s = ports_->EndTraining(); !s.ok()) return s;
+  return Finish();
+}
+
+std::vector<DriverActor> LcerlDriver::EliteActors(const std::vector<int64_t>& ids,
+                                                  const std::vector<DriverChild>& children) const {
+  std::vector<DriverActor> elites;
+  for (int64_t id : ids) {
+    auto child = std::find_if(children.begin(), children.end(),
+                              [id](const DriverChild& c) { return c.record.id == id; });
+    if (child != children.end()) {
+      elites.push_back({id, child->record.fitness, child->params});
+    } else {
+      const ArchiveEntry* entry = archive_->Find(id);  // SelectGeneration picks from the population or the archive
+      elites.push_back({id, entry->fitness, entry->params});
+    }
+  }
+  return elites;
+}
+
+Status LcerlDriver::Generation() {
+  const uint64_t seed = config_.seed(), g = static_cast<uint64_t>(generation_);
+  const int n = lcerl_.population_size();
+  const StepCounts start = ports_->Counts();
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  // Step 1: f_before of the current RL actor.
+  DriverActor parent;
+  if (Status s = ports_->RlActor(&parent); !s.ok()) return s;
+  double f_before = 0;
+  if (Status s = ports_->Fitness(g, parent.params, &f_before); !s.ok()) return s;
+
+  // Step 2: the new population; even i proximal (DOPM or the ablation), odd i SGD (lines 11-18).
+  std::vector<DriverChild> children(n);
+  for (int i = 0; i < n; ++i) {
+    children[i].record.id = static_cast<int64_t>(streams::ChildId(g, n, i));
+    children[i].record.op = i % 2 == 1 ? "sgd" : lcerl_.mutation() == config::DOPM ? "dopm" : "proximal";
+  }
+  if (Status s = ports_->MakeChildren(g, parent.params, f_before, &children); !s.ok()) return s;
+
+  // Steps 3-4: archive insertion, clustering selection E_K, then E = E_K + the top of the population.
+  std::vector<float> cluster_states;
+  if (lcerl_.clustering())
+    if (Status s = ports_->ClusterStates(g, &cluster_states); !s.ok()) return s;
+  std::vector<PopulationMember> members;
+  for (const DriverChild& c : children) members.push_back({c.record.id, c.record.fitness, &c.params});
+  const GenerationSelection selection =
+      SelectGeneration(lcerl_, ports_->ActorShape(), members, cluster_states, seed, g, archive_.get());
+
+  // Step 5: the elites' episodes in E's order.
+  last_elites_ = EliteActors(selection.elites, children);
+  std::vector<EliteEpisode> episodes;
+  if (Status s = ports_->RunElites(g, last_elites_, &episodes); !s.ok()) return s;
+  for (size_t e = 0; e < episodes.size() && e < last_elites_.size(); ++e) {
+    // lcerl.archive_reevaluation: a whole elite episode is one more evaluation of an archive entry.
+    if (lcerl_.archive_reevaluation() && episodes[e].whole &&
+        archive_->AddEvaluation(last_elites_[e].id, episodes[e].episode_return))
+      last_elites_[e].fitness = archive_->Find(last_elites_[e].id)->fitness;
+  }
+
+  // The curve's best archive actor: the archive's best, or (no archive) the best of this E.
+  if (lcerl_.clustering()) {
+    const ArchiveEntry* best = archive_->Best();
+    best_archive_ = {best->id, best->fitness, best->params};
+  } else if (const DriverActor* best = BestOf(last_elites_); best != nullptr) {
+    best_archive_ = *best;
+  }
+  if (best_archive_.id >= 0) ports_->BestArchiveChanged(best_archive_);
+
+  const StepCounts end = ports_->Counts();
+  GenerationRecord record;
+  record.generation = generation_;
+  record.counted_steps = start.counted_steps;
+  record.total_env_steps = start.total_env_steps;
+  record.counted_steps_end = end.counted_steps;
+  record.total_env_steps_end = end.total_env_steps;
+  record.f_before = f_before;
+  for (DriverChild& c : children) record.children.push_back(std::move(c.record));
+  for (const ArchiveEntry& e : archive_->entries()) record.archive.push_back({e.id, e.fitness});
+  record.assignment = selection.assignment;
+  record.evicted = selection.evicted;
+  record.archive_elites = selection.archive_elites;
+  record.elites = selection.elites;
+  for (const EliteEpisode& e : episodes) {
+    record.elite_returns.push_back(e.episode_return);
+    record.elite_steps.push_back(e.steps);
+  }
+  ++generation_;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return ports_->GenerationDone(record, seconds);
+}
+
+Status LcerlDriver::Finish() {
+  // Lines 37-38: the RL actor or the best-fitness actor of the last E, by fresh evaluations.
+  const DriverActor* best_elite = BestOf(last_elites_);
+  OutputMeasurement measured;
+  if (Status s = ports_->MeasureOutput(best_elite, &measured); !s.ok()) return s;
+  const OutputActor choice = ChooseOutput(measured.rl.mean, best_elite != nullptr, measured.best_elite.mean);
+  const nn::MlpShape& shape = ports_->ActorShape();
+  const std::vector<float>& output = choice == OutputActor::kBestElite ? best_elite->params : measured.rl_params;
+  if (Status s = nn::SaveActor(out_dir_ + "/final_actor.pb", shape, output.data()); !s.ok()) return s;
+  // The best-fitness actor the archive held at the end (the curve rows' best_archive columns).
+  if (best_archive_.id >= 0)
+    if (Status s = nn::SaveActor(out_dir_ + "/best_archive_actor.pb", shape, best_archive_.params.data()); !s.ok())
+      return s;
+  const StepCounts counts = ports_->Counts();
+  const RunTotals totals = ports_->Totals();
+  output_ = OutputRecord();
+  output_.output = OutputActorName(choice);
+  output_.rl_return_mean = measured.rl.mean;
+  output_.rl_return_std = measured.rl.std;
+  output_.has_best_elite = best_elite != nullptr;
+  if (best_elite != nullptr) {
+    output_.best_elite_id = best_elite->id;
+    output_.best_elite_return_mean = measured.best_elite.mean;
+    output_.best_elite_return_std = measured.best_elite.std;
+  }
+  output_.counted_steps = counts.counted_steps;
+  output_.total_env_steps = counts.total_env_steps;
+  output_.generations = generation_;
+  output_.counting = config::StepCounting_Name(config_.budget().counting());
+  output_.wall_seconds = totals.wall_seconds;
+  output_.updates = totals.updates;
+  output_.update_seconds = totals.update_seconds;
+  // Written last and whole: its presence marks a finished run (lcerl sweep).
+  if (Status s = WriteTextFileAtomically(out_dir_ + "/output.json", OutputJson(output_)); !s.ok()) return s;
+  spdlog::info("LCERL {} seed {}: done in {}, {} generations, {} counted / {} total env steps, output {} "
+               "(rl {:.1f}, best elite {:.1f})",
+               config_.task().name(), config_.seed(), FormatDuration(totals.wall_seconds), generation_,
+               counts.counted_steps, counts.total_env_steps, output_.output, measured.rl.mean,
+               measured.best_elite.mean);
+  return Status::OK();
+}
+
+void LcerlDriver::SaveTo(LcerlDriverState* state) const {
+  state->Clear();
+  state->set_generation(generation_);
+  for (const ArchiveEntry& e : archive_->entries())
+    ActorToState(e.id, e.fitness, e.params, e.evaluations, state->add_archive());
+  if (best_archive_.id >= 0)
+    ActorToState(best_archive_.id, best_archive_.fitness, best_archive_.params, 1, state->mutable_best_archive());
+  for (const DriverActor& a : last_elites_) ActorToState(a.id, a.fitness, a.params, 1, state->add_last_elites());
+}
+
+Status LcerlDriver::RestoreFrom(const LcerlDriverState& state, size_t actor_size) {
+  auto check = [actor_size](const DriverActorState& a) {
+    return a.params_size() == static_cast<int>(actor_size)
+               ? Status::OK()
+               : Status::Corruption("actor " + std::to_string(a.id()) + " has " + std::to_string(a.params_size()) +
+                                    " parameters, the network " + std::to_string(actor_size));
+  };
+  if (state.archive_size() > lcerl_.archive_size())
+    return Status::Corruption("archive of " + std::to_string(state.archive_size()) + " entries, capacity " +
+                              std::to_string(lcerl_.archive_size()));
+  auto archive = std::make_unique<Archive>(lcerl_.archive_size());
+  for (const DriverActorState& a : state.archive()) {
+    if (Status s = check(a); !s.ok()) return s;
+    ArchiveEntry entry{a.id(), a.fitness(), {a.params().begin(), a.params().end()}};
+    entry.evaluations = std::max(1, a.evaluations());
+    archive->Insert(std::move(entry));  // within capacity: nothing evicted, order kept
+  }
+  DriverActor best_archive;
+  if (state.has_best_archive()) {
+    if (Status s = check(state.best_archive()); !s.ok()) return s;
+    best_archive = ActorOfState(state.best_archive());
+  }
+  std::vector<DriverActor> last_elites;
+  for (const DriverActorState& a : state.last_elites()) {
+    if (Status s = check(a); !s.ok()) return s;
+    last_elites.push_back(ActorOfState(a));
+  }
+  generation_ = state.generation();
+  archive_ = std::move(archive);
+  best_archive_ = std::move(best_archive);
+  last_elites_ = std::move(last_elites);
+  return Status::OK();
+}
+
+}  // namespace lcerl::coordinator
