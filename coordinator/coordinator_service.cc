@@ -140,6 +140,9 @@ class CoordinatorService::Impl : public LcerlPorts {
   Status WriteServiceJson();
   // Waits until done() (called under mu_) holds; Unavailable when stopped or failed.
   Status WaitFor(const std::function<bool()>& done);
+  // Run control PAUSE: no new work goes out (learner commands, state and SGD requests, task dispatch) until
+  // RESUME; work already out finishes. Called before each of them; returns at once when not paused.
+  Status WaitWhilePaused();
   void Housekeep();  // under mu_: liveness, dispatch, status
   void DispatchLocked();
   // Puts the unfinished tasks assigned to `worker` back at the queue's front (same task ids); returns how many.
@@ -340,7 +343,7 @@ void CoordinatorService::Impl::PublishStatusLocked() {
   msg::CoordinatorStatus s;
   s.run_id(role_.run_id());
   s.process_id(role_.process_id());
-  s.phase(phase_);
+  s.phase(role_.paused() ? "paused" : phase_);  // paused wherever the run is held
   s.counted_steps(static_cast<uint64_t>(counted_));
   s.total_env_steps(static_cast<uint64_t>(counted_ + fitness_steps_));
   s.budget_steps(static_cast<uint64_t>(budget_));
@@ -364,6 +367,7 @@ void CoordinatorService::Impl::PublishStatusLocked() {
 }
 
 void CoordinatorService::Impl::DispatchLocked() {
+  if (role_.paused()) return;  // queued tasks wait for RESUME
   const int slots = std::max(1, config_.service().tasks_per_worker());
   int alive = 0;
   for (const auto& [id, w] : workers_) alive += w.dead ? 0 : 1;
@@ -449,8 +453,17 @@ Status CoordinatorService::Impl::TakeResult(uint64_t task_id, msg::TaskResult* r
   return Status::OK();
 }
 
+Status CoordinatorService::Impl::WaitWhilePaused() {
+  if (!role_.paused()) return Status::OK();
+  spdlog::info("paused at j = {} (run control PAUSE); RESUME continues", counted_);
+  const Status s = WaitFor([&] { return !role_.paused(); });
+  if (s.ok()) spdlog::info("resumed at j = {}", counted_);
+  return s;
+}
+
 Status CoordinatorService::Impl::Command(std::string_view kind, const std::vector<uint64_t>& elites,
                                          msg::LearnerReport* report, uint64_t checkpoint_sequence) {
+  if (Status s = WaitWhilePaused(); !s.ok()) return s;
   const uint64_t id = SendCommand(kind, elites, checkpoint_sequence);
   if (Status s = WaitFor([&] { return reports_.count(id) > 0; }); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
@@ -683,6 +696,7 @@ Status CoordinatorService::Impl::Fitness(uint64_t generation, const std::vector<
 // goes to a worker as soon as its input is in.
 Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<float>& parent_params, double f_before,
                                               std::vector<DriverChild>* population) {
+  if (Status s = WaitWhilePaused(); !s.ok()) return s;
   std::vector<DriverChild>& children = *population;
   const int n = static_cast<int>(children.size());
   const Actor parent{-1, 0, parent_params};
@@ -767,6 +781,7 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
 }
 
 Status CoordinatorService::Impl::ClusterStates(uint64_t g, std::vector<float>* states) {
+  if (Status s = WaitWhilePaused(); !s.ok()) return s;
   msg::StateSampleRequest q;
   q.run_id(role_.run_id());
   const uint64_t id = next_request_++;

@@ -440,6 +440,11 @@ void LearnerService::Impl::RunAsync(msg::LearnerReport* report) {
           ServeRequests();
           SendProgress(report);
           if ((counted_ & 255) == 0) PublishStatus();
+          // Run control PAUSE: no more steps or updates until RESUME (the coordinator sends no new work).
+          while (role_.paused() && !role_.stop_requested()) {
+            ServeRequests();
+            role_.SleepFor(std::chrono::milliseconds(20));
+          }
           return counted_ < budget_ && !role_.stop_requested();
         });
     PublishActor();  // the coordinator's next parent

@@ -297,6 +297,21 @@ int RunControlCommand(int argc, char** argv) {
   if (!writer.ok()) return spdlog::error("{}", writer.status().message()), 1;
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000));
   if (!(*writer)->WaitForReaders(1, wait)) return spdlog::error("no role of any run on this domain to tell"), 1;
+  // Discovery finds the run's processes one at a time and the topic is volatile: a role matched after the write
+  // would never see the command. So wait until no new reader has matched for a second.
+  {
+    const auto deadline = std::chrono::steady_clock::now() + wait;
+    int matched = (*writer)->matched_readers();
+    auto stable_since = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - stable_since < std::chrono::seconds(1) &&
+           std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (const int now = (*writer)->matched_readers(); now != matched) {
+        matched = now;
+        stable_since = std::chrono::steady_clock::now();
+      }
+    }
+  }
   msg::RunControl m;
   m.run_id(run_id);
   m.command_id(static_cast<uint64_t>(RealtimeNs()));

@@ -10,11 +10,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <condition_variable>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/config/config.h"
@@ -296,6 +299,98 @@ TEST(ServiceLockstep, StudyVariantsMatchReferenceBitForBit) {
   run.sets = {"lcerl.archive_reevaluation=true", "lcerl.elite_exploration_noise=0.1"};
   ASSERT_EQ(RunService(run), 0);
   ExpectSameAsReference(run.out, run.sets);
+}
+
+// Run control as a user sends it (lcerl-topics control), to a live run: PAUSE, then (the coordinator reporting
+// "paused", and once the work already out has finished) j stands still over several status samples, then RESUME.
+// Returns what went wrong, or "".
+std::string PauseAndResume(const ServiceRun& run) {
+  std::mutex mu;
+  std::condition_variable cv;
+  std::vector<lcerl::msg::CoordinatorStatus> samples;
+  lcerl::dds::ParticipantOptions options;
+  options.domain = run.domain;
+  options.role = "test";
+  auto participant = lcerl::dds::Participant::Create(options);
+  if (!participant.ok()) return participant.status().ToString();
+  auto reader = lcerl::dds::TopicReader<lcerl::msg::CoordinatorStatus>::Create(
+      **participant, lcerl::dds::TopicId::kCoordinatorStatus, RunId(run), [&](const lcerl::msg::CoordinatorStatus& m) {
+        std::lock_guard<std::mutex> lock(mu);
+        samples.push_back(m);
+        cv.notify_all();
+      });
+  if (!reader.ok()) return reader.status().ToString();
+  // Waits until pred holds for the samples so far; false after 60 s.
+  auto wait = [&](const std::function<bool()>& pred) {
+    std::unique_lock<std::mutex> lock(mu);
+    return cv.wait_for(lock, std::chrono::seconds(60), pred);
+  };
+  auto control = [&](const char* command) {
+    Subprocess topics({BinPath("lcerl-topics"), "control", command, "--run-id", RunId(run), "--domain",
+                       std::to_string(run.domain), "--log-level", "warn"});
+    return topics.Wait();
+  };
+  if (!wait([&] { return !samples.empty() && samples.back().counted_steps() > 0; }))
+    return "no coordinator status with j > 0";
+  if (control("PAUSE") != 0) return "lcerl-topics control PAUSE failed";
+  std::string failure;
+  // Settled: two paused samples in a row with the same j (what was out when PAUSE came has come back).
+  size_t settled = 0;
+  auto is_settled = [&] {
+    for (size_t i = 1; i < samples.size(); ++i)
+      if (samples[i - 1].phase() == "paused" && samples[i].phase() == "paused" &&
+          samples[i - 1].counted_steps() == samples[i].counted_steps())
+        return (settled = i), true;
+    return false;
+  };
+  if (!wait(is_settled)) {
+    std::lock_guard<std::mutex> lock(mu);
+    failure = "the run did not hold still after PAUSE (" + std::to_string(samples.size()) +
+              " status samples; the last: phase " + samples.back().phase() + ", j " +
+              std::to_string(samples.back().counted_steps()) + ")";
+  } else if (!wait([&] { return samples.size() >= settled + 4; })) {
+    failure = "no status samples while paused";
+  } else {
+    std::lock_guard<std::mutex> lock(mu);
+    for (size_t i = settled; i < settled + 4; ++i)
+      if (samples[i].phase() != "paused" || samples[i].counted_steps() != samples[settled].counted_steps())
+        failure = "sample " + std::to_string(i) + " while paused: phase " + samples[i].phase() + ", j " +
+                  std::to_string(samples[i].counted_steps()) + " (held at j " +
+                  std::to_string(samples[settled].counted_steps()) + ")";
+  }
+  if (control("RESUME") != 0 && failure.empty()) failure = "lcerl-topics control RESUME failed";
+  return failure;
+}
+
+// A lockstep run paused and resumed ends bit for bit as one that was never paused.
+TEST(ServiceLockstep, PausedAndResumedThroughLcerlTopicsEqualsUninterrupted) {
+  ServiceRun run;
+  run.domain = 179;
+  run.out = TempDir("paused");
+  run.sets = {"budget.counted_steps=6000"};  // long enough for lcerl-topics to discover the run and pause it
+  std::string failure;
+  std::thread controller([&] { failure = PauseAndResume(run); });
+  const int code = RunService(run);
+  controller.join();
+  ASSERT_TRUE(failure.empty()) << failure;
+  ASSERT_EQ(code, 0);
+  ExpectSameAsReference(run.out, run.sets);
+}
+
+// Async: the learner stops stepping and updating while paused, and the run still ends at the exact budget.
+TEST(ServiceAsync, PausedAndResumedThroughLcerlTopicsEndsAtTheBudget) {
+  ServiceRun run;
+  run.domain = 185;
+  run.out = TempDir("async_paused");
+  run.sets = {"service.mode=ASYNC"};
+  std::string failure;
+  std::thread controller([&] { failure = PauseAndResume(run); });
+  const int code = RunService(run);
+  controller.join();
+  ASSERT_TRUE(failure.empty()) << failure;
+  ASSERT_EQ(code, 0);
+  const std::string output = ReadFile(run.out + "/output.json");
+  EXPECT_EQ(JsonInt(output, "counted_steps"), 3000) << output;
 }
 
 TEST(ServiceLockstep, ThreeWorkersMatchReferenceBitForBit) {
