@@ -19,6 +19,13 @@ if(NOT LCERL_PORTABLE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# LCERL_SANITIZE=address,undefined or thread: every target built with those sanitizers (deploy/sanitize.sh).
+set(LCERL_SANITIZE "" CACHE STRING "Sanitizers for -fsanitize= (empty: none)")
+if(LCERL_SANITIZE)
+  add_compile_options(-fsanitize=${LCERL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${LCERL_SANITIZE})
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

@@ -388,7 +388,7 @@ void CoordinatorService::Impl::DispatchLocked() {
     ++workers_[chosen].in_flight;
     workers_[chosen].last_assigned = Clock::now();
     t.task.publish_time_ns(RealtimeNs());
-    while (!tasks_->Write(t.task).ok() && !role_.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    tasks_->WriteRetrying(t.task, [this] { return role_.stop_requested(); });
   }
 }
 
@@ -484,7 +484,7 @@ uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std:
   c.generation(static_cast<uint32_t>(driver_.generation()));
   c.elite_task_ids(elites);
   c.checkpoint_sequence(checkpoint_sequence);
-  while (!commands_->Write(c).ok() && !role_.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  commands_->WriteRetrying(c, [this] { return role_.stop_requested(); });
   return id;
 }
 
@@ -713,7 +713,7 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
       q.seed(child_id);
       q.without_replacement(true);
       q.stream(streams::kSensitivityStates);
-      while (!state_requests_->Write(q).ok()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      state_requests_->WriteRetrying(q, [this] { return role_.stop_requested(); });
     } else {
       msg::SgdChildRequest q;
       q.run_id(role_.run_id());
@@ -721,7 +721,7 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
       q.child_actor_id(child_id);
       q.seed(child_id);
       q.steps(static_cast<uint32_t>(lcerl_.sgd_steps()));
-      while (!sgd_requests_->Write(q).ok()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      sgd_requests_->WriteRetrying(q, [this] { return role_.stop_requested(); });
     }
   }
   int submitted = 0;
@@ -791,7 +791,7 @@ Status CoordinatorService::Impl::ClusterStates(uint64_t g, std::vector<float>* s
   q.seed(g);
   q.without_replacement(true);
   q.stream(streams::kClusterStates);
-  while (!state_requests_->Write(q).ok()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  state_requests_->WriteRetrying(q, [this] { return role_.stop_requested(); });
   if (Status s = WaitFor([&] { return replies_.count(id) > 0; }); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
   *states = std::move(replies_[id].states());

@@ -59,14 +59,11 @@ class ScopedSeconds {
   Clock::time_point start_ = Clock::now();
 };
 
+// A reply to the coordinator: once its reader matched (or 10 s passed), written until accepted or stopping.
 template <typename Writer, typename Msg>
 bool WriteRetrying(Writer& writer, const Msg& m, const dds::RoleProcess& role) {
   writer.WaitForReaders(1, std::chrono::seconds(10));
-  while (!writer.Write(m).ok()) {
-    if (role.stop_requested()) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return true;
+  return writer.WriteRetrying(m, [&role] { return role.stop_requested(); });
 }
 
 // service.side_thread, with AUTO resolved against the number of CPUs this process may run on.

@@ -26,16 +26,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Writes until accepted: Unavailable is back-pressure (and, in Fast DDS 2.9, sometimes reported although the
-// history just emptied), so it means "retry", never "drop". false only when the process is stopping.
-template <typename Writer, typename Msg>
-bool WriteRetrying(Writer& writer, const Msg& m, const dds::RoleProcess& role) {
-  while (!writer.Write(m).ok()) {
-    if (role.stop_requested()) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -209,7 +199,7 @@ void WorkerService::Impl::TaskLoop() {
     }
     msg::TaskResult result = Execute(task, *env);
     results_->WaitForReaders(1, std::chrono::seconds(10));
-    if (!WriteRetrying(*results_, result, role_)) return;
+    if (!results_->WriteRetrying(result, [this] { return role_.stop_requested(); })) return;
     std::lock_guard<std::mutex> lock(mu_);
     --running_;
     ++done_;
@@ -297,7 +287,7 @@ void WorkerService::Impl::RunElite(const msg::Task& task, const dds::WireActor& 
     std::lock_guard<std::mutex> lock(transitions_mu_);
     batch.sequence_number(next_sequence_++);
     transitions_->WaitForReaders(1, std::chrono::seconds(10));
-    if (!WriteRetrying(*transitions_, batch, role_)) stopped = true;
+    if (!transitions_->WriteRetrying(batch, [this] { return role_.stop_requested(); })) stopped = true;
     if (kill_in_elite_) {
       transitions_->WaitForAcknowledgments(std::chrono::seconds(5));
       spdlog::warn("test hook: killing this worker in task {} after {} transition(s)", task.task_id(), step);

@@ -58,6 +58,16 @@ class TopicWriter {
     return Status::Unavailable("DDS write on " + std::string(info_.name) + " timed out (back-pressure)");
   }
 
+  // Writes until accepted: Unavailable is back-pressure (and, in Fast DDS 2.9, sometimes reported although the
+  // history just emptied), so it means "retry", never "drop". false only when stop() turned true first.
+  bool WriteRetrying(const Msg& sample, const std::function<bool()>& stop) {
+    while (!Write(sample).ok()) {
+      if (stop()) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return true;
+  }
+
   int matched_readers() const {
     eprosima::fastdds::dds::PublicationMatchedStatus status;
     writer_->get_publication_matched_status(status);
