@@ -31,6 +31,9 @@
 #include "coordinator/lcerl_driver.h"
 #include "coordinator/run_metrics.h"
 #include "coordinator/run_records.h"
+#include "coordinator/service_report.h"
+#include "coordinator/task_scheduler.h"
+#include "common/util/text.h"
 
 namespace lcerl::coordinator {
 namespace {
@@ -53,33 +56,26 @@ struct PendingRow {
   std::shared_ptr<BestMeasure> best;  // null: no archive actor yet
 };
 
-struct WorkerInfo {
-  Clock::time_point last_seen;
-  int in_flight = 0;
-  bool dead = false;
-  uint64_t results = 0;  // task results accepted from this worker
-  msg::WorkerStatus last_status;  // its latest heartbeat (task delivery figures for service.json)
-  // Lost-assignment detection: a live worker that holds nothing and finishes nothing while we count tasks on it
-  // for two heartbeats never got them (a volatile sample can miss a reader that was matching just then).
-  Clock::time_point last_assigned;
-  uint64_t last_done = 0;
-  int idle_beats = 0;
-};
-
-// What the service did to keep its counts exact, written to service.json at the end (the tests read it).
+// What the service did to keep its counts exact, written to service.json at the end (the tests read it); the
+// scheduler keeps its own (re-issues, lost workers and assignments).
 struct ServiceCounters {
-  uint64_t tasks_reissued = 0, workers_lost = 0, assignments_lost = 0;
   int64_t elite_transitions_expected = 0;  // the elites' episode steps within the budget, from their results
   int64_t elite_transitions_applied = 0;   // what the learner reports it applied of them
   msg::LearnerReport last_report;          // the learner's FINISH report: its j, updates, duplicates dropped
 };
 
-struct TaskState {
+// A submitted task's message and, once the scheduler says it is done, its result.
+struct TaskMessages {
   msg::Task task;
-  std::string worker;  // empty while queued
-  bool done = false;
   msg::TaskResult result;
 };
+
+TaskScheduler::Options SchedulerOptions(const config::ServiceConfig& service) {
+  TaskScheduler::Options o;
+  o.tasks_per_worker = service.tasks_per_worker();
+  o.lease_seconds = service.worker_lease_seconds();
+  return o;
+}
 
 }  // namespace
 
@@ -88,7 +84,7 @@ class CoordinatorService::Impl : public LcerlPorts {
  public:
   Impl(dds::RoleProcess& role, const CoordinatorOptions& options)
       : role_(role), options_(options), config_(role.config()), lcerl_(config_.lcerl()),
-        driver_(config_, config_.output_dir(), this) {}
+        driver_(config_, config_.output_dir(), this), scheduler_(SchedulerOptions(config_.service())) {}
   Status Run();
 
   // LcerlPorts
@@ -126,6 +122,9 @@ class CoordinatorService::Impl : public LcerlPorts {
   Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report,
                  uint64_t checkpoint_sequence = 0);
   uint64_t SendCommand(std::string_view kind, const std::vector<uint64_t>& elites, uint64_t checkpoint_sequence = 0);
+  // Asks the learner for `count` states drawn without replacement from source (PERSONAL or REPLAY) with the
+  // stream (name, index); the reply comes under request id.
+  void SendStateRequest(uint64_t id, std::string_view source, int count, uint64_t index, std::string_view stream);
   // Elites in lockstep: the learner applies their transitions in E's order; the budget cut checked.
   Status LockstepElites(const std::vector<uint64_t>& elite_tasks, std::vector<EliteEpisode>* episodes);
   // A fitness evaluation of generation g (f_before, SGD children).
@@ -145,8 +144,6 @@ class CoordinatorService::Impl : public LcerlPorts {
   Status WaitWhilePaused();
   void Housekeep();  // under mu_: liveness, dispatch, status
   void DispatchLocked();
-  // Puts the unfinished tasks assigned to `worker` back at the queue's front (same task ids); returns how many.
-  int RequeueLocked(const std::string& worker);
   void PublishStatusLocked();
 
   dds::RoleProcess& role_;
@@ -190,9 +187,9 @@ class CoordinatorService::Impl : public LcerlPorts {
 
   mutable std::mutex mu_;
   std::condition_variable cv_;
-  std::map<std::string, WorkerInfo> workers_;
-  std::map<uint64_t, TaskState> task_states_;  // submitted, not yet taken: at most a generation's worth
-  std::deque<uint64_t> queue_;                 // submitted, waiting for a free worker
+  TaskScheduler scheduler_;
+  std::map<uint64_t, TaskMessages> tasks_in_flight_;  // submitted, result not yet taken: a generation's worth
+  std::map<std::string, msg::WorkerStatus> worker_status_;  // each worker's latest heartbeat (for service.json)
   std::map<uint64_t, msg::StateSampleReply> replies_;
   std::map<uint64_t, msg::ActorWeights> sgd_children_;
   std::map<uint64_t, msg::LearnerReport> reports_;
@@ -243,16 +240,11 @@ Status CoordinatorService::Impl::Setup() {
     member = std::move(*made);                                                                                \
   }
   LCERL_READER(results_reader_, msg::TaskResult, kTaskResults, {
-    auto it = task_states_.find(m.task_id());
-    if (it == task_states_.end() || it->second.done) return;  // a re-issued task's second answer
+    if (!scheduler_.OnResult(m.task_id(), m.worker_id())) return;  // not ours, or a re-issued task's second answer
     if (!m.ok()) {
       failure_ = "task " + std::to_string(m.task_id()) + " failed on " + m.worker_id() + ": " + m.error();
     }
-    it->second.done = true;
-    it->second.result = m;
-    auto w = workers_.find(it->second.worker);
-    if (w != workers_.end() && w->second.in_flight > 0) --w->second.in_flight;
-    if (auto from = workers_.find(m.worker_id()); from != workers_.end()) ++from->second.results;
+    tasks_in_flight_[m.task_id()].result = m;
   })
   LCERL_READER(replies_reader_, msg::StateSampleReply, kStateReplies, { replies_[m.request_id()] = m; })
   LCERL_READER(actors_reader_, msg::ActorWeights, kActors, {
@@ -281,21 +273,12 @@ Status CoordinatorService::Impl::Setup() {
     }
   })
   LCERL_READER(workers_reader_, msg::WorkerStatus, kWorkerStatus, {
-    WorkerInfo& w = workers_[m.worker_id()];
-    if (w.last_seen == Clock::time_point()) spdlog::info("worker {} on {} joined", m.worker_id(), m.host());
-    w.last_seen = Clock::now();
-    w.dead = false;
-    w.last_status = m;
+    const auto beat = scheduler_.OnHeartbeat({m.worker_id(), m.tasks_running(), m.tasks_done()}, Clock::now());
+    if (beat.joined) spdlog::info("worker {} on {} joined", m.worker_id(), m.host());
+    worker_status_[m.worker_id()] = m;
     metrics_.Heartbeat(m);
-    const bool idle = m.tasks_running() == 0 && m.tasks_done() == w.last_done && w.in_flight > 0 &&
-                      w.last_seen - w.last_assigned > std::chrono::seconds(1);
-    w.idle_beats = idle ? w.idle_beats + 1 : 0;
-    w.last_done = m.tasks_done();
-    if (w.idle_beats >= 2) {
-      const int n = RequeueLocked(m.worker_id());
-      counters_.assignments_lost += static_cast<uint64_t>(n);
-      w.idle_beats = 0;
-      spdlog::warn("worker {} never received {} task(s): re-issued", m.worker_id(), n);
+    if (beat.requeued > 0) {
+      spdlog::warn("worker {} never received {} task(s): re-issued", m.worker_id(), beat.requeued);
       DispatchLocked();
     }
   })
@@ -359,63 +342,28 @@ void CoordinatorService::Impl::PublishStatusLocked() {
     s.best_fitness(hi);
   }
   s.last_eval_return(last_eval_);
-  uint32_t alive = 0;
-  for (const auto& [id, w] : workers_) alive += w.dead ? 0 : 1;
-  s.workers_alive(alive);
-  metrics_.Workers(counted_, static_cast<int>(alive));
+  const int alive = scheduler_.alive_workers();
+  s.workers_alive(static_cast<uint32_t>(alive));
+  metrics_.Workers(counted_, alive);
   status_->Write(s);
 }
 
 void CoordinatorService::Impl::DispatchLocked() {
   if (role_.paused()) return;  // queued tasks wait for RESUME
-  const int slots = std::max(1, config_.service().tasks_per_worker());
-  int alive = 0;
-  for (const auto& [id, w] : workers_) alive += w.dead ? 0 : 1;
   // A worker takes tasks once our task writer has matched every live worker's reader (volatile topic: a task
   // written before the match would be lost).
-  if (alive == 0 || tasks_->matched_readers() < alive) return;
-  while (!queue_.empty()) {
-    std::string chosen;
-    int least = slots;
-    for (const auto& [id, w] : workers_) {
-      if (!w.dead && w.in_flight < least) chosen = id, least = w.in_flight;
-    }
-    if (chosen.empty()) return;
-    TaskState& t = task_states_[queue_.front()];
-    queue_.pop_front();
-    t.worker = chosen;
-    t.task.worker_id(chosen);
-    ++workers_[chosen].in_flight;
-    workers_[chosen].last_assigned = Clock::now();
-    t.task.publish_time_ns(RealtimeNs());
-    tasks_->WriteRetrying(t.task, [this] { return role_.stop_requested(); });
+  for (const TaskScheduler::Assignment& a : scheduler_.Dispatch(tasks_->matched_readers(), Clock::now())) {
+    msg::Task& task = tasks_in_flight_[a.task].task;
+    task.worker_id(a.worker);
+    task.publish_time_ns(RealtimeNs());
+    tasks_->WriteRetrying(task, [this] { return role_.stop_requested(); });
   }
-}
-
-int CoordinatorService::Impl::RequeueLocked(const std::string& worker) {
-  int n = 0;
-  for (auto it = task_states_.rbegin(); it != task_states_.rend(); ++it) {  // oldest ends up first
-    TaskState& t = it->second;
-    if (t.done || t.worker != worker) continue;
-    t.worker.clear();
-    queue_.push_front(it->first);  // same task id: the learner accepts its transitions once
-    ++n;
-  }
-  workers_[worker].in_flight = 0;
-  return n;
 }
 
 void CoordinatorService::Impl::Housekeep() {
-  const auto now = Clock::now();
-  const auto lease = std::chrono::duration<double>(config_.service().worker_lease_seconds());
-  for (auto& [id, w] : workers_) {
-    if (w.dead || now - w.last_seen < lease) continue;
-    w.dead = true;
-    ++counters_.workers_lost;
-    const int reissued = RequeueLocked(id);
-    counters_.tasks_reissued += static_cast<uint64_t>(reissued);
-    spdlog::warn("worker {} silent for {:.1f} s: dead; {} task(s) re-issued", id, lease.count(), reissued);
-  }
+  for (const TaskScheduler::WorkerLoss& lost : scheduler_.ExpireLeases(Clock::now()))
+    spdlog::warn("worker {} silent for {:.1f} s: dead; {} task(s) re-issued", lost.worker,
+                 config_.service().worker_lease_seconds(), lost.requeued);
   DispatchLocked();
   PublishStatusLocked();
 }
@@ -439,17 +387,18 @@ uint64_t CoordinatorService::Impl::Submit(msg::Task task, const Actor& actor, st
                       actor.params};
   dds::SetTaskActor(wire, &task);
   std::lock_guard<std::mutex> lock(mu_);
-  task_states_[id].task = std::move(task);
-  queue_.push_back(id);
+  tasks_in_flight_[id].task = std::move(task);
+  scheduler_.Submit(id);
   DispatchLocked();
   return id;
 }
 
 Status CoordinatorService::Impl::TakeResult(uint64_t task_id, msg::TaskResult* result) {
-  if (Status s = WaitFor([&] { return task_states_[task_id].done; }); !s.ok()) return s;
+  if (Status s = WaitFor([&] { return scheduler_.Done(task_id); }); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
-  *result = std::move(task_states_[task_id].result);
-  task_states_.erase(task_id);
+  *result = std::move(tasks_in_flight_[task_id].result);
+  tasks_in_flight_.erase(task_id);
+  scheduler_.Forget(task_id);
   return Status::OK();
 }
 
@@ -488,6 +437,19 @@ uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std:
   return id;
 }
 
+void CoordinatorService::Impl::SendStateRequest(uint64_t id, std::string_view source, int count, uint64_t index,
+                                                std::string_view stream) {
+  msg::StateSampleRequest q;
+  q.run_id(role_.run_id());
+  q.request_id(id);
+  q.source(std::string(source));
+  q.count(static_cast<uint32_t>(count));
+  q.seed(index);
+  q.without_replacement(true);
+  q.stream(std::string(stream));
+  state_requests_->WriteRetrying(q, [this] { return role_.stop_requested(); });
+}
+
 void CoordinatorService::Impl::AddRows(const msg::LearnerReport& report) {
   for (size_t i = 0; i < report.eval_steps().size(); ++i) {
     PendingRow p;
@@ -517,7 +479,7 @@ Status CoordinatorService::Impl::FlushRows(bool all) {
       bool ready;
       {
         std::lock_guard<std::mutex> lock(mu_);
-        ready = task_states_[p.best->task_id].done;
+        ready = scheduler_.Done(p.best->task_id);
       }
       if (!ready && !all) return Status::OK();
       msg::TaskResult r;
@@ -567,7 +529,7 @@ Status CoordinatorService::Impl::Run() {
         return commands_->matched_readers() > 0 && state_requests_->matched_readers() > 0 &&
                sgd_requests_->matched_readers() > 0 && reports_reader_->matched_writers() > 0 &&
                replies_reader_->matched_writers() > 0 && actors_reader_->matched_writers() > 0 && weights_ &&
-               !workers_.empty();
+               scheduler_.has_workers();
       });
       !s.ok())
     return s;
@@ -705,15 +667,8 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
     const uint64_t child_id = static_cast<uint64_t>(children[i].record.id);
     request[i] = next_request_++;
     if (children[i].record.op != "sgd") {
-      msg::StateSampleRequest q;
-      q.run_id(role_.run_id());
-      q.request_id(request[i]);
-      q.source(std::string(dds::state_source::kPersonal));
-      q.count(static_cast<uint32_t>(lcerl_.sensitivity_states()));
-      q.seed(child_id);
-      q.without_replacement(true);
-      q.stream(streams::kSensitivityStates);
-      state_requests_->WriteRetrying(q, [this] { return role_.stop_requested(); });
+      SendStateRequest(request[i], dds::state_source::kPersonal, lcerl_.sensitivity_states(), child_id,
+                       streams::kSensitivityStates);
     } else {
       msg::SgdChildRequest q;
       q.run_id(role_.run_id());
@@ -782,16 +737,8 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
 
 Status CoordinatorService::Impl::ClusterStates(uint64_t g, std::vector<float>* states) {
   if (Status s = WaitWhilePaused(); !s.ok()) return s;
-  msg::StateSampleRequest q;
-  q.run_id(role_.run_id());
   const uint64_t id = next_request_++;
-  q.request_id(id);
-  q.source(std::string(dds::state_source::kReplay));
-  q.count(static_cast<uint32_t>(lcerl_.cluster_states()));
-  q.seed(g);
-  q.without_replacement(true);
-  q.stream(streams::kClusterStates);
-  state_requests_->WriteRetrying(q, [this] { return role_.stop_requested(); });
+  SendStateRequest(id, dds::state_source::kReplay, lcerl_.cluster_states(), g, streams::kClusterStates);
   if (Status s = WaitFor([&] { return replies_.count(id) > 0; }); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
   *states = std::move(replies_[id].states());
@@ -938,55 +885,42 @@ RunTotals CoordinatorService::Impl::Totals() const {
 }
 
 Status CoordinatorService::Impl::WriteServiceJson() {
-  std::lock_guard<std::mutex> lock(mu_);
-  const msg::LearnerReport& l = counters_.last_report;
-  std::string json = "{\"mode\":\"" + config::ServiceMode_Name(config_.service().mode()) + "\"";
-  auto field = [&json](const char* name, int64_t value) { json += ",\"" + std::string(name) + "\":" + std::to_string(value); };
-  field("budget_steps", budget_);
-  field("learner_counted_steps", static_cast<int64_t>(l.counted_steps()));
-  field("learner_updates", static_cast<int64_t>(l.updates()));
-  field("duplicates_dropped", static_cast<int64_t>(l.duplicates_dropped()));
-  field("elite_transitions_expected", counters_.elite_transitions_expected);
-  field("elite_transitions_applied", counters_.elite_transitions_applied);
-  field("tasks_reissued", static_cast<int64_t>(counters_.tasks_reissued));
-  field("workers_lost", static_cast<int64_t>(counters_.workers_lost));
-  field("assignments_lost", static_cast<int64_t>(counters_.assignments_lost));
-  auto real = [&json](const char* name, double value) { json += ",\"" + std::string(name) + "\":" + fmt::format("{:.6g}", value); };
-  // In-run figures: the learner's time in updates and transition ingest, weights and task delivery latency.
-  real("learner_update_seconds", l.update_seconds());
-  real("learner_run_seconds", l.run_seconds());
-  real("learner_busy_fraction", l.run_seconds() > 0 ? l.update_seconds() / l.run_seconds() : 0);
-  real("learner_update_phase_seconds", l.update_phase_seconds());
-  real("learner_update_phase_busy_fraction",
-       l.update_phase_seconds() > 0 ? l.update_seconds() / l.update_phase_seconds() : 0);
-  field("transition_batches", static_cast<int64_t>(l.transition_batches()));
-  field("transitions_received", static_cast<int64_t>(l.transitions_received()));
-  real("transition_latency_p50_ms", l.transition_latency_p50_ms());
-  real("transition_latency_p99_ms", l.transition_latency_p99_ms());
-  field("weights_received", weights_latency_.count());
-  real("weights_latency_p50_ms", weights_latency_.Percentile(0.5));
-  real("weights_latency_p99_ms", weights_latency_.Percentile(0.99));
-  json += ",\"worker_results\":{";
-  bool first = true;
-  for (const auto& [id, w] : workers_) {
-    json += (first ? "\"" : ",\"") + id + "\":" + std::to_string(w.results);
-    first = false;
+  ServiceReport r;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    const msg::LearnerReport& l = counters_.last_report;
+    r.mode = config::ServiceMode_Name(config_.service().mode());
+    r.budget_steps = budget_;
+    r.learner_counted_steps = static_cast<int64_t>(l.counted_steps());
+    r.learner_updates = static_cast<int64_t>(l.updates());
+    r.duplicates_dropped = static_cast<int64_t>(l.duplicates_dropped());
+    r.learner_update_seconds = l.update_seconds();
+    r.learner_run_seconds = l.run_seconds();
+    r.learner_update_phase_seconds = l.update_phase_seconds();
+    r.transition_batches = static_cast<int64_t>(l.transition_batches());
+    r.transitions_received = static_cast<int64_t>(l.transitions_received());
+    r.transition_latency_p50_ms = l.transition_latency_p50_ms();
+    r.transition_latency_p99_ms = l.transition_latency_p99_ms();
+    r.elite_transitions_expected = counters_.elite_transitions_expected;
+    r.elite_transitions_applied = counters_.elite_transitions_applied;
+    r.tasks_reissued = scheduler_.counters().tasks_reissued;
+    r.workers_lost = scheduler_.counters().workers_lost;
+    r.assignments_lost = scheduler_.counters().assignments_lost;
+    r.weights_received = weights_latency_.count();
+    r.weights_latency_p50_ms = weights_latency_.Percentile(0.5);
+    r.weights_latency_p99_ms = weights_latency_.Percentile(0.99);
+    for (const auto& [id, results] : scheduler_.ResultsPerWorker()) {
+      WorkerDelivery& w = r.workers[id];
+      w.results = results;
+      const msg::WorkerStatus& st = worker_status_[id];
+      w.tasks_received = st.tasks_received();
+      w.task_latency_p50_ms = st.task_latency_p50_ms();
+      w.task_latency_p99_ms = st.task_latency_p99_ms();
+      w.task_latency_max_ms = st.task_latency_max_ms();
+      w.env_steps = st.env_steps();
+    }
   }
-  json += "},\"workers\":{";
-  first = true;
-  for (const auto& [id, w] : workers_) {
-    const msg::WorkerStatus& st = w.last_status;
-    json += fmt::format("{}\"{}\":{{\"tasks_received\":{},\"task_latency_p50_ms\":{:.6g},\"task_latency_p99_ms\":{:.6g},"
-                        "\"task_latency_max_ms\":{:.6g},\"env_steps\":{}}}",
-                        first ? "" : ",", id, st.tasks_received(), st.task_latency_p50_ms(), st.task_latency_p99_ms(),
-                        st.task_latency_max_ms(), st.env_steps());
-    first = false;
-  }
-  json += "}}\n";
-  std::ofstream text(out_dir_ + "/service.json", std::ios::trunc);
-  text << json;
-  if (!text) return Status::IOError(out_dir_ + "/service.json: cannot write");
-  return Status::OK();
+  return WriteTextFileAtomically(out_dir_ + "/service.json", ServiceReportJson(r));
 }
 
 namespace {
@@ -1030,9 +964,9 @@ void CoordinatorService::Impl::SaveState(CoordinatorState* state) {
   state->set_next_checkpoint_step(next_checkpoint_);
   state->set_checkpoint_requests_seen(checkpoint_requests_seen_);
   std::lock_guard<std::mutex> lock(mu_);
-  state->set_tasks_reissued(counters_.tasks_reissued);
-  state->set_workers_lost(counters_.workers_lost);
-  state->set_assignments_lost(counters_.assignments_lost);
+  state->set_tasks_reissued(scheduler_.counters().tasks_reissued);
+  state->set_workers_lost(scheduler_.counters().workers_lost);
+  state->set_assignments_lost(scheduler_.counters().assignments_lost);
   state->set_elite_transitions_expected(counters_.elite_transitions_expected);
   state->set_elite_transitions_applied(counters_.elite_transitions_applied);
 }
@@ -1066,9 +1000,7 @@ Status CoordinatorService::Impl::RestoreState(const CoordinatorState& state) {
   next_checkpoint_ = state.next_checkpoint_step();
   checkpoint_requests_seen_ = state.checkpoint_requests_seen();
   std::lock_guard<std::mutex> lock(mu_);
-  counters_.tasks_reissued = state.tasks_reissued();
-  counters_.workers_lost = state.workers_lost();
-  counters_.assignments_lost = state.assignments_lost();
+  scheduler_.set_counters({state.tasks_reissued(), state.workers_lost(), state.assignments_lost()});
   counters_.elite_transitions_expected = state.elite_transitions_expected();
   counters_.elite_transitions_applied = state.elite_transitions_applied();
   return Status::OK();

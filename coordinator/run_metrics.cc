@@ -51,7 +51,7 @@ void ServiceMetrics::Close() {
     // The run's last state (at the budget, typically) is written even when the once-a-second limit skipped it.
     if (skipped_) {
       EnqueueLocked(kCoordinator, skipped_->first, {{"workers/alive", static_cast<double>(skipped_->second)}});
-      EnqueueLocked(kWorkers, skipped_->first, WorkerScalarsLocked(std::chrono::steady_clock::now()));
+      EnqueueLocked(kWorkers, skipped_->first, WorkerScalarsLocked(now_()));
       skipped_.reset();
     }
     closed_ = true;
@@ -203,7 +203,7 @@ void ServiceMetrics::Learner(const msg::LearnerStatus& m) {
 void ServiceMetrics::Heartbeat(const msg::WorkerStatus& m) {
   std::lock_guard<std::mutex> lock(mu_);
   WorkerBeat& b = beats_[m.worker_id()];
-  b.received = std::chrono::steady_clock::now();
+  b.received = now_();
   b.env_steps_per_second = m.env_steps_per_second();
   b.tasks_received = m.tasks_received();
   b.task_latency_p50_ms = m.task_latency_p50_ms();
@@ -237,8 +237,8 @@ void ServiceMetrics::Workers(int64_t counted_steps, int workers_alive) {
   std::vector<io::Scalar> s;
   {
     std::lock_guard<std::mutex> lock(mu_);
-    const auto now = std::chrono::steady_clock::now();
-    if (last_workers_ != std::chrono::steady_clock::time_point() && now - last_workers_ < std::chrono::seconds(1)) {
+    const auto now = now_();
+    if (last_workers_ && now - *last_workers_ < std::chrono::seconds(1)) {
       skipped_ = {counted_steps, workers_alive};  // Close writes it if nothing comes after
       return;
     }

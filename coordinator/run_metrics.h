@@ -17,6 +17,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -45,7 +46,9 @@ class ServiceMetrics {
     uint64_t errors = 0;   // failed opens and writes (the first of each role is logged)
   };
 
-  ServiceMetrics() = default;
+  using Clock = std::chrono::steady_clock;
+  // now: the clock of the heartbeats' ages and of the once-a-second limit (tests pass their own).
+  explicit ServiceMetrics(std::function<Clock::time_point()> now = Clock::now) : now_(std::move(now)) {}
   ~ServiceMetrics();  // Close()
   ServiceMetrics(const ServiceMetrics&) = delete;
   ServiceMetrics& operator=(const ServiceMetrics&) = delete;
@@ -96,6 +99,7 @@ class ServiceMetrics {
   void NoteError(Role role, const std::string& what);  // under mu_
   std::vector<io::Scalar> WorkerScalarsLocked(std::chrono::steady_clock::time_point now) const;
 
+  const std::function<Clock::time_point()> now_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   bool open_ = false, closed_ = false;
@@ -104,7 +108,7 @@ class ServiceMetrics {
   bool error_logged_[kRoles] = {};
   std::deque<Batch> queue_;
   std::map<std::string, WorkerBeat> beats_;
-  std::chrono::steady_clock::time_point last_workers_;
+  std::optional<Clock::time_point> last_workers_;
   std::optional<std::pair<int64_t, int>> skipped_;  // the latest Workers() call not written: counted steps, alive
   Counts counts_;
   std::thread writer_;

@@ -28,7 +28,8 @@ run_test() {
 
 if [[ $which == all || $which == address ]]; then
   dir="${LCERL_ASAN_BUILD_DIR:-$repo/build-asan}"
-  units=(util_test config_test validate_test io_test nn_test lcerl_test run_metrics_test env_test memg_test)
+  units=(util_test config_test validate_test io_test nn_test lcerl_test coordinator_test learner_test run_metrics_test
+         env_test memg_test)
   configure_and_build "$dir" address,undefined "${units[@]}"
   export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   for unit in "${units[@]}"; do run_test "$dir" "$unit"; done

@@ -7,7 +7,8 @@ target_link_libraries(lcerl_learner PUBLIC lcerl_episode lcerl_nn lcerl_env lcer
 target_compile_options(lcerl_learner PRIVATE -Wno-maybe-uninitialized)
 
 # The role process (docs/architecture.md).
-add_library(lcerl_learner_service STATIC learner_service.cc)
+# elite_inbox.cc: the exactly-once intake of elite transitions (plain data over the IDL types, no DDS calls).
+add_library(lcerl_learner_service STATIC learner_service.cc elite_inbox.cc)
 target_link_libraries(lcerl_learner_service PUBLIC lcerl_learner lcerl_dds)
 add_executable(lcerl-learner lcerl_learner_main.cc)
 target_link_libraries(lcerl-learner PRIVATE lcerl_learner_service)

@@ -29,6 +29,7 @@
 #include "common/util/test_hooks.h"
 #include "learner/learner_state.pb.h"
 #include "learner/cpu_affinity.h"
+#include "learner/elite_inbox.h"
 #include "learner/rl_trainer.h"
 #include "learner/sgd_mutation.h"
 #include "learner/side_thread.h"
@@ -38,15 +39,6 @@ namespace lcerl::learner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// The transitions of one ELITE task received so far, in step order.
-struct TaskTransitions {
-  std::vector<float> obs, actions, rewards, next_obs;
-  std::vector<uint8_t> terminated;
-  bool episode_end = false;
-  int64_t applied = 0;  // async mode: rows already stored
-  int64_t steps() const { return static_cast<int64_t>(rewards.size()); }
-};
 
 // Adds the lifetime of this object to *total.
 class ScopedSeconds {
@@ -153,9 +145,8 @@ class LearnerService::Impl {
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<Request> inbox_;                    // bounded by the command topics' history (64 each)
-  std::map<uint64_t, TaskTransitions> pending_;  // ELITE tasks not applied yet, at most kMaxPendingTasks
-  std::set<uint64_t> applied_;                   // ELITE tasks already applied: later copies are duplicates
-  uint64_t duplicates_ = 0, rejected_ = 0;
+  std::unique_ptr<EliteInbox> elites_;  // ELITE tasks' transitions, exactly once (made with the env)
+  uint64_t rejected_ = 0;
   // In-run transport figures (under mu_): TransitionBatch delivery latency and volume.
   LatencyHistogram transition_latency_;
   uint64_t transition_batches_ = 0, transitions_received_ = 0;
@@ -191,41 +182,20 @@ void LearnerService::Impl::OnTransitions(const msg::TransitionBatch& b) {
   transition_latency_.Add(MillisecondsSince(b.publish_time_ns()));
   ++transition_batches_;
   transitions_received_ += b.count();
-  const int obs_dim = rl_env_->spec().obs_dim, act_dim = rl_env_->spec().action_dim;
-  if (b.obs_dim() != static_cast<uint32_t>(obs_dim) || b.act_dim() != static_cast<uint32_t>(act_dim)) {
-    if (rejected_++ % 100 == 0) spdlog::error("transitions of task {} have the wrong dimensions", b.task_id());
+  const EliteInbox::Offered offered = elites_->Offer(b);
+  const char* problem = nullptr;
+  switch (offered.verdict) {
+    case EliteInbox::Verdict::kWrongShape: problem = "wrong dimensions"; break;
+    case EliteInbox::Verdict::kGap: problem = "a gap (an earlier batch is missing)"; break;
+    case EliteInbox::Verdict::kFull: problem = "no room: too many unapplied tasks"; break;
+    default: break;
+  }
+  if (problem) {
+    if (rejected_++ % 100 == 0)
+      spdlog::error("transitions of task {} (steps {}+{}) dropped: {}", b.task_id(), b.first_step(), b.count(), problem);
     return;
   }
-  if (applied_.count(b.task_id())) {
-    duplicates_ += b.count();
-    return;
-  }
-  auto it = pending_.find(b.task_id());
-  if (it == pending_.end()) {
-    if (pending_.size() >= kMaxPendingTasks) {
-      if (rejected_++ % 100 == 0) spdlog::error("too many unapplied tasks: dropping transitions of {}", b.task_id());
-      return;
-    }
-    it = pending_.emplace(b.task_id(), TaskTransitions{}).first;
-  }
-  TaskTransitions& t = it->second;
-  // Exactly once: a re-issued task repeats steps from 0; only the steps not held yet are taken.
-  const int64_t first = b.first_step(), have = t.steps();
-  if (first > have) {
-    if (rejected_++ % 100 == 0) spdlog::error("task {}: gap in transitions (step {} after {})", b.task_id(), first, have);
-    return;
-  }
-  const int64_t skip = have - first;
-  duplicates_ += static_cast<uint64_t>(std::min<int64_t>(skip, b.count()));
-  for (int64_t i = skip; i < static_cast<int64_t>(b.count()); ++i) {
-    t.obs.insert(t.obs.end(), b.obs().begin() + i * obs_dim, b.obs().begin() + (i + 1) * obs_dim);
-    t.actions.insert(t.actions.end(), b.actions().begin() + i * act_dim, b.actions().begin() + (i + 1) * act_dim);
-    t.rewards.push_back(b.rewards()[i]);
-    t.next_obs.insert(t.next_obs.end(), b.next_obs().begin() + i * obs_dim, b.next_obs().begin() + (i + 1) * obs_dim);
-    t.terminated.push_back(b.terminated()[i] ? 1 : 0);
-  }
-  if (skip < static_cast<int64_t>(b.count()) && b.episode_end()) t.episode_end = true;
-  cv_.notify_all();
+  if (offered.taken > 0) cv_.notify_all();
 }
 
 Status LearnerService::Impl::Run() {
@@ -278,6 +248,7 @@ Status LearnerService::Impl::Run() {
       part, dds::TopicId::kStateRequests, run, [this](const msg::StateSampleRequest& m) { Enqueue(m); });
   if (!states.ok()) return states.status();
   state_requests_ = std::move(*states);
+  elites_ = std::make_unique<EliteInbox>(rl_env_->spec().obs_dim, rl_env_->spec().action_dim, kMaxPendingTasks);
   auto transitions = dds::TopicReader<msg::TransitionBatch>::Create(
       part, dds::TopicId::kTransitions, run, [this](const msg::TransitionBatch& m) { OnTransitions(m); });
   if (!transitions.ok()) return transitions.status();
@@ -450,32 +421,21 @@ void LearnerService::Impl::RunAsync(msg::LearnerReport* report) {
 }
 
 void LearnerService::Impl::IngestArrived(int limit, msg::LearnerReport* report) {
-  const int obs_dim = rl_env_->spec().obs_dim, act_dim = rl_env_->spec().action_dim;
-  std::vector<float> o(obs_dim), a(act_dim), n(obs_dim);
+  EliteInbox::Step step;
   std::unique_lock<std::mutex> lock(mu_);
-  // Only this thread erases from pending_; the callback inserts, which keeps map iterators valid.
-  for (auto it = pending_.begin(); it != pending_.end() && limit > 0 && counted_ < budget_;) {
-    TaskTransitions& t = it->second;
-    if (t.applied < t.steps()) {
-      const int64_t row = t.applied++;
-      std::copy_n(t.obs.begin() + row * obs_dim, obs_dim, o.begin());
-      std::copy_n(t.actions.begin() + row * act_dim, act_dim, a.begin());
-      std::copy_n(t.next_obs.begin() + row * obs_dim, obs_dim, n.begin());
-      const float r = t.rewards[row];
-      const bool term = t.terminated[row] != 0;
-      lock.unlock();
-      OnStep(o.data(), a.data(), r, n.data(), term, /*rl=*/false);
-      MaybeEvaluate(report);
-      --limit;
-      lock.lock();
-    } else if (t.episode_end) {
-      report->completed_task_ids().push_back(it->first);
-      report->completed_task_steps().push_back(static_cast<uint64_t>(t.applied));
-      applied_.insert(it->first);
-      it = pending_.erase(it);
-    } else {
-      ++it;  // its next transitions are not here yet: take whatever has arrived of later tasks
+  while (limit > 0 && counted_ < budget_) {
+    const EliteInbox::Arrival arrival = elites_->TakeArrived(&step);
+    if (arrival.kind == EliteInbox::Arrival::kNothing) break;
+    if (arrival.kind == EliteInbox::Arrival::kCompleted) {
+      report->completed_task_ids().push_back(arrival.task);
+      report->completed_task_steps().push_back(static_cast<uint64_t>(arrival.steps));
+      continue;
     }
+    lock.unlock();
+    OnStep(step.obs.data(), step.action.data(), step.reward, step.next_obs.data(), step.terminated, /*rl=*/false);
+    MaybeEvaluate(report);
+    --limit;
+    lock.lock();
   }
 }
 
@@ -529,50 +489,31 @@ void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
           return more;
         });
   } else if (c.kind() == dds::learner_command::kElites) {
-    const int obs_dim = rl_env_->spec().obs_dim, act_dim = rl_env_->spec().action_dim;
+    EliteInbox::Step step;
     for (uint64_t task : c.elite_task_ids()) {
       if (counted_ >= budget_) break;
       int64_t applied = 0;
       for (bool more = true; more;) {
-        TaskTransitions* t = nullptr;
         {
           std::unique_lock<std::mutex> lock(mu_);
           // Lockstep: transition k of this elite is applied only when it is here (workers may run ahead).
-          cv_.wait_for(lock, std::chrono::milliseconds(200), [&] {
-            auto it = pending_.find(task);
-            return it != pending_.end() && (it->second.steps() > applied || it->second.episode_end);
-          });
+          const auto here = [&] { return elites_->steps(task) > applied || elites_->episode_ended(task); };
+          cv_.wait_for(lock, std::chrono::milliseconds(200), here);
           if (role_.stop_requested()) return;
-          auto it = pending_.find(task);
-          if (it == pending_.end() || (it->second.steps() <= applied && !it->second.episode_end)) continue;
-          t = &it->second;
-          if (t->steps() <= applied) break;  // episode complete
-        }
-        // The entry is only appended to (under mu_) while we read rows below `applied`; vectors may reallocate,
-        // so each row is read under the lock.
-        std::vector<float> o(obs_dim), a(act_dim), n(obs_dim);
-        float r;
-        bool term;
-        {
-          std::lock_guard<std::mutex> lock(mu_);
-          std::copy_n(t->obs.begin() + applied * obs_dim, obs_dim, o.begin());
-          std::copy_n(t->actions.begin() + applied * act_dim, act_dim, a.begin());
-          std::copy_n(t->next_obs.begin() + applied * obs_dim, obs_dim, n.begin());
-          r = t->rewards[applied];
-          term = t->terminated[applied] != 0;
+          if (!here()) continue;
+          if (elites_->steps(task) <= applied) break;  // episode complete
+          elites_->CopyStep(task, applied, &step);
         }
         ++applied;
-        more = OnStep(o.data(), a.data(), r, n.data(), term, /*rl=*/false);
+        more = OnStep(step.obs.data(), step.action.data(), step.reward, step.next_obs.data(), step.terminated,
+                      /*rl=*/false);
         MaybeEvaluate(&report);
         if ((counted_ & 255) == 0) PublishStatus();
       }
       report.elite_steps().push_back(static_cast<uint64_t>(applied));
     }
     std::lock_guard<std::mutex> lock(mu_);
-    for (uint64_t task : c.elite_task_ids()) {
-      pending_.erase(task);
-      applied_.insert(task);
-    }
+    for (uint64_t task : c.elite_task_ids()) elites_->MarkApplied(task);
   } else if (c.kind() == dds::learner_command::kRunAsync && async_) {
     RunAsync(&report);
   } else if (c.kind() == dds::learner_command::kFinish) {
@@ -600,7 +541,7 @@ void LearnerService::Impl::FillCounters(msg::LearnerReport* report) {
   report->update_phase_seconds(
       first_update_ ? std::chrono::duration<double>(Clock::now() - *first_update_).count() : 0.0);
   std::lock_guard<std::mutex> lock(mu_);
-  report->duplicates_dropped(duplicates_);
+  report->duplicates_dropped(elites_->duplicates());
   report->transition_batches(transition_batches_);
   report->transitions_received(transitions_received_);
   report->transition_latency_p50_ms(transition_latency_.Percentile(0.5));
@@ -704,8 +645,8 @@ Status LearnerService::Impl::SaveCheckpoint(uint64_t sequence, uint64_t next_com
   state.set_run_seconds(RunSeconds());
   {
     std::lock_guard<std::mutex> lock(mu_);
-    for (uint64_t id : applied_) state.add_applied_task_ids(id);
-    state.set_duplicates_dropped(duplicates_);
+    for (uint64_t id : elites_->applied_tasks()) state.add_applied_task_ids(id);
+    state.set_duplicates_dropped(elites_->duplicates());
     state.set_transitions_rejected(rejected_);
   }
   io::CheckpointHeader header;
@@ -745,10 +686,8 @@ Status LearnerService::Impl::LoadCheckpoint(uint64_t sequence, uint64_t command_
   update_credit_ = state.update_credit();
   run_start_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(state.run_seconds()));
   std::lock_guard<std::mutex> lock(mu_);
-  applied_ = std::set<uint64_t>(state.applied_task_ids().begin(), state.applied_task_ids().end());
-  duplicates_ = state.duplicates_dropped();
+  elites_->Restore({state.applied_task_ids().begin(), state.applied_task_ids().end()}, state.duplicates_dropped());
   rejected_ = state.transitions_rejected();
-  pending_.clear();
   return Status::OK();
 }
 

@@ -19,7 +19,12 @@ SideThread::~SideThread() {
 
 void SideThread::Post(std::function<void()> job) {
   std::unique_lock<std::mutex> lock(mu_);
-  changed_.wait(lock, [&] { return queue_.size() < max_queued_; });
+  if (queue_.size() >= max_queued_) {
+    ++blocked_posts_;
+    changed_.notify_all();  // for WaitForBlockedPosts
+    changed_.wait(lock, [&] { return queue_.size() < max_queued_; });
+    --blocked_posts_;
+  }
   queue_.push_back(std::move(job));
   changed_.notify_all();
 }
@@ -27,6 +32,16 @@ void SideThread::Post(std::function<void()> job) {
 void SideThread::Drain() {
   std::unique_lock<std::mutex> lock(mu_);
   changed_.wait(lock, [&] { return queue_.empty() && !running_job_; });
+}
+
+void SideThread::WaitForBlockedPosts(size_t n) {
+  std::unique_lock<std::mutex> lock(mu_);
+  changed_.wait(lock, [&] { return blocked_posts_ >= n; });
+}
+
+size_t SideThread::queued() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return queue_.size();
 }
 
 bool SideThread::PinTo(const std::vector<int>& cpus) { return PinThread(thread_.native_handle(), cpus); }

@@ -24,6 +24,10 @@ class SideThread {
   void Post(std::function<void()> job);
   // Returns once every job posted before the call has finished.
   void Drain();
+  // Jobs waiting (not the one running). Returns once n Post() calls are blocked on a full queue (tests, to see
+  // the back-pressure without timing it).
+  size_t queued() const;
+  void WaitForBlockedPosts(size_t n);
   // Restricts the thread to cpus (learner/cpu_affinity.h: e.g. the CPUs the TD3 lanes do not use).
   bool PinTo(const std::vector<int>& cpus);
 
@@ -31,10 +35,11 @@ class SideThread {
   void Loop();
 
   const size_t max_queued_;
-  std::mutex mu_;
+  mutable std::mutex mu_;
   std::condition_variable changed_;
   std::deque<std::function<void()>> queue_;
   bool running_job_ = false, stop_ = false;
+  size_t blocked_posts_ = 0;
   std::thread thread_;  // last: started once the members above exist
 };
 

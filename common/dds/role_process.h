@@ -1,7 +1,8 @@
 // RoleProcess: what every role executable (lcerl-learner, lcerl-worker, lcerl-coordinator) does around its own
 // work: the common flags (--domain, --discovery-server, --log-level) and --config/--set/--task, logging with the
 // role in every line, one participant on the run's domain, lcerl/control followed (STOP ends the process,
-// PAUSE/RESUME toggle paused(), CHECKPOINT is counted for the role to act on), SIGINT/SIGTERM as STOP.
+// PAUSE/RESUME toggle paused(), CHECKPOINT is counted for the role to act on; a repeated sample, same issuer and
+// command_id, is applied once), SIGINT/SIGTERM as STOP.
 // Thread safety: the flags may be read from any thread; one RoleProcess per process.
 #pragma once
 
@@ -46,6 +47,7 @@ class RoleProcess {
   std::string run_id_, process_id_;
   std::unique_ptr<Participant> participant_;
   std::unique_ptr<TopicReader<msg::RunControl>> control_;
+  std::string last_control_;  // issuer#command_id of the last RunControl applied; the reader's thread only
   std::atomic<bool> paused_{false};
   std::atomic<uint64_t> checkpoint_requests_{0};
   static std::atomic<bool> stop_;

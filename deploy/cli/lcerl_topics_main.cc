@@ -272,18 +272,23 @@ int RunDemoPublish(int argc, char** argv) {
 }
 
 // One RunControl sample to every role of a run: STOP, PAUSE, RESUME or CHECKPOINT (a lockstep run takes one at its
-// next point between two RL episodes). Waits until the roles acknowledged it.
+// next point between two RL episodes). Returns once the roles have it: the topic is volatile and discovery finds
+// the run's processes one at a time, so a role matched after a write would never see it. The same sample (same
+// command_id: roles apply it once) is therefore written again whenever a new reader matches, until every matched
+// reader acknowledged, none has joined for a second and, for PAUSE and RESUME, the run's coordinator reports the
+// new phase in its status.
 int RunControlCommand(int argc, char** argv) {
   CommonFlags flags;
   std::string command, run_id;
   double wait_s = 10;
   ArgParser p("lcerl-topics control",
               "Sends run control to a live run: STOP, PAUSE, RESUME or CHECKPOINT. The run id is in every status\n"
-              "sample (lcerl-topics echo lcerl/status/coordinator) and in the launcher's \"run <id> on domain\" line.");
+              "sample (lcerl-topics echo lcerl/status/coordinator) and in the launcher's \"run <id> on domain\" line.\n"
+              "PAUSE and RESUME return once the run's coordinator reports paused / running.");
   AddCommonFlags(p, &flags);
   p.AddPositional("command", &command, "STOP | PAUSE | RESUME | CHECKPOINT");
   p.AddString("run-id", &run_id, "the run to address (required: other runs ignore it)");
-  p.AddDouble("wait-seconds", &wait_s, "wait this long for a reader to acknowledge");
+  p.AddDouble("wait-seconds", &wait_s, "wait this long for the run to take the command");
   if (auto exit_code = ParseCommandLine(p, "lcerl-topics control", argc, argv, 2)) return *exit_code;
   if (!dds::IsOneOf(command, dds::control::kAll))
     return UsageError("lcerl-topics control", Status::InvalidArgument("'" + command + "' is not STOP, PAUSE, RESUME or CHECKPOINT"));
@@ -293,32 +298,58 @@ int RunControlCommand(int argc, char** argv) {
   options.role = "control";
   auto participant = dds::Participant::Create(options);
   if (!participant.ok()) return spdlog::error("{}", participant.status().message()), 1;
+  // What the coordinator says after the write: the phase of its latest status sample, and whether one came.
+  std::mutex mu;
+  bool written = false, heard = false;
+  std::string phase;
+  auto status = dds::TopicReader<msg::CoordinatorStatus>::Create(
+      **participant, dds::TopicId::kCoordinatorStatus, run_id, [&](const msg::CoordinatorStatus& s) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!written) return;
+        heard = true;
+        phase = s.phase();
+      });
+  if (!status.ok()) return spdlog::error("{}", status.status().message()), 1;
   auto writer = dds::TopicWriter<msg::RunControl>::Create(**participant, dds::TopicId::kControl);
   if (!writer.ok()) return spdlog::error("{}", writer.status().message()), 1;
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000));
+  const auto deadline = Clock::now() + wait;
   if (!(*writer)->WaitForReaders(1, wait)) return spdlog::error("no role of any run on this domain to tell"), 1;
-  // Discovery finds the run's processes one at a time and the topic is volatile: a role matched after the write
-  // would never see the command. So wait until no new reader has matched for a second.
-  {
-    const auto deadline = std::chrono::steady_clock::now() + wait;
-    int matched = (*writer)->matched_readers();
-    auto stable_since = std::chrono::steady_clock::now();
-    while (std::chrono::steady_clock::now() - stable_since < std::chrono::seconds(1) &&
-           std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      if (const int now = (*writer)->matched_readers(); now != matched) {
-        matched = now;
-        stable_since = std::chrono::steady_clock::now();
-      }
-    }
-  }
   msg::RunControl m;
   m.run_id(run_id);
   m.command_id(static_cast<uint64_t>(RealtimeNs()));
   m.command(command);
   m.issuer("lcerl-topics " + DefaultProcessId());
-  if (Status s = (*writer)->Write(m); !s.ok()) return spdlog::error("{}", s.ToString()), 1;
-  if (!(*writer)->WaitForAcknowledgments(wait)) return spdlog::error("not acknowledged within {} s", wait_s), 1;
+  // Taken: the coordinator's status shows the command's effect (PAUSE, RESUME) or nothing is to be seen (STOP,
+  // CHECKPOINT: the matched readers' acknowledgments are all there is).
+  auto taken = [&] {
+    std::lock_guard<std::mutex> lock(mu);
+    if (command == dds::control::kPause) return heard && phase == "paused";
+    if (command == dds::control::kResume) return heard && phase != "paused";
+    return true;
+  };
+  int matched = -1;
+  auto stable_since = Clock::now();
+  for (;;) {
+    if (const int now = (*writer)->matched_readers(); now != matched) {
+      if (Status s = (*writer)->Write(m); !s.ok()) return spdlog::error("{}", s.ToString()), 1;
+      if (matched >= 0) spdlog::info("{} reader(s) matched: {} written again", now, command);
+      matched = now;
+      stable_since = Clock::now();
+      std::lock_guard<std::mutex> lock(mu);
+      written = true;
+    }
+    const bool acked = (*writer)->WaitForAcknowledgments(std::chrono::milliseconds(50));
+    if (acked && taken() && Clock::now() - stable_since >= std::chrono::seconds(1)) break;
+    if (g_stop) return 130;
+    if (Clock::now() >= deadline) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (!acked) return spdlog::error("{} not acknowledged within {} s", command, wait_s), 1;
+      if (!heard) return spdlog::error("no status from the coordinator of run {} within {} s", run_id, wait_s), 1;
+      return spdlog::error("the coordinator of run {} still reports phase {} {} s after {}", run_id, phase, wait_s,
+                           command), 1;
+    }
+  }
   spdlog::info("{} sent to run {}", command, run_id);
   return 0;
 }

@@ -168,9 +168,14 @@ TEST(DdsTest, LateJoiningReaderGetsTheCurrentWeights) {
   Collector<msg::ActorWeights> received;
   received.Open(*worker, TopicId::kWeights, run);
   ASSERT_TRUE(WaitUntil([&] { return received.size() >= 1; }, 10s));
-  std::this_thread::sleep_for(300ms);  // anything older would arrive right behind the first
+  // One writer's samples arrive in order: once a newer one is here, anything older would have come before it.
+  ASSERT_TRUE((*writer)->Write(DemoActorWeights(run, 3)).ok());
+  ASSERT_TRUE(WaitUntil([&] {
+    std::lock_guard<std::mutex> lock(received.mu);
+    return !received.samples.empty() && received.samples.back().version() == 3;
+  }, 10s));
   std::lock_guard<std::mutex> lock(received.mu);
-  ASSERT_EQ(received.samples.size(), 1u) << "keep-last 1: only the current actor";
+  ASSERT_EQ(received.samples.size(), 2u) << "keep-last 1: only the current actor, then the new one";
   EXPECT_EQ(received.samples[0].version(), 2u);
   EXPECT_EQ(received.samples[0], DemoActorWeights(run, 2));
 }
@@ -289,9 +294,10 @@ TEST(RoleProcessTest, RoleJoinsPublishesStatusAndStopsOnRunControl) {
   msg::RunControl other = DemoRunControl(run + "-other", 0);
   other.command(std::string(control::kStop));
   ASSERT_TRUE((*control)->Write(other).ok());  // another run's STOP must be ignored
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE((*control)->WaitForAcknowledgments(10s)) << "the worker did not receive the foreign STOP";
+  // A worker that took it would stop beating: two more beats after it had the sample show it did not.
   const size_t before = heartbeats.size();
-  ASSERT_TRUE(WaitUntil([&] { return heartbeats.size() > before; }, 5s)) << "a foreign STOP stopped the worker";
+  ASSERT_TRUE(WaitUntil([&] { return heartbeats.size() >= before + 2; }, 10s)) << "a foreign STOP stopped the worker";
   msg::RunControl stop = DemoRunControl(run, 1);
   stop.command(std::string(control::kStop));
   ASSERT_TRUE((*control)->Write(stop).ok());

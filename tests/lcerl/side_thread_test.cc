@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -37,25 +38,39 @@ TEST(SideThread, RunsJobsInPostedOrderAndDrainWaitsForAll) {
 // Post blocks while max_queued jobs wait: the caller is held back instead of the queue growing.
 TEST(SideThread, PostBlocksWhileTheQueueIsFull) {
   SideThread side(2);
-  std::atomic<bool> release{false};
+  std::mutex mu;
+  std::condition_variable cv;
+  bool started = false, release = false;
   std::atomic<int> posted{0};
   side.Post([&] {
-    while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::unique_lock<std::mutex> lock(mu);
+    started = true;
+    cv.notify_all();
+    cv.wait(lock, [&] { return release; });
   });
+  {
+    std::unique_lock<std::mutex> lock(mu);
+    cv.wait(lock, [&] { return started; });  // the first job runs (held) and has left the queue
+  }
   std::thread poster([&] {
     for (int i = 0; i < 4; ++i) {
       side.Post([] {});
       ++posted;
     }
   });
-  // The first job runs (held), two wait; the third Post must block.
-  for (int i = 0; i < 200 && posted < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  // Two wait in the queue; the third Post blocks.
+  side.WaitForBlockedPosts(1);
   EXPECT_EQ(posted.load(), 2);
-  release = true;
+  EXPECT_EQ(side.queued(), 2u);
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    release = true;
+  }
+  cv.notify_all();
   poster.join();
   side.Drain();
   EXPECT_EQ(posted.load(), 4);
+  EXPECT_EQ(side.queued(), 0u);
 }
 
 // The destructor runs what is still queued before it joins: no posted job is lost.
@@ -84,7 +99,9 @@ TEST(CpuAffinity, CpusFromCurrentStartAtTheCallersCpuAndThePinnedSideThreadStays
   ASSERT_EQ(two.size(), std::min<size_t>(2, allowed.size()));
   const size_t at = std::find(allowed.begin(), allowed.end(), two[0]) - allowed.begin();
   ASSERT_LT(at, allowed.size());
-  if (two.size() == 2) EXPECT_EQ(two[1], allowed[(at + 1) % allowed.size()]);
+  if (two.size() == 2) {
+    EXPECT_EQ(two[1], allowed[(at + 1) % allowed.size()]);
+  }
   SideThread side(1);
   ASSERT_TRUE(side.PinTo({allowed.front()}));
   std::atomic<int> ran_on{-1};

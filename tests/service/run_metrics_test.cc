@@ -210,9 +210,16 @@ TEST(ServiceMetrics, EveryRoleWritesCsvAndEventsReadBackWithCrcs) {
   EXPECT_EQ(w.size(), 7u);
 }
 
+// A clock the test moves by hand, from an arbitrary start.
+struct FakeClock {
+  ServiceMetrics::Clock::time_point now = ServiceMetrics::Clock::time_point(std::chrono::hours(1000));
+  std::function<ServiceMetrics::Clock::time_point()> fn() { return [this] { return now; }; }
+};
+
 TEST(ServiceMetrics, SilentWorkersLeaveTheSumAfterTheLease) {
   const std::string run = RunDir("lease");
-  ServiceMetrics metrics;
+  FakeClock clock;
+  ServiceMetrics metrics(clock.fn());
   metrics.Open(run, /*worker_lease_seconds=*/1.0);
   msg::WorkerStatus gone, here;
   gone.worker_id("h-1");
@@ -220,7 +227,7 @@ TEST(ServiceMetrics, SilentWorkersLeaveTheSumAfterTheLease) {
   here.worker_id("h-2");
   here.env_steps_per_second(300);
   metrics.Heartbeat(gone);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+  clock.now += std::chrono::milliseconds(1000);  // h-1's lease (1 s) runs out
   metrics.Heartbeat(here);
   metrics.Workers(10, 1);
   metrics.Close();
@@ -234,17 +241,20 @@ TEST(ServiceMetrics, SilentWorkersLeaveTheSumAfterTheLease) {
 // (at the budget) is in the files however soon after the previous batch the run ended.
 TEST(ServiceMetrics, WorkersOncePerSecondAndTheLastCallAtClose) {
   const std::string run = RunDir("rate");
-  ServiceMetrics metrics;
+  FakeClock clock;
+  ServiceMetrics metrics(clock.fn());
   metrics.Open(run, 30);
   msg::WorkerStatus a;
   a.worker_id("h-1");
   a.env_steps_per_second(100);
   metrics.Heartbeat(a);
   metrics.Workers(100, 2);
+  clock.now += std::chrono::milliseconds(400);
   metrics.Workers(200, 2);  // within the second: remembered only
   a.env_steps_per_second(400);
   metrics.Heartbeat(a);
-  metrics.Workers(300, 1);  // within the second: replaces 200
+  clock.now += std::chrono::milliseconds(599);
+  metrics.Workers(300, 1);  // still within the second: replaces 200
   metrics.Close();
   std::vector<std::pair<int64_t, float>> alive, sum;
   for (const io::ScalarEvent& e : ReadRoleEvents(run, "coordinator").scalars)

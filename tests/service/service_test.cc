@@ -118,7 +118,9 @@ int RunService(const ServiceRun& run) {
     unsetenv("LCERL_TEST_WORKER_KILL_IN_ELITE");
   }
   // The worker to be killed must be in the run before it starts, or the others may take every elite task.
-  if (run.kill_one) EXPECT_TRUE(WaitForWorkers(run.domain, RunId(run), pool.size())) << "workers did not start";
+  if (run.kill_one) {
+    EXPECT_TRUE(WaitForWorkers(run.domain, RunId(run), pool.size())) << "workers did not start";
+  }
   Subprocess coordinator(RoleArgs(run, "lcerl-coordinator"));
   if (run.kill_one) {
     const int killed = pool[0]->Wait();

@@ -1,0 +1,112 @@
+#include "coordinator/task_scheduler.h"
+
+#include <algorithm>
+
+namespace lcerl::coordinator {
+
+TaskScheduler::TaskScheduler(const Options& options) : options_(options) {}
+
+void TaskScheduler::Submit(uint64_t task) {
+  tasks_[task] = Task{};
+  queue_.push_back(task);
+}
+
+TaskScheduler::HeartbeatOutcome TaskScheduler::OnHeartbeat(const Heartbeat& beat, Clock::time_point now) {
+  HeartbeatOutcome outcome;
+  auto [it, joined] = workers_.try_emplace(beat.worker);
+  Worker& w = it->second;
+  outcome.joined = joined;
+  w.last_seen = now;
+  w.dead = false;
+  const auto grace = std::chrono::duration<double>(options_.assignment_grace_seconds);
+  const bool idle = beat.tasks_running == 0 && beat.tasks_done == w.last_done && w.in_flight > 0 &&
+                    now - w.last_assigned > grace;
+  w.idle_beats = idle ? w.idle_beats + 1 : 0;
+  w.last_done = beat.tasks_done;
+  if (w.idle_beats >= 2) {
+    outcome.requeued = Requeue(beat.worker);
+    counters_.assignments_lost += static_cast<uint64_t>(outcome.requeued);
+    w.idle_beats = 0;
+  }
+  return outcome;
+}
+
+bool TaskScheduler::OnResult(uint64_t task, const std::string& from) {
+  auto it = tasks_.find(task);
+  if (it == tasks_.end() || it->second.done) return false;
+  it->second.done = true;
+  if (auto w = workers_.find(it->second.worker); w != workers_.end() && w->second.in_flight > 0) --w->second.in_flight;
+  if (auto w = workers_.find(from); w != workers_.end()) ++w->second.results;
+  return true;
+}
+
+std::vector<TaskScheduler::WorkerLoss> TaskScheduler::ExpireLeases(Clock::time_point now) {
+  std::vector<WorkerLoss> lost;
+  const auto lease = std::chrono::duration<double>(options_.lease_seconds);
+  for (auto& [id, w] : workers_) {
+    if (w.dead || now - w.last_seen < lease) continue;
+    w.dead = true;
+    ++counters_.workers_lost;
+    const int requeued = Requeue(id);
+    counters_.tasks_reissued += static_cast<uint64_t>(requeued);
+    lost.push_back({id, requeued});
+  }
+  return lost;
+}
+
+std::vector<TaskScheduler::Assignment> TaskScheduler::Dispatch(int reachable_workers, Clock::time_point now) {
+  std::vector<Assignment> out;
+  const int slots = std::max(1, options_.tasks_per_worker);
+  const int alive = alive_workers();
+  if (alive == 0 || reachable_workers < alive) return out;
+  while (!queue_.empty()) {
+    Worker* chosen = nullptr;
+    const std::string* chosen_id = nullptr;
+    int least = slots;
+    for (auto& [id, w] : workers_) {
+      if (!w.dead && w.in_flight < least) chosen = &w, chosen_id = &id, least = w.in_flight;
+    }
+    if (!chosen) break;
+    const uint64_t task = queue_.front();
+    queue_.pop_front();
+    tasks_[task].worker = *chosen_id;
+    ++chosen->in_flight;
+    chosen->last_assigned = now;
+    out.push_back({task, *chosen_id});
+  }
+  return out;
+}
+
+bool TaskScheduler::Done(uint64_t task) const {
+  auto it = tasks_.find(task);
+  return it != tasks_.end() && it->second.done;
+}
+
+void TaskScheduler::Forget(uint64_t task) { tasks_.erase(task); }
+
+int TaskScheduler::alive_workers() const {
+  int alive = 0;
+  for (const auto& [id, w] : workers_) alive += w.dead ? 0 : 1;
+  return alive;
+}
+
+std::map<std::string, uint64_t> TaskScheduler::ResultsPerWorker() const {
+  std::map<std::string, uint64_t> out;
+  for (const auto& [id, w] : workers_) out[id] = w.results;
+  return out;
+}
+
+int TaskScheduler::Requeue(const std::string& worker) {
+  int n = 0;
+  for (auto it = tasks_.rbegin(); it != tasks_.rend(); ++it) {  // pushed to the front newest first: oldest ends first
+    Task& t = it->second;
+    if (t.done || t.worker != worker) continue;
+    t.worker.clear();
+    queue_.push_front(it->first);
+    ++n;
+  }
+  workers_[worker].in_flight = 0;
+  return n;
+}
+
+}  // namespace lcerl::coordinator

@@ -1,0 +1,151 @@
+// TaskScheduler driven by hand-made heartbeats, results and times: dispatch order and load, leases, lost
+// assignments, repeated results.
+#include "coordinator/task_scheduler.h"
+
+#include <gtest/gtest.h>
+
+namespace lcerl::coordinator {
+namespace {
+
+using Clock = TaskScheduler::Clock;
+using std::chrono::milliseconds;
+
+std::vector<std::pair<uint64_t, std::string>> Pairs(const std::vector<TaskScheduler::Assignment>& assignments) {
+  std::vector<std::pair<uint64_t, std::string>> out;
+  for (const auto& a : assignments) out.emplace_back(a.task, a.worker);
+  return out;
+}
+
+TaskScheduler::Options TwoPerWorker() {
+  TaskScheduler::Options o;
+  o.tasks_per_worker = 2;
+  o.lease_seconds = 3;
+  o.assignment_grace_seconds = 1;
+  return o;
+}
+
+TEST(TaskScheduler, NothingIsAssignedUntilEveryLiveWorkerIsReachable) {
+  TaskScheduler s(TwoPerWorker());
+  const Clock::time_point t0;
+  s.Submit(1);
+  EXPECT_TRUE(s.Dispatch(1, t0).empty()) << "no worker yet";
+  EXPECT_TRUE(s.OnHeartbeat({"a", 0, 0}, t0).joined);
+  EXPECT_TRUE(s.OnHeartbeat({"b", 0, 0}, t0).joined);
+  EXPECT_FALSE(s.OnHeartbeat({"a", 0, 0}, t0).joined);
+  EXPECT_TRUE(s.Dispatch(1, t0).empty()) << "b's reader not matched: a task written now could be lost";
+  EXPECT_EQ(Pairs(s.Dispatch(2, t0)), (std::vector<std::pair<uint64_t, std::string>>{{1, "a"}}));
+}
+
+TEST(TaskScheduler, QueueOrderToTheLeastLoadedWorkerUpToItsSlots) {
+  TaskScheduler s(TwoPerWorker());
+  const Clock::time_point t0;
+  s.OnHeartbeat({"a", 0, 0}, t0);
+  s.OnHeartbeat({"b", 0, 0}, t0);
+  for (uint64_t id = 1; id <= 5; ++id) s.Submit(id);
+  EXPECT_EQ(Pairs(s.Dispatch(2, t0)),
+            (std::vector<std::pair<uint64_t, std::string>>{{1, "a"}, {2, "b"}, {3, "a"}, {4, "b"}}));
+  EXPECT_EQ(s.queued(), 1u) << "both workers full";
+  EXPECT_TRUE(s.OnResult(2, "b"));
+  EXPECT_TRUE(s.Done(2));
+  EXPECT_FALSE(s.Done(1));
+  EXPECT_EQ(Pairs(s.Dispatch(2, t0)), (std::vector<std::pair<uint64_t, std::string>>{{5, "b"}}));
+  EXPECT_EQ(s.ResultsPerWorker(), (std::map<std::string, uint64_t>{{"a", 0}, {"b", 1}}));
+}
+
+TEST(TaskScheduler, ASecondResultAndAResultForAnUnknownTaskAreIgnored) {
+  TaskScheduler s(TwoPerWorker());
+  const Clock::time_point t0;
+  s.OnHeartbeat({"a", 0, 0}, t0);
+  s.Submit(7);
+  s.Dispatch(1, t0);
+  EXPECT_TRUE(s.OnResult(7, "a"));
+  EXPECT_FALSE(s.OnResult(7, "a"));
+  EXPECT_FALSE(s.OnResult(8, "a"));
+  EXPECT_EQ(s.ResultsPerWorker().at("a"), 1u);
+  s.Forget(7);
+  EXPECT_FALSE(s.Done(7));
+  EXPECT_FALSE(s.OnResult(7, "a")) << "forgotten: its result was taken";
+}
+
+TEST(TaskScheduler, ASilentWorkerDiesAtItsLeaseAndItsTasksGoToTheFrontOfTheQueueOldestFirst) {
+  TaskScheduler s(TwoPerWorker());
+  const Clock::time_point t0;
+  s.OnHeartbeat({"a", 0, 0}, t0);
+  s.OnHeartbeat({"b", 0, 0}, t0);
+  for (uint64_t id = 1; id <= 5; ++id) s.Submit(id);
+  s.Dispatch(2, t0);  // a: 1, 3; b: 2, 4; queued: 5
+  EXPECT_TRUE(s.OnResult(3, "a"));
+  const auto t1 = t0 + milliseconds(2900);
+  s.OnHeartbeat({"b", 2, 0}, t1);
+  EXPECT_TRUE(s.ExpireLeases(t1).empty()) << "a's lease (3 s) has not run out";
+  const auto t2 = t0 + milliseconds(3000);
+  const auto lost = s.ExpireLeases(t2);
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0].worker, "a");
+  EXPECT_EQ(lost[0].requeued, 1) << "task 3 was done";
+  EXPECT_EQ(s.alive_workers(), 1);
+  EXPECT_EQ(s.counters().workers_lost, 1u);
+  EXPECT_EQ(s.counters().tasks_reissued, 1u);
+  EXPECT_TRUE(s.ExpireLeases(t2 + milliseconds(10)).empty()) << "dead once";
+  EXPECT_TRUE(s.OnResult(2, "b"));
+  EXPECT_EQ(Pairs(s.Dispatch(1, t2)), (std::vector<std::pair<uint64_t, std::string>>{{1, "b"}}))
+      << "the re-issued task before the queued one, under its id";
+  // a comes back: alive again, and takes the queued task once it is reachable.
+  s.OnHeartbeat({"a", 0, 1}, t2);
+  EXPECT_EQ(s.alive_workers(), 2);
+  EXPECT_TRUE(s.Dispatch(1, t2).empty());
+  EXPECT_EQ(Pairs(s.Dispatch(2, t2)), (std::vector<std::pair<uint64_t, std::string>>{{5, "a"}}));
+  // The dead worker's late answer to its old task still counts once.
+  EXPECT_TRUE(s.OnResult(1, "a"));
+  EXPECT_FALSE(s.OnResult(1, "b"));
+}
+
+TEST(TaskScheduler, AssignmentsALiveWorkerNeverGotAreReissuedAfterTwoIdleHeartbeats) {
+  TaskScheduler s(TwoPerWorker());
+  const Clock::time_point t0;
+  s.OnHeartbeat({"a", 0, 0}, t0);
+  s.Submit(1);
+  s.Submit(2);
+  s.Dispatch(1, t0);
+  // Within the grace a worker that shows nothing is not suspect: the tasks may be on their way.
+  EXPECT_EQ(s.OnHeartbeat({"a", 0, 0}, t0 + milliseconds(500)).requeued, 0);
+  EXPECT_EQ(s.OnHeartbeat({"a", 0, 0}, t0 + milliseconds(900)).requeued, 0);
+  // Past it: one idle beat is not enough, two are.
+  EXPECT_EQ(s.OnHeartbeat({"a", 0, 0}, t0 + milliseconds(1500)).requeued, 0);
+  EXPECT_EQ(s.OnHeartbeat({"a", 0, 0}, t0 + milliseconds(2000)).requeued, 2);
+  EXPECT_EQ(s.counters().assignments_lost, 2u);
+  EXPECT_EQ(s.counters().tasks_reissued, 0u);
+  EXPECT_EQ(s.queued(), 2u);
+  EXPECT_EQ(Pairs(s.Dispatch(1, t0 + milliseconds(2000))),
+            (std::vector<std::pair<uint64_t, std::string>>{{1, "a"}, {2, "a"}}));
+}
+
+TEST(TaskScheduler, ABusyOrFinishingWorkerIsNotSuspected) {
+  TaskScheduler s(TwoPerWorker());
+  const Clock::time_point t0;
+  s.OnHeartbeat({"a", 0, 0}, t0);
+  s.Submit(1);
+  s.Submit(2);
+  s.Dispatch(1, t0);
+  // Running something, or having finished something since the last beat: the assignments arrived.
+  for (int beat = 1; beat <= 4; ++beat)
+    EXPECT_EQ(s.OnHeartbeat({"a", 1, 0}, t0 + std::chrono::seconds(beat)).requeued, 0);
+  EXPECT_TRUE(s.OnResult(1, "a"));
+  EXPECT_EQ(s.OnHeartbeat({"a", 0, 1}, t0 + std::chrono::seconds(5)).requeued, 0);
+  EXPECT_EQ(s.OnHeartbeat({"a", 1, 1}, t0 + std::chrono::seconds(6)).requeued, 0);
+  EXPECT_EQ(s.counters().assignments_lost, 0u);
+}
+
+TEST(TaskScheduler, SlotsBelowOneMeanOne) {
+  TaskScheduler::Options o;
+  o.tasks_per_worker = 0;
+  TaskScheduler s(o);
+  const Clock::time_point t0;
+  s.OnHeartbeat({"a", 0, 0}, t0);
+  s.Submit(1);
+  s.Submit(2);
+  EXPECT_EQ(s.Dispatch(1, t0).size(), 1u);
+}
+
+}  // namespace
+}  // namespace lcerl::coordinator
