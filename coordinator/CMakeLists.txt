@@ -4,9 +4,9 @@
 # with no DDS in them: the task scheduler (task_scheduler.h) and service.json (service_report.h).
 lcerl_protoc(LCERL_DRIVER_PROTO lcerl_driver_state.proto)  # coordinator/lcerl_driver_state.pb.h
 add_library(lcerl_coordinator STATIC
-  late_start_gate.cc archive.cc clustering.cc elite_selection.cc output_choice.cc run_records.cc
+  late_start_gate.cc archive.cc clustering.cc elite_selection.cc output_choice.cc
   generation_selection.cc lcerl_driver.cc task_scheduler.cc service_report.cc ${LCERL_DRIVER_PROTO})
-target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_rng lcerl_util spdlog::spdlog
+target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_io lcerl_rng lcerl_util spdlog::spdlog
   protobuf::libprotobuf)
 target_compile_options(lcerl_coordinator PRIVATE -Wno-maybe-uninitialized)
 

@@ -30,7 +30,7 @@
 #include "coordinator/coordinator_state.pb.h"
 #include "coordinator/lcerl_driver.h"
 #include "coordinator/run_metrics.h"
-#include "coordinator/run_records.h"
+#include "common/io/run_records.h"
 #include "coordinator/service_report.h"
 #include "coordinator/task_scheduler.h"
 #include "common/util/text.h"
@@ -52,7 +52,7 @@ struct BestMeasure {
 };
 
 struct PendingRow {
-  CurveRow row;
+  io::CurveRow row;
   std::shared_ptr<BestMeasure> best;  // null: no archive actor yet
 };
 
@@ -102,7 +102,7 @@ class CoordinatorService::Impl : public LcerlPorts {
   Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites,
                    std::vector<EliteEpisode>* episodes) override;
   void BestArchiveChanged(const DriverActor& best) override;
-  Status GenerationDone(const GenerationRecord& record, double seconds) override;
+  Status GenerationDone(const io::GenerationRecord& record, double seconds) override;
   Status EndTraining() override;
   Status MeasureOutput(const DriverActor* best_elite, OutputMeasurement* out) override;
   RunTotals Totals() const override;
@@ -314,7 +314,7 @@ Status CoordinatorService::Impl::OpenRunFiles(bool fresh, uint64_t curve_bytes, 
   curve_ = std::fopen(curve.c_str(), fresh ? "w" : "a");
   generations_ = std::fopen(generations.c_str(), fresh ? "w" : "a");
   if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
-  if (fresh) std::fputs(CurveHeader().c_str(), curve_);
+  if (fresh) std::fputs(io::CurveHeader().c_str(), curve_);
   std::fflush(curve_);
   return Status::OK();
 }
@@ -494,7 +494,7 @@ Status CoordinatorService::Impl::FlushRows(bool all) {
       p.row.best_archive_return_std = p.best->std;
     }
     p.row.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-    std::fputs(CurveLine(p.row).c_str(), curve_);
+    std::fputs(io::CurveLine(p.row).c_str(), curve_);
     metrics_.Curve(p.row);
     std::fflush(curve_);
     rows_.pop_front();
@@ -556,7 +556,7 @@ Status CoordinatorService::Impl::Run() {
     last_status_ = Clock::time_point();
     PublishStatusLocked();
   }
-  const OutputRecord& out = driver_.output();
+  const io::OutputRecord& out = driver_.output();
   spdlog::info("done in {:.1f} s: {} generations, {} counted / {} total env steps, output {} (rl {:.1f})",
                out.wall_seconds, out.generations, out.counted_steps, out.total_env_steps, out.output,
                out.rl_return_mean);
@@ -722,7 +722,7 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
     msg::TaskResult r;
     if (Status s = TakeResult(task[i], &r); !s.ok()) return s;
     fitness_steps_ += static_cast<int64_t>(r.env_steps());
-    ChildRecord& record = children[i].record;
+    io::ChildRecord& record = children[i].record;
     record.fitness = r.fitness();
     if (record.op != "sgd") {
       record.mutated = true;
@@ -794,8 +794,8 @@ void CoordinatorService::Impl::BestArchiveChanged(const DriverActor& best) {
   }
 }
 
-Status CoordinatorService::Impl::GenerationDone(const GenerationRecord& record, double seconds) {
-  std::fputs(GenerationJson(record).c_str(), generations_);
+Status CoordinatorService::Impl::GenerationDone(const io::GenerationRecord& record, double seconds) {
+  std::fputs(io::GenerationJson(record).c_str(), generations_);
   metrics_.Generation(record, seconds);
   std::fflush(generations_);
   spdlog::info("generation {} done: j = {}, f_before {:.1f}, archive {}", record.generation, counted_,

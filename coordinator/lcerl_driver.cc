@@ -124,7 +124,7 @@ Status LcerlDriver::Generation() {
   if (best_archive_.id >= 0) ports_->BestArchiveChanged(best_archive_);
 
   const StepCounts end = ports_->Counts();
-  GenerationRecord record;
+  io::GenerationRecord record;
   record.generation = generation_;
   record.counted_steps = start.counted_steps;
   record.total_env_steps = start.total_env_steps;
@@ -161,7 +161,7 @@ Status LcerlDriver::Finish() {
       return s;
   const StepCounts counts = ports_->Counts();
   const RunTotals totals = ports_->Totals();
-  output_ = OutputRecord();
+  output_ = io::OutputRecord();
   output_.output = OutputActorName(choice);
   output_.rl_return_mean = measured.rl.mean;
   output_.rl_return_std = measured.rl.std;
@@ -179,7 +179,7 @@ Status LcerlDriver::Finish() {
   output_.updates = totals.updates;
   output_.update_seconds = totals.update_seconds;
   // Written last and whole: its presence marks a finished run (lcerl sweep).
-  if (Status s = WriteTextFileAtomically(out_dir_ + "/output.json", OutputJson(output_)); !s.ok()) return s;
+  if (Status s = WriteTextFileAtomically(out_dir_ + "/output.json", io::OutputJson(output_)); !s.ok()) return s;
   spdlog::info("LCERL {} seed {}: done in {}, {} generations, {} counted / {} total env steps, output {} "
                "(rl {:.1f}, best elite {:.1f})",
                config_.task().name(), config_.seed(), FormatDuration(totals.wall_seconds), generation_,

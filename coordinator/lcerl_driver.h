@@ -21,7 +21,7 @@
 #include "coordinator/archive.h"
 #include "coordinator/late_start_gate.h"
 #include "coordinator/lcerl_driver_state.pb.h"
-#include "coordinator/run_records.h"
+#include "common/io/run_records.h"
 
 namespace lcerl::coordinator {
 
@@ -35,7 +35,7 @@ struct DriverActor {
 // A child of the new population. The driver fills id and op (even i proximal: "dopm" | "proximal"; odd i "sgd");
 // the port fills the rest.
 struct DriverChild {
-  ChildRecord record;  // id, op; the port sets fitness and, for proximal children, mutated/winner/rounds
+  io::ChildRecord record;  // id, op; the port sets fitness and, for proximal children, mutated/winner/rounds
   std::vector<float> params;
 };
 
@@ -108,7 +108,7 @@ class LcerlPorts {
   // After every generation: the curve's best archive actor (the archive's best, or the best of E without one).
   virtual void BestArchiveChanged(const DriverActor& best) = 0;
   // The generation's record, for generations.jsonl (and metrics); seconds is its wall time.
-  virtual Status GenerationDone(const GenerationRecord& record, double seconds) = 0;
+  virtual Status GenerationDone(const io::GenerationRecord& record, double seconds) = 0;
 
   // Training is over: the last curve row, files closed.
   virtual Status EndTraining() = 0;
@@ -134,7 +134,7 @@ class LcerlDriver {
   const Archive& archive() const { return *archive_; }
   const DriverActor& best_archive() const { return best_archive_; }  // id -1 before the first generation
   const std::vector<DriverActor>& last_elites() const { return last_elites_; }
-  const OutputRecord& output() const { return output_; }  // after Run
+  const io::OutputRecord& output() const { return output_; }  // after Run
 
  private:
   Status Generation();
@@ -151,7 +151,7 @@ class LcerlDriver {
   std::unique_ptr<Archive> archive_;
   DriverActor best_archive_;
   std::vector<DriverActor> last_elites_;
-  OutputRecord output_;
+  io::OutputRecord output_;
 };
 
 }  // namespace lcerl::coordinator

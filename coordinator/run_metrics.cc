@@ -113,7 +113,7 @@ void ServiceMetrics::WriterLoop() {
   }
 }
 
-void ServiceMetrics::Curve(const CurveRow& row) {
+void ServiceMetrics::Curve(const io::CurveRow& row) {
   const io::EvalPoint point{row.rl_return_mean,
                             row.rl_return_std,
                             row.has_best_archive ? row.best_archive_return_mean : NAN,
@@ -123,24 +123,24 @@ void ServiceMetrics::Curve(const CurveRow& row) {
   Enqueue(kCoordinator, row.counted_steps, io::EvalScalars(point));
 }
 
-std::vector<io::Scalar> ServiceMetrics::GenerationScalars(const GenerationRecord& record, double wall_seconds) {
+std::vector<io::Scalar> ServiceMetrics::GenerationScalars(const io::GenerationRecord& record, double wall_seconds) {
   std::vector<io::Scalar> s = {{"generation/index", static_cast<double>(record.generation)},
                                {"generation/f_before", record.f_before},
                                {"generation/wall_seconds", wall_seconds}};
   // Children per operator, in the order the operators first appear (proximal/DOPM children are the even ones).
   std::vector<std::string> ops;
-  for (const ChildRecord& c : record.children)
+  for (const io::ChildRecord& c : record.children)
     if (std::find(ops.begin(), ops.end(), c.op) == ops.end()) ops.push_back(c.op);
   for (const std::string& op : ops) {
     double sum = 0, best = -INFINITY;
     int n = 0;
-    for (const ChildRecord& c : record.children)
+    for (const io::ChildRecord& c : record.children)
       if (c.op == op) sum += c.fitness, best = std::max(best, c.fitness), ++n;
     s.push_back({"children/" + op + "_fitness_mean", sum / n});
     s.push_back({"children/" + op + "_fitness_max", best});
   }
   int mutated = 0, rounds = 0, second = 0;
-  for (const ChildRecord& c : record.children) {
+  for (const io::ChildRecord& c : record.children) {
     if (!c.mutated) continue;
     ++mutated;
     rounds += static_cast<int>(c.rounds.size());
@@ -153,7 +153,7 @@ std::vector<io::Scalar> ServiceMetrics::GenerationScalars(const GenerationRecord
   s.push_back({"archive/size", static_cast<double>(record.archive.size())});
   if (!record.archive.empty()) {
     double lo = INFINITY, hi = -INFINITY, sum = 0;
-    for (const ArchiveRecord& a : record.archive)
+    for (const io::ArchiveRecord& a : record.archive)
       lo = std::min(lo, a.fitness), hi = std::max(hi, a.fitness), sum += a.fitness;
     s.push_back({"archive/fitness_min", lo});
     s.push_back({"archive/fitness_mean", sum / static_cast<double>(record.archive.size())});
@@ -180,7 +180,7 @@ std::vector<io::Scalar> ServiceMetrics::GenerationScalars(const GenerationRecord
   return s;
 }
 
-void ServiceMetrics::Generation(const GenerationRecord& record, double wall_seconds) {
+void ServiceMetrics::Generation(const io::GenerationRecord& record, double wall_seconds) {
   Enqueue(kCoordinator, record.counted_steps_end, GenerationScalars(record, wall_seconds));
 }
 

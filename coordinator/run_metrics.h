@@ -29,7 +29,7 @@
 
 #include "common/io/metrics_writer.h"
 #include "common/io/scalar.h"
-#include "coordinator/run_records.h"
+#include "common/io/run_records.h"
 
 namespace lcerl::msg {
 class LearnerStatus;
@@ -62,9 +62,9 @@ class ServiceMetrics {
   void Close();
 
   // coordinator: one curve.csv row, at its counted steps.
-  void Curve(const CurveRow& row);
+  void Curve(const io::CurveRow& row);
   // coordinator: one generations.jsonl record, at its counted_steps_end; wall_seconds: the generation's duration.
-  void Generation(const GenerationRecord& record, double wall_seconds);
+  void Generation(const io::GenerationRecord& record, double wall_seconds);
   // learner: one status sample, at its env_steps.
   void Learner(const msg::LearnerStatus& status);
   // Keeps a worker's latest heartbeat for Workers(); writes nothing.
@@ -76,7 +76,7 @@ class ServiceMetrics {
   Counts counts() const;
 
   // The tags of Generation(), exposed for tests and for readers of the docs' tag table.
-  static std::vector<io::Scalar> GenerationScalars(const GenerationRecord& record, double wall_seconds);
+  static std::vector<io::Scalar> GenerationScalars(const io::GenerationRecord& record, double wall_seconds);
 
  private:
   enum Role { kCoordinator = 0, kLearner, kWorkers, kRoles };

@@ -1,5 +1,5 @@
 // service.json: what the DDS service did to keep a run exact and how its transport performed, beside Algorithm 1's
-// own records (run_records.h). Written once, at the end of a run, by the coordinator; the tests and
+// own records (common/io/run_records.h). Written once, at the end of a run, by the coordinator; the tests and
 // docs/service.md read it. One struct, one writer.
 #pragma once
 

@@ -15,6 +15,7 @@
 #include "common/io/checkpoint_file.h"
 #include "common/io/eval_scalars.h"
 #include "common/io/metrics_writer.h"
+#include "common/io/run_records.h"
 #include "common/nn/actor_file.h"
 #include "common/rng/rng.h"
 #include "common/util/test_hooks.h"
@@ -184,10 +185,7 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   }
   std::FILE* curve = std::fopen(curve_path.c_str(), options.resume ? "a" : "w");
   if (curve == nullptr) return Status::IOError(curve_path + ": cannot open for writing");
-  if (!options.resume)
-    std::fprintf(curve,
-                 "counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,best_archive_return_mean,"
-                 "best_archive_return_std\n");
+  if (!options.resume) std::fputs(io::CurveHeader().c_str(), curve);
   auto metrics = io::MetricsWriter::Open(out_dir, "trainer");  // curve rows again, for TensorBoard
   if (!metrics.ok()) {
     std::fclose(curve);
@@ -203,8 +201,12 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   auto evaluate = [&](int64_t counted) {
     last_eval = EvaluatePolicy(eval_env, greedy, eval_seed, options.eval_episodes);
     // Evaluation episodes are neither counted nor stored (spec): total env steps = counted steps here.
-    std::fprintf(curve, "%lld,%lld,%.17g,%.17g,%.17g,,\n", static_cast<long long>(counted),
-                 static_cast<long long>(counted), seconds_since_start(), last_eval.return_mean, last_eval.return_std);
+    io::CurveRow row;
+    row.counted_steps = row.total_env_steps = counted;
+    row.wall_seconds = seconds_since_start();
+    row.rl_return_mean = last_eval.return_mean;
+    row.rl_return_std = last_eval.return_std;
+    std::fputs(io::CurveLine(row).c_str(), curve);
     std::fflush(curve);
     io::EvalPoint point;
     point.rl_return_mean = last_eval.return_mean;

@@ -14,11 +14,9 @@
 #include <tuple>
 #include <vector>
 
-#include <google/protobuf/struct.pb.h>
-#include <google/protobuf/util/json_util.h>
-
 #include "common/util/text.h"
 #include "common/config/config.h"
+#include "common/io/run_records.h"
 #include "common/io/svg_chart.h"
 #include "common/util/args.h"
 #include "deploy/cli/rank_sum.h"
@@ -32,23 +30,20 @@ namespace {
 namespace fs = std::filesystem;
 constexpr const char* kProgram = "lcerl report";
 
-struct CurveRow {
-  int64_t counted_steps = 0;
-  int64_t total_env_steps = 0;
-  double wall_seconds = 0;
-  double rl_return = NAN;       // mean over eval.episodes
-  double archive_return = NAN;  // best archive actor's; NaN for TD3/DDPG and before the first generation
-  // The run's return at this row: the better of its two actors, as the paper's output choice (Alg. 1 l. 37-38).
-  double best() const { return std::isfinite(archive_return) ? std::max(rl_return, archive_return) : rl_return; }
-};
+// The run's return at a curve row: the better of its two actors, as the paper's output choice (Alg. 1 l. 37-38).
+double BestReturn(const io::CurveRow& r) {
+  return r.has_best_archive && std::isfinite(r.best_archive_return_mean)
+             ? std::max(r.rl_return_mean, r.best_archive_return_mean)
+             : r.rl_return_mean;
+}
 
-// What the fitness chart shows of one generations.jsonl record (docs/lcerl.md, "Outputs").
-struct GenerationRow {
-  int64_t generation = 0;
-  double f_before = NAN;                                  // the RL actor's fitness when the generation started
-  std::vector<std::pair<std::string, double>> children;  // operator ("dopm", "proximal", "sgd"), fitness
-  double best_archive = NAN;                              // the archive's best fitness after insertion
-};
+// The archive's best fitness after a generation's insertion; NaN for an empty archive.
+double BestInArchive(const io::GenerationRecord& g) {
+  double best = NAN;
+  for (const io::ArchiveRecord& a : g.archive)
+    if (std::isfinite(a.fitness) && !(a.fitness <= best)) best = a.fitness;
+  return best;
+}
 
 struct Run {
   std::string dir;
@@ -58,8 +53,8 @@ struct Run {
   std::string counting;   // PAPER_LITERAL | EVERY_STEP: results of the two are not comparable
   uint64_t seed = 0;
   int64_t budget = 0;           // budget.counted_steps
-  std::vector<CurveRow> curve;  // at least one row
-  std::vector<GenerationRow> generations;  // LCERL's generations.jsonl; empty for TD3/DDPG or without the file
+  std::vector<io::CurveRow> curve;  // at least one row
+  std::vector<io::GenerationRecord> generations;  // LCERL's generations.jsonl; empty for TD3/DDPG or without it
 };
 
 // The runs of one algorithm on one task: the unit of a table row, a chart line and a test sample.
@@ -82,127 +77,6 @@ std::string AlgorithmLabel(const config::RunConfig& c) {
   return variants.empty() ? label : label + ")";
 }
 
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.push_back("");
-  return cells;
-}
-
-StatusOr<std::vector<CurveRow>> ParseCurve(const std::string& text, const std::string& path) {
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line)) return Status::InvalidArgument(path + ": empty file");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  // Columns by name (docs/cli.md), so that columns added later do not break old reports.
-  const std::vector<std::string> header = SplitCsvLine(line);
-  const std::vector<std::string> wanted = {"counted_steps",  "total_env_steps",         "wall_seconds",
-                                           "rl_return_mean", "best_archive_return_mean"};
-  std::vector<size_t> col;
-  for (const std::string& name : wanted) {
-    auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) return Status::InvalidArgument(path + ": no column " + name);
-    col.push_back(static_cast<size_t>(it - header.begin()));
-  }
-  std::vector<CurveRow> rows;
-  for (int line_no = 2; std::getline(in, line); ++line_no) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = SplitCsvLine(line);
-    double v[5];
-    for (size_t k = 0; k < col.size(); ++k) {
-      const std::string cell = col[k] < cells.size() ? cells[col[k]] : "";
-      const bool may_be_empty = k == 4;
-      if (cell.empty() && may_be_empty) {
-        v[k] = NAN;
-        continue;
-      }
-      char* end = nullptr;
-      v[k] = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || *end != '\0' || (!may_be_empty && !std::isfinite(v[k])))
-        return Status::InvalidArgument(path + ":" + std::to_string(line_no) + ": " + wanted[k] + ": not a number: '" +
-                                       cell + "'");
-    }
-    rows.push_back({static_cast<int64_t>(v[0]), static_cast<int64_t>(v[1]), v[2], v[3], v[4]});
-  }
-  if (rows.empty()) return Status::InvalidArgument(path + ": no rows");
-  return rows;
-}
-
-// A JSON number, or NaN for null (run_records.h writes non-finite values as null).
-bool JsonNumber(const google::protobuf::Value& v, double* out) {
-  if (v.kind_case() == google::protobuf::Value::kNullValue) return *out = NAN, true;
-  if (v.kind_case() != google::protobuf::Value::kNumberValue) return false;
-  *out = v.number_value();
-  return true;
-}
-
-// The member `name` of a JSON object, or null if v is not an object or has no such member.
-const google::protobuf::Value* Member(const google::protobuf::Value& v, const char* name) {
-  if (!v.has_struct_value()) return nullptr;
-  auto it = v.struct_value().fields().find(name);
-  return it == v.struct_value().fields().end() ? nullptr : &it->second;
-}
-
-StatusOr<GenerationRow> ParseGeneration(const std::string& line) {
-  using google::protobuf::Value;
-  Value record;
-  if (!google::protobuf::util::JsonStringToMessage(line, &record).ok() || !record.has_struct_value())
-    return Status::InvalidArgument("not a JSON object");
-  GenerationRow row;
-  double generation = NAN;
-  const Value* g = Member(record, "generation");
-  if (g == nullptr || !JsonNumber(*g, &generation) || !std::isfinite(generation))
-    return Status::InvalidArgument("no generation number");
-  row.generation = static_cast<int64_t>(generation);
-  const Value* f = Member(record, "f_before");
-  if (f == nullptr || !JsonNumber(*f, &row.f_before)) return Status::InvalidArgument("no f_before");
-  const Value* children = Member(record, "children");
-  if (children == nullptr || !children->has_list_value()) return Status::InvalidArgument("no children list");
-  for (const Value& child : children->list_value().values()) {
-    const Value* op = Member(child, "operator");
-    const Value* fitness = Member(child, "fitness");
-    double value = NAN;
-    if (op == nullptr || op->kind_case() != Value::kStringValue || fitness == nullptr || !JsonNumber(*fitness, &value))
-      return Status::InvalidArgument("a child without operator or fitness");
-    row.children.emplace_back(op->string_value(), value);
-  }
-  const Value* archive = Member(record, "archive");
-  if (archive == nullptr || !archive->has_list_value()) return Status::InvalidArgument("no archive list");
-  for (const Value& entry : archive->list_value().values()) {
-    const Value* fitness = Member(entry, "fitness");
-    double value = NAN;
-    if (fitness == nullptr || !JsonNumber(*fitness, &value))
-      return Status::InvalidArgument("an archive entry without fitness");
-    if (std::isfinite(value) && !(value <= row.best_archive)) row.best_archive = value;
-  }
-  return row;
-}
-
-// A run still being written may end in a line that is not complete yet: that line is left out, with a warning.
-StatusOr<std::vector<GenerationRow>> ParseGenerations(const std::string& text, const std::string& path) {
-  std::vector<GenerationRow> rows;
-  size_t start = 0;
-  for (int line_no = 1; start < text.size(); ++line_no) {
-    const size_t end = text.find('\n', start);
-    const bool complete = end != std::string::npos;
-    std::string line = text.substr(start, complete ? end - start : std::string::npos);
-    start = complete ? end + 1 : text.size();
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    auto row = ParseGeneration(line);
-    if (!row.ok() && !complete) {
-      std::fprintf(stderr, "%s: warning: %s:%d: incomplete last line left out\n", kProgram, path.c_str(), line_no);
-      break;
-    }
-    if (!row.ok()) return Status::InvalidArgument(path + ":" + std::to_string(line_no) + ": " + row.status().message());
-    rows.push_back(std::move(*row));
-  }
-  return rows;
-}
-
 StatusOr<Run> LoadRun(const std::string& dir) {
   const std::string config_path = dir + "/config.pbtxt", curve_path = dir + "/curve.csv";
   auto config_text = ReadTextFile(config_path);
@@ -211,7 +85,7 @@ StatusOr<Run> LoadRun(const std::string& dir) {
   if (Status s = config::ParseRunConfigText(*config_text, config_path, &config); !s.ok()) return s;
   auto curve_text = ReadTextFile(curve_path);
   if (!curve_text.ok()) return curve_text.status();
-  auto curve = ParseCurve(*curve_text, curve_path);
+  auto curve = io::ParseCurveCsv(*curve_text, curve_path);
   if (!curve.ok()) return curve.status();
   Run run;
   run.dir = dir;
@@ -225,7 +99,7 @@ StatusOr<Run> LoadRun(const std::string& dir) {
   if (fs::exists(generations_path)) {
     auto generations_text = ReadTextFile(generations_path);
     if (!generations_text.ok()) return generations_text.status();
-    auto generations = ParseGenerations(*generations_text, generations_path);
+    auto generations = io::ParseGenerationsJsonl(*generations_text, generations_path);
     if (!generations.ok()) return generations.status();
     run.generations = std::move(*generations);
   }
@@ -263,7 +137,7 @@ std::string MeanStd(const std::vector<double>& v, const char* format = "%.1f") {
   return Format(format, Mean(v)) + (std::isfinite(sd) ? " ± " + Format(format, sd) : "");
 }
 
-std::vector<double> FinalValues(const Group& g, double (*get)(const CurveRow&)) {
+std::vector<double> FinalValues(const Group& g, double (*get)(const io::CurveRow&)) {
   std::vector<double> v;
   for (const Run* r : g.runs) v.push_back(get(r->curve.back()));
   return v;
@@ -273,7 +147,7 @@ std::vector<double> FinalValues(const Group& g, double (*get)(const CurveRow&)) 
 io::ChartSeries CurveSeries(const Group& g) {
   std::map<int64_t, std::vector<double>> at_step;
   for (const Run* r : g.runs)
-    for (const CurveRow& row : r->curve) at_step[row.counted_steps].push_back(row.best());
+    for (const io::CurveRow& row : r->curve) at_step[row.counted_steps].push_back(BestReturn(row));
   io::ChartSeries s;
   s.label = g.algorithm + (g.runs.size() > 1 ? " (" + std::to_string(g.runs.size()) + " seeds)" : " (1 seed)");
   for (const auto& [step, values] : at_step) {
@@ -311,18 +185,18 @@ io::LineChart FitnessChart(const Run& run) {
   io::ChartSeries best{"best in archive", {}, {}, {}};
   std::vector<std::string> operators;  // in order of first appearance
   std::map<std::string, io::ChartSeries> children;
-  for (const GenerationRow& g : run.generations)
-    for (const auto& [op, fitness] : g.children)
-      if (children.emplace(op, io::ChartSeries{OperatorLabel(op), {}, {}, {}, io::SeriesStyle::kPoints}).second)
-        operators.push_back(op);
-  for (const GenerationRow& g : run.generations) {
+  for (const io::GenerationRecord& g : run.generations)
+    for (const io::ChildRecord& c : g.children)
+      if (children.emplace(c.op, io::ChartSeries{OperatorLabel(c.op), {}, {}, {}, io::SeriesStyle::kPoints}).second)
+        operators.push_back(c.op);
+  for (const io::GenerationRecord& g : run.generations) {
     const double x = static_cast<double>(g.generation);
     f_before.x.push_back(x), f_before.y.push_back(g.f_before);
-    best.x.push_back(x), best.y.push_back(g.best_archive);
-    for (const auto& [op, fitness] : g.children) {
-      const size_t k = std::find(operators.begin(), operators.end(), op) - operators.begin();
+    best.x.push_back(x), best.y.push_back(BestInArchive(g));
+    for (const io::ChildRecord& c : g.children) {
+      const size_t k = std::find(operators.begin(), operators.end(), c.op) - operators.begin();
       const double shift = operators.size() > 1 ? 0.24 * (double(k) / (operators.size() - 1) - 0.5) : 0;
-      children[op].x.push_back(x + shift), children[op].y.push_back(fitness);
+      children[c.op].x.push_back(x + shift), children[c.op].y.push_back(c.fitness);
     }
   }
   chart.series.push_back(std::move(f_before));
@@ -387,15 +261,15 @@ std::vector<GroupStats> ComputeStatistics(const std::vector<Group>& groups, cons
     st.group = &g;
     std::vector<double> collapses, aucs;
     for (const Run* r : g.runs) {
-      st.finals.push_back(r->curve.back().best());
-      st.rl_finals.push_back(r->curve.back().rl_return);
+      st.finals.push_back(BestReturn(r->curve.back()));
+      st.rl_finals.push_back(r->curve.back().rl_return_mean);
       st.seeds.push_back(r->seed);
       std::vector<int64_t> steps;
       std::vector<double> rl, best;
-      for (const CurveRow& row : r->curve) {
+      for (const io::CurveRow& row : r->curve) {
         steps.push_back(row.counted_steps);
-        rl.push_back(row.rl_return);
-        best.push_back(row.best());
+        rl.push_back(row.rl_return_mean);
+        best.push_back(BestReturn(row));
       }
       const int64_t from = static_cast<int64_t>(std::llround(options.collapse_from_fraction * r->budget));
       collapses.push_back(stats::CollapseCount(steps, rl, from));
@@ -406,8 +280,8 @@ std::vector<GroupStats> ComputeStatistics(const std::vector<Group>& groups, cons
     st.rl_iqm = stats::InterquartileMean(st.rl_finals);
     st.collapses = Mean(collapses);
     st.auc = Mean(aucs);
-    st.total_env_steps = Mean(FinalValues(g, [](const CurveRow& r) { return double(r.total_env_steps); }));
-    st.wall_seconds = Mean(FinalValues(g, [](const CurveRow& r) { return r.wall_seconds; }));
+    st.total_env_steps = Mean(FinalValues(g, [](const io::CurveRow& r) { return double(r.total_env_steps); }));
+    st.wall_seconds = Mean(FinalValues(g, [](const io::CurveRow& r) { return r.wall_seconds; }));
     out.push_back(std::move(st));
   }
   // Each group against its task's baseline: the named arm, else (a sweep without one, or none named) the task's
@@ -545,16 +419,16 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count, c
   md += "|---|---|---|---:|---:|---:|---:|---:|---:|\n";
   for (const Group& g : groups) {
     // Unequal budgets (an unfinished run) show as a range rather than a mean nobody ran.
-    const std::vector<double> counted = FinalValues(g, [](const CurveRow& r) { return double(r.counted_steps); });
+    const std::vector<double> counted = FinalValues(g, [](const io::CurveRow& r) { return double(r.counted_steps); });
     const auto [fewest, most] = std::minmax_element(counted.begin(), counted.end());
     const std::string counted_cell =
         Format("%.0f", *fewest) + (*fewest == *most ? "" : "–" + Format("%.0f", *most));
     md += "| " + g.task + " | " + g.algorithm + " | " + g.counting + " | " + std::to_string(g.runs.size()) +
           " | " + counted_cell + " | " +
-          MeanStd(FinalValues(g, [](const CurveRow& r) { return r.best(); })) + " | " +
-          MeanStd(FinalValues(g, [](const CurveRow& r) { return r.rl_return; })) + " | " +
-          Format("%.0f", Mean(FinalValues(g, [](const CurveRow& r) { return double(r.total_env_steps); }))) +
-          " | " + Format("%.0f", Mean(FinalValues(g, [](const CurveRow& r) { return r.wall_seconds; }))) + " |\n";
+          MeanStd(FinalValues(g, [](const io::CurveRow& r) { return BestReturn(r); })) + " | " +
+          MeanStd(FinalValues(g, [](const io::CurveRow& r) { return r.rl_return_mean; })) + " | " +
+          Format("%.0f", Mean(FinalValues(g, [](const io::CurveRow& r) { return double(r.total_env_steps); }))) +
+          " | " + Format("%.0f", Mean(FinalValues(g, [](const io::CurveRow& r) { return r.wall_seconds; }))) + " |\n";
   }
 
   md += StatisticsMarkdown(statistics, options);
@@ -571,8 +445,8 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count, c
       // With a baseline, every arm against it (not every pair).
       if (!options.baseline.empty() && groups[i].algorithm != options.baseline && groups[j].algorithm != options.baseline)
         continue;
-      auto r = RankSumTest(FinalValues(groups[i], [](const CurveRow& c) { return c.best(); }),
-                           FinalValues(groups[j], [](const CurveRow& c) { return c.best(); }));
+      auto r = RankSumTest(FinalValues(groups[i], [](const io::CurveRow& c) { return BestReturn(c); }),
+                           FinalValues(groups[j], [](const io::CurveRow& c) { return BestReturn(c); }));
       if (!r.ok()) continue;  // a non-finite final return; the table above shows it
       ++tests;
       md += "| " + groups[i].task + " | " + groups[i].algorithm + " | " + groups[j].algorithm + " | " +

@@ -29,6 +29,7 @@
 #include "common/util/text.h"
 #include "common/config/config.h"
 #include "common/io/checkpoint_file.h"
+#include "common/io/run_records.h"
 #include "common/util/args.h"
 #include "common/util/log.h"
 #include "deploy/cli/report.h"
@@ -250,20 +251,16 @@ struct Run {
   Clock::time_point started;
 };
 
-// The last curve.csv row's counted steps and RL return; 0 / NaN without one.
+// The last curve.csv row's counted steps and RL return; 0 / NaN without one (or with a curve that does not read).
 void LastCurveRow(const std::string& dir, int64_t* counted, double* rl_return) {
   *counted = 0;
   *rl_return = NAN;
-  std::ifstream in(dir + "/curve.csv");
-  std::string line, last;
-  std::getline(in, line);  // header
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  const std::vector<std::string> cells = Split(last, ',');
-  if (cells.size() >= 4) {
-    *counted = std::strtoll(cells[0].c_str(), nullptr, 10);
-    *rl_return = std::strtod(cells[3].c_str(), nullptr);
-  }
+  auto text = ReadTextFile(dir + "/curve.csv");
+  if (!text.ok()) return;
+  auto rows = io::ParseCurveCsv(*text, dir + "/curve.csv");
+  if (!rows.ok()) return;
+  *counted = rows->back().counted_steps;
+  *rl_return = rows->back().rl_return_mean;
 }
 
 bool HasCheckpoint(const std::string& dir) {

@@ -29,7 +29,7 @@
 #include "deploy/reference/reference_state.pb.h"
 #include "coordinator/lcerl_driver.h"
 #include "common/rng/lcerl_streams.h"
-#include "coordinator/run_records.h"
+#include "common/io/run_records.h"
 #include "coordinator/step_accounting.h"
 #include "learner/embedded_trainer.h"
 #include "learner/evaluation.h"
@@ -83,7 +83,7 @@ class ReferenceRun : public coordinator::LcerlPorts {
   Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites,
                    std::vector<coordinator::EliteEpisode>* episodes) override;
   void BestArchiveChanged(const DriverActor&) override {}  // the next curve row reads driver_.best_archive()
-  Status GenerationDone(const coordinator::GenerationRecord& record, double seconds) override;
+  Status GenerationDone(const io::GenerationRecord& record, double seconds) override;
   Status EndTraining() override;
   Status MeasureOutput(const DriverActor* best_elite, coordinator::OutputMeasurement* out) override;
   coordinator::RunTotals Totals() const override {
@@ -174,7 +174,7 @@ Status ReferenceRun::Setup() {
   curve_ = std::fopen(curve_path.c_str(), resume_ ? "a" : "w");
   generations_ = std::fopen(generations_path.c_str(), resume_ ? "a" : "w");
   if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
-  if (!resume_) std::fputs(coordinator::CurveHeader().c_str(), curve_);
+  if (!resume_) std::fputs(io::CurveHeader().c_str(), curve_);
   std::fflush(curve_);  // a reader (lcerl report, lcerl sweep) sees the header from the start
   kill_at_ = TestHookStep("LCERL_TEST_REFERENCE_KILL_AT_STEP");
   auto metrics = io::MetricsWriter::Open(out_dir_, "reference");
@@ -272,7 +272,7 @@ void ReferenceRun::WriteCurveRow(int64_t counted_label) {
   const int episodes = config_.eval().episodes();
   const learner::EvalResult rl_eval = Evaluate(nullptr, episodes);
   last_rl_eval_ = rl_eval.return_mean;
-  coordinator::CurveRow row;
+  io::CurveRow row;
   row.counted_steps = counted_label;
   row.total_env_steps = steps_.total_env_steps();
   row.wall_seconds = Seconds();
@@ -286,7 +286,7 @@ void ReferenceRun::WriteCurveRow(int64_t counted_label) {
     row.best_archive_return_mean = best_eval.return_mean;
     row.best_archive_return_std = best_eval.return_std;
   }
-  std::fputs(coordinator::CurveLine(row).c_str(), curve_);
+  std::fputs(io::CurveLine(row).c_str(), curve_);
   std::fflush(curve_);
   const io::EvalPoint point{row.rl_return_mean, row.rl_return_std,
                             row.has_best_archive ? row.best_archive_return_mean : NAN,
@@ -441,8 +441,8 @@ Status ReferenceRun::RunElites(uint64_t generation, const std::vector<DriverActo
   return Status::OK();
 }
 
-Status ReferenceRun::GenerationDone(const coordinator::GenerationRecord& record, double) {
-  std::fputs(coordinator::GenerationJson(record).c_str(), generations_);
+Status ReferenceRun::GenerationDone(const io::GenerationRecord& record, double) {
+  std::fputs(io::GenerationJson(record).c_str(), generations_);
   std::fflush(generations_);
   return Status::OK();
 }

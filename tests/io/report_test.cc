@@ -157,7 +157,7 @@ TEST_F(ReportTest, BrokenGenerationsAreUsageErrorsButAnUnfinishedLastLineIsNot) 
   testing::internal::CaptureStderr();
   EXPECT_EQ(Report({run, "--out", base_ + "/report_broken"}), 2);
   const std::string err = testing::internal::GetCapturedStderr();
-  EXPECT_NE(err.find("generations.jsonl:2: no f_before"), std::string::npos) << err;
+  EXPECT_NE(err.find("generations.jsonl:2: no counted_steps"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(base_ + "/report_broken/report.md"));
 }
 

@@ -118,7 +118,7 @@ class FakePorts : public LcerlPorts {
     calls.push_back("best");
     best_ids.push_back(best.id);
   }
-  Status GenerationDone(const GenerationRecord& record, double) override {
+  Status GenerationDone(const io::GenerationRecord& record, double) override {
     calls.push_back("done");
     records.push_back(record);
     return Status::OK();
@@ -144,7 +144,7 @@ class FakePorts : public LcerlPorts {
   std::vector<int64_t> driver_generation_seen, best_ids;
   std::vector<std::vector<DriverChild>> children_seen;
   std::vector<std::vector<DriverActor>> elites_seen;
-  std::vector<GenerationRecord> records;
+  std::vector<io::GenerationRecord> records;
   int64_t measured_best_elite = -2;
   std::vector<float> rl_params_;
 
@@ -200,7 +200,7 @@ TEST(LcerlDriver, GenerationStepsInAlgorithmOrderAfterTheGate) {
   EXPECT_EQ(ports.records[0].generation, 0);
   EXPECT_EQ(ports.records[0].counted_steps, 500);
   EXPECT_GT(ports.records[0].counted_steps_end, 500);
-  for (const GenerationRecord& r : ports.records) {
+  for (const io::GenerationRecord& r : ports.records) {
     EXPECT_EQ(r.elite_returns.size(), r.elite_steps.size());
     EXPECT_FALSE(r.elites.empty());  // E_K plus the top of the population
   }
@@ -220,7 +220,7 @@ TEST(LcerlDriver, NoLateStartRunsAGenerationAfterEveryEpisodeAndEarlyStopEndsThe
   ASSERT_TRUE(driver.Run().ok());
   ASSERT_FALSE(ports.records.empty());
   EXPECT_EQ(ports.records[0].counted_steps, kRlEpisodeSteps);
-  for (const GenerationRecord& r : ports.records) EXPECT_LT(r.counted_steps, 300);
+  for (const io::GenerationRecord& r : ports.records) EXPECT_LT(r.counted_steps, 300);
   // After the early stop, RL episodes only.
   const auto last_done = std::find(ports.calls.rbegin(), ports.calls.rend(), "done").base();
   EXPECT_NE(std::find(last_done, ports.calls.end(), "await"), ports.calls.end());

@@ -69,8 +69,8 @@ std::map<std::string, std::pair<int64_t, float>> ByTag(const io::EventFileConten
   return m;
 }
 
-GenerationRecord SampleGeneration() {
-  GenerationRecord g;
+io::GenerationRecord SampleGeneration() {
+  io::GenerationRecord g;
   g.generation = 3;
   g.counted_steps = 4000;
   g.counted_steps_end = 4600;
@@ -103,9 +103,9 @@ TEST(ServiceMetrics, GenerationStatisticsPerOperatorArchiveClustersElites) {
   EXPECT_EQ(m, expected);
 
   // Without clustering (no assignment) and with the proximal ablation: no cluster tags, the operator's own name.
-  GenerationRecord g = SampleGeneration();
+  io::GenerationRecord g = SampleGeneration();
   g.assignment.clear();
-  for (ChildRecord& c : g.children)
+  for (io::ChildRecord& c : g.children)
     if (c.op == "dopm") c.op = "proximal";
   m.clear();
   for (const io::Scalar& x : ServiceMetrics::GenerationScalars(g, 1)) m[x.tag] = x.value;
@@ -119,7 +119,7 @@ TEST(ServiceMetrics, EveryRoleWritesCsvAndEventsReadBackWithCrcs) {
   ServiceMetrics metrics;
   metrics.Open(run, /*worker_lease_seconds=*/30);
 
-  CurveRow row;
+  io::CurveRow row;
   row.counted_steps = 2000;
   row.total_env_steps = 2600;
   row.wall_seconds = 4.25;
@@ -281,7 +281,7 @@ TEST(ServiceMetrics, ConcurrentCallersLoseNothing) {
         s.updates(1);
         s.critic_loss(t * kEach + i);
         metrics.Learner(s);
-        CurveRow row;
+        io::CurveRow row;
         row.counted_steps = t * kEach + i;
         metrics.Curve(row);
       }
@@ -317,7 +317,7 @@ TEST(ServiceMetrics, UnopenableRoleIsCountedAndTheOthersGoOn) {
   EXPECT_EQ(metrics.counts().errors, 1u);
   metrics.Learner(l);
   metrics.Learner(l);
-  CurveRow row;
+  io::CurveRow row;
   metrics.Curve(row);
   metrics.Close();
   metrics.Curve(row);  // after Close

@@ -1,13 +1,18 @@
-// The records a run writes (docs/lcerl.md "Outputs"): curve.csv rows, generations.jsonl objects and output.json,
-// formatted in one place so that the reference runner and the service write byte-identical files. Numbers use the
-// shortest exact form (cli.md: %.17g); JSON has no NaN/inf, so those become null. Pure functions; thread-safe.
+// The records a run writes (docs/lcerl.md "Outputs"): curve.csv rows, generations.jsonl objects and output.json.
+// One writer and one reader for each, so that every runner (reference, service, embedded TD3/DDPG) writes
+// byte-identical files and every tool (report, sweep) reads them the same way. Numbers use the shortest exact form
+// (cli.md: %.17g); JSON has no NaN/inf, so those are written as null and read back as NaN. Readers find columns
+// and members by name (files with more of them still read) and leave out a last line without its newline (a run
+// still writing it). Pure functions; thread-safe.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-namespace lcerl::coordinator {
+#include "common/util/status.h"
+
+namespace lcerl::io {
 
 // %.17g, or "null" when not finite.
 std::string Num(double v);
@@ -23,6 +28,9 @@ struct CurveRow {
   double best_archive_return_mean = 0, best_archive_return_std = 0;
 };
 std::string CurveLine(const CurveRow& row);
+// curve.csv's rows; InvalidArgument naming path, line and column for a missing column or a bad number, or when
+// there is no row.
+StatusOr<std::vector<CurveRow>> ParseCurveCsv(const std::string& text, const std::string& path);
 
 // One generation of Algorithm 1, as generations.jsonl records it.
 struct MutationRoundRecord {
@@ -53,6 +61,8 @@ struct GenerationRecord {
   std::vector<int64_t> elite_steps;
 };
 std::string GenerationJson(const GenerationRecord& record);  // one line, with '\n'
+// generations.jsonl's records (none for an empty file); InvalidArgument naming path and line.
+StatusOr<std::vector<GenerationRecord>> ParseGenerationsJsonl(const std::string& text, const std::string& path);
 
 // output.json (Algorithm 1 lines 37-38).
 struct OutputRecord {
@@ -68,5 +78,6 @@ struct OutputRecord {
   double update_seconds = 0;  // wall time inside them (the learner's busy time)
 };
 std::string OutputJson(const OutputRecord& record);
+StatusOr<OutputRecord> ParseOutputJson(const std::string& text, const std::string& path);
 
-}  // namespace lcerl::coordinator
+}  // namespace lcerl::io
