@@ -8,7 +8,6 @@ add_library(lcerl_coordinator STATIC
   generation_selection.cc lcerl_driver.cc task_scheduler.cc service_report.cc ${LCERL_DRIVER_PROTO})
 target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_io lcerl_rng lcerl_util spdlog::spdlog
   protobuf::libprotobuf)
-target_compile_options(lcerl_coordinator PRIVATE -Wno-maybe-uninitialized)
 
 # The role process (docs/architecture.md).
 # run_metrics.cc: the service's metrics of every role (coordinator, learner, workers), written by the coordinator.

@@ -37,10 +37,10 @@ fi
 
 if [[ $which == all || $which == thread ]]; then
   dir="${LCERL_TSAN_BUILD_DIR:-$repo/build-tsan}"
-  configure_and_build "$dir" thread nn_test lcerl_test run_metrics_test
+  configure_and_build "$dir" thread nn_test learner_test run_metrics_test
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
   run_test "$dir" nn_test 'Td3Test.*:EmbeddedTrainerTest.SameSeed*'
-  run_test "$dir" lcerl_test 'SideThread.*'
+  run_test "$dir" learner_test 'SideThread.*'
   run_test "$dir" run_metrics_test
 fi
 echo "sanitize: clean" >&2

@@ -4,7 +4,7 @@ add_library(lcerl_learner STATIC
   replay_buffer.cc two_lane_executor.cc td3_losses.cc td3.cc embedded_trainer.cc trainer_config.cc
   personal_buffer.cc state_sampling.cc sgd_mutation.cc rl_trainer.cc side_thread.cc cpu_affinity.cc ${LCERL_LEARNER_PROTO})
 target_link_libraries(lcerl_learner PUBLIC lcerl_episode lcerl_nn lcerl_env lcerl_config lcerl_io lcerl_rng lcerl_util Threads::Threads)
-target_compile_options(lcerl_learner PRIVATE -Wno-maybe-uninitialized)
+lcerl_tolerate_avx512_headers(lcerl_learner)
 
 # The role process (docs/architecture.md).
 # elite_inbox.cc: the exactly-once intake of elite transitions (plain data over the IDL types, no DDS calls).

@@ -2,7 +2,7 @@
 # DOPM and the plain proximal mutation. Plain data in and out: called by the reference runner and the DDS service.
 add_library(lcerl_rollout_worker STATIC dopm.cc generation_tasks.cc)
 target_link_libraries(lcerl_rollout_worker PUBLIC lcerl_episode lcerl_nn lcerl_env lcerl_config lcerl_rng lcerl_util)
-target_compile_options(lcerl_rollout_worker PRIVATE -Wno-maybe-uninitialized)
+lcerl_tolerate_avx512_headers(lcerl_rollout_worker)
 
 # The role process (docs/architecture.md).
 add_library(lcerl_worker_service STATIC worker_service.cc)

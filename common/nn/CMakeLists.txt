@@ -8,4 +8,5 @@ target_link_libraries(lcerl_nn PUBLIC lcerl_rng lcerl_util Eigen3::Eigen protobu
 # -fopenmp-simd: vectorisation hints (#pragma omp simd) without linking OpenMP, whose fork/join GEMM is a trap
 # (perf-notes.md). -fno-math-errno lets sqrt and division vectorise in Adam. GCC 12's AVX-512 intrinsics inside
 # Eigen trip -Wmaybe-uninitialized falsely.
-target_compile_options(lcerl_nn PRIVATE -fopenmp-simd -fno-math-errno -Wno-maybe-uninitialized)
+target_compile_options(lcerl_nn PRIVATE -fopenmp-simd -fno-math-errno)
+lcerl_tolerate_avx512_headers(lcerl_nn)

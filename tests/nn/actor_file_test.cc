@@ -16,11 +16,6 @@ std::string TempPath(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("lcerl_actor_test_" + name)).string();
 }
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 void WriteBytes(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
 }

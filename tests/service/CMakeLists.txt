@@ -3,5 +3,3 @@
 lcerl_add_test(service_test SOURCES service_test.cc LIBS lcerl_reference lcerl_config lcerl_dds lcerl_io TIMEOUT 240 MULTI_PROCESS)
 add_dependencies(service_test lcerl-learner lcerl-worker lcerl-coordinator)
 target_compile_definitions(service_test PRIVATE LCERL_TEST_MODEL_DIR="${CMAKE_BINARY_DIR}/share/lcerl/models")
-# ServiceMetrics (coordinator/run_metrics.h) on its own: every role's files read back, CRCs checked.
-lcerl_add_test(run_metrics_test SOURCES run_metrics_test.cc LIBS lcerl_coordinator_service)
