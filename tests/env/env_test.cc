@@ -14,7 +14,9 @@
 #include "common/env/registry.h"
 #include "common/env/vector_env.h"
 
-// Counts heap allocations so that a test can assert that stepping allocates nothing.
+// Counts heap allocations so that a test can assert that stepping allocates nothing. The replaced delete frees
+// what the replaced new got from malloc; GCC 12 cannot see that they are a pair and warns at every inlined delete.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 static std::atomic<long> g_allocations{0};
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
@@ -192,7 +194,9 @@ TEST(EnvRewards, HopperStandingStillEarnsExactlyTheHealthyReward) {
   EXPECT_EQ(r.terms.forward, r.x_velocity);
   EXPECT_EQ(r.reward, r.terms.forward + 1.0);
   EXPECT_FALSE(r.terminated);
-  if (r.x_velocity == 0.0) EXPECT_EQ(r.reward, 1.0);
+  if (r.x_velocity == 0.0) {
+    EXPECT_EQ(r.reward, 1.0);
+  }
   EXPECT_LT(std::fabs(r.x_velocity), 1e-3);
 }
 
@@ -357,7 +361,9 @@ TEST(EnvEpisodes, HopperWithoutTerminationRunsToTheTimeLimit) {
   for (int t = 1; t <= 300; ++t) {
     r = env->Step(action.data(), obs.data());
     EXPECT_FALSE(r.terminated);
-    if (t < 300) ASSERT_FALSE(r.truncated);
+    if (t < 300) {
+      ASSERT_FALSE(r.truncated);
+    }
   }
   EXPECT_TRUE(r.truncated);
 }
