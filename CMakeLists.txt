@@ -18,6 +18,14 @@ if(NOT LCERL_PORTABLE)
   add_compile_options(-march=native)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Status and StatusOr are [[nodiscard]]: a dropped result is an error, not a warning.
+add_compile_options(-Werror=unused-result)
+# GCC 12 warns -Wrestrict inside libstdc++ for `"literal" + std::string` once inlined (GCC bug 105329, a false
+# positive fixed in GCC 13): the overlap it reports is of sizes above 2^63. Off for GCC 12 only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 # GCC 12's avx512fintrin.h leaves the pass-through operand of its masked intrinsics undefined on purpose and then
 # warns about it (GCC bug 105593, fixed in GCC 13) wherever Eigen's AVX-512 kernels are inlined under
@@ -62,9 +70,15 @@ find_package(GTest REQUIRED)
 
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-# Sources include each other as "common/util/status.h", "learner/td3.h", ... from the repository root,
-# and generated code as "idl/<Name>.h" from the build tree.
-include_directories(${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+# lcerl_library(name source...): one of the project's static libraries. Sources include each other as
+# "common/util/status.h", "learner/td3.h", ... from the repository root, and generated code as "idl/lcerl.h" or
+# "learner/learner_state.pb.h" from the build tree. Those two roots are each library's usage requirement (PUBLIC), not
+# a global setting: an executable or test sees the project's headers only through the libraries it links. Which
+# folder may include which is checked by the test Architecture.IncludesFollowTheRoleGraph (tests/architecture).
+function(lcerl_library name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+endfunction()
 
 # The version a run records (launches.jsonl): the project version and, in a git checkout, `git describe`.
 set(LCERL_VERSION_STRING ${PROJECT_VERSION})

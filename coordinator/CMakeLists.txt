@@ -3,7 +3,7 @@
 # Plain data in and out: the reference runner and the DDS service implement the ports. The service's own units
 # with no DDS in them: the task scheduler (task_scheduler.h) and service.json (service_report.h).
 lcerl_protoc(LCERL_DRIVER_PROTO lcerl_driver_state.proto)  # coordinator/lcerl_driver_state.pb.h
-add_library(lcerl_coordinator STATIC
+lcerl_library(lcerl_coordinator
   late_start_gate.cc archive.cc clustering.cc elite_selection.cc output_choice.cc
   generation_selection.cc lcerl_driver.cc task_scheduler.cc service_report.cc ${LCERL_DRIVER_PROTO})
 target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_io lcerl_rng lcerl_util spdlog::spdlog
@@ -12,7 +12,7 @@ target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_io lc
 # The role process (docs/architecture.md).
 # run_metrics.cc: the service's metrics of every role (coordinator, learner, workers), written by the coordinator.
 lcerl_protoc(LCERL_COORDINATOR_PROTO coordinator_state.proto)  # coordinator/coordinator_state.pb.h
-add_library(lcerl_coordinator_service STATIC coordinator_service.cc run_metrics.cc ${LCERL_COORDINATOR_PROTO})
+lcerl_library(lcerl_coordinator_service coordinator_service.cc run_metrics.cc ${LCERL_COORDINATOR_PROTO})
 target_link_libraries(lcerl_coordinator_service PUBLIC lcerl_coordinator lcerl_dds lcerl_io)
 add_executable(lcerl-coordinator lcerl_coordinator_main.cc)
 target_link_libraries(lcerl-coordinator PRIVATE lcerl_coordinator_service)

@@ -345,7 +345,7 @@ void CoordinatorService::Impl::PublishStatusLocked() {
   const int alive = scheduler_.alive_workers();
   s.workers_alive(static_cast<uint32_t>(alive));
   metrics_.Workers(counted_, alive);
-  status_->Write(s);
+  status_->WriteBestEffort(s);
 }
 
 void CoordinatorService::Impl::DispatchLocked() {
@@ -565,8 +565,9 @@ Status CoordinatorService::Impl::Run() {
   stop.command_id(1);
   stop.command(std::string(dds::control::kStop));
   stop.issuer("coordinator " + role_.process_id());
-  control_->Write(stop);
-  control_->WaitForAcknowledgments(std::chrono::seconds(2));
+  // The launcher also stops the roles when this process exits, so a STOP not delivered is only logged.
+  if (Status s = control_->Write(stop); !s.ok() || !control_->WaitForAcknowledgments(std::chrono::seconds(2)))
+    spdlog::warn("run control STOP not acknowledged by every role{}", s.ok() ? "" : ": " + s.ToString());
   return Status::OK();
 }
 

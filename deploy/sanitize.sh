@@ -28,8 +28,8 @@ run_test() {
 
 if [[ $which == all || $which == address ]]; then
   dir="${LCERL_ASAN_BUILD_DIR:-$repo/build-asan}"
-  units=(util_test config_test validate_test io_test nn_test lcerl_test coordinator_test learner_test run_metrics_test
-         env_test memg_test)
+  units=(util_test rng_test config_test validate_test io_test cli_test nn_test learner_test rollout_worker_test
+         coordinator_test reference_test run_metrics_test env_test memg_test)
   configure_and_build "$dir" address,undefined "${units[@]}"
   export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   for unit in "${units[@]}"; do run_test "$dir" "$unit"; done
@@ -37,10 +37,9 @@ fi
 
 if [[ $which == all || $which == thread ]]; then
   dir="${LCERL_TSAN_BUILD_DIR:-$repo/build-tsan}"
-  configure_and_build "$dir" thread nn_test learner_test run_metrics_test
+  configure_and_build "$dir" thread learner_test run_metrics_test
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
-  run_test "$dir" nn_test 'Td3Test.*:EmbeddedTrainerTest.SameSeed*'
-  run_test "$dir" learner_test 'SideThread.*'
+  run_test "$dir" learner_test 'Td3Test.*:EmbeddedTrainerTest.SameSeed*:SideThread.*'
   run_test "$dir" run_metrics_test
 fi
 echo "sanitize: clean" >&2

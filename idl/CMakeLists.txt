@@ -14,7 +14,8 @@ add_custom_command(
   COMMENT "fastddsgen idl/lcerl.idl"
   VERBATIM)
 add_library(lcerl_idl STATIC ${gen_dir}/lcerl.cxx ${gen_dir}/lcerlPubSubTypes.cxx ${gen_dir}/lcerlTypeObject.cxx)
-target_include_directories(lcerl_idl PUBLIC ${gen_dir})
+# "idl/lcerl.h" for the project's sources; "lcerl.h" for the generated files themselves.
+target_include_directories(lcerl_idl PUBLIC ${CMAKE_BINARY_DIR} ${gen_dir})
 # Generated code is not ours to warn about.
 target_compile_options(lcerl_idl PRIVATE -w)
 target_link_libraries(lcerl_idl PUBLIC fastrtps fastcdr)

@@ -601,7 +601,7 @@ void LearnerService::Impl::PublishActor() {
   dds::WireActor actor{0, published_version_, std::string(dds::origin::kRl), -1, td3.actor_shape(), td3.actor()};
   msg::ActorWeights m = dds::ToMessage(role_.run_id(), actor);
   m.publish_time_ns(RealtimeNs());
-  weights_->Write(m);
+  WriteRetrying(*weights_, m, role_);  // a lockstep coordinator waits for exactly this version
 }
 
 void LearnerService::Impl::PublishStatus() {
@@ -626,7 +626,7 @@ void LearnerService::Impl::PublishStatus() {
     std::lock_guard<std::mutex> lock(mu_);
     s.transitions_rejected(rejected_);
   }
-  status_->Write(s);
+  status_->WriteBestEffort(s);
   last_status_ = rate_since_ = now;
   rate_updates_ = updates;
 }

@@ -173,7 +173,7 @@ Status WorkerService::Impl::Run() {
     heartbeat.task_latency_max_ms(task_latency_.max_ms());
     last_steps = env_steps_;
     last = now;
-    status_->Write(heartbeat);
+    status_->WriteBestEffort(heartbeat);
   } while (role_.SleepFor(std::chrono::milliseconds(500)));
   cv_.notify_all();
   for (auto& t : threads) t.join();

@@ -11,6 +11,8 @@ function(lcerl_add_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  # Tests include their shared helpers as "tests/support/...".
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/tests)
   # Where tests find the project's binaries and sources (e.g. deploy/configs); an environment variable of the
   # same name overrides each at run time.
@@ -23,15 +25,24 @@ function(lcerl_add_test name)
   endif()
 endfunction()
 
+# Helpers shared by several test binaries (headers in tests/support; xml_check.cc compiled once).
+add_library(lcerl_test_support STATIC support/xml_check.cc)
+target_include_directories(lcerl_test_support PUBLIC ${CMAKE_SOURCE_DIR})
+
+# One folder per source folder: tests/<folder> holds the tests of <folder>'s code (common/<x> -> tests/<x>,
+# deploy/cli -> tests/cli, deploy/reference -> tests/reference). Whole multi-role runs: tests/service, tests/cli.
+add_subdirectory(architecture)
 add_subdirectory(util)
+add_subdirectory(rng)
 add_subdirectory(config)
 add_subdirectory(dds)
 add_subdirectory(env)
 add_subdirectory(nn)
-add_subdirectory(bench)
-add_subdirectory(lcerl)
-add_subdirectory(coordinator)
-add_subdirectory(learner)
 add_subdirectory(io)
+add_subdirectory(learner)
+add_subdirectory(rollout_worker)
+add_subdirectory(coordinator)
+add_subdirectory(reference)
 add_subdirectory(service)
-add_subdirectory(launcher)
+add_subdirectory(cli)
+add_subdirectory(bench)

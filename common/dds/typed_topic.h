@@ -58,6 +58,10 @@ class TopicWriter {
     return Status::Unavailable("DDS write on " + std::string(info_.name) + " timed out (back-pressure)");
   }
 
+  // For samples that the next one supersedes (kStatus topics: heartbeats and status at about 1 Hz): a write that
+  // fails is dropped, not retried, since a newer sample follows within a second.
+  void WriteBestEffort(const Msg& sample) { (void)Write(sample); }
+
   // Writes until accepted: Unavailable is back-pressure (and, in Fast DDS 2.9, sometimes reported although the
   // history just emptied), so it means "retry", never "drop". false only when stop() turned true first.
   bool WriteRetrying(const Msg& sample, const std::function<bool()>& stop) {

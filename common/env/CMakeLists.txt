@@ -1,5 +1,5 @@
 # lcerl_env: the Gymnasium-v4 MuJoCo tasks (docs/envs.md) and the lcerl-env command.
-add_library(lcerl_env STATIC
+lcerl_library(lcerl_env
   model_store.cc mujoco_env.cc registry.cc vector_env.cc
   tasks/ant.cc tasks/half_cheetah.cc tasks/hopper.cc tasks/humanoid.cc tasks/swimmer.cc tasks/walker2d.cc
   memg/memg_spec.cc memg/memg_data.cc memg/memg_env.cc memg/memg_eval.cc memg/memg_baseline.cc)

@@ -2,7 +2,7 @@
 
 lcerl_protoc(LCERL_NN_PROTO actor.proto)  # common/nn/actor.pb.h
 
-add_library(lcerl_nn STATIC
+lcerl_library(lcerl_nn
   mlp_shape.cc mlp.cc gemm.cc adam.cc polyak.cc malloc_tuning.cc actor_file.cc ${LCERL_NN_PROTO})
 target_link_libraries(lcerl_nn PUBLIC lcerl_rng lcerl_util Eigen3::Eigen protobuf::libprotobuf)
 # -fopenmp-simd: vectorisation hints (#pragma omp simd) without linking OpenMP, whose fork/join GEMM is a trap

@@ -1,1 +1,1 @@
-add_library(lcerl_rng STATIC rng.cc)
+lcerl_library(lcerl_rng rng.cc)

@@ -1,6 +1,7 @@
 // Status: the outcome of an operation that can fail, as a value (no exceptions cross module boundaries).
 // A Status is ok() or carries a code and a human-readable message naming what is wrong.
-// StatusOr<T> holds either a T or a non-ok Status. Both are cheap to copy when ok.
+// StatusOr<T> holds either a T or a non-ok Status. Both are cheap to copy when ok. Both are [[nodiscard]]: a caller
+// handles the result, or says why not with `(void)`.
 #pragma once
 
 #include <optional>
@@ -9,7 +10,7 @@
 
 namespace lcerl {
 
-class Status {
+class [[nodiscard]] Status {
  public:
   enum class Code { kOk = 0, kInvalidArgument, kNotFound, kCorruption, kIOError, kUnavailable, kInternal,
                     kCancelled };  // kCancelled: stopped on request (a signal), state saved to continue
@@ -41,7 +42,7 @@ class Status {
 };
 
 template <typename T>
-class StatusOr {
+class [[nodiscard]] StatusOr {
  public:
   StatusOr(Status status) : status_(std::move(status)) {}  // NOLINT: implicit by design
   StatusOr(T value) : value_(std::move(value)) {}          // NOLINT: implicit by design

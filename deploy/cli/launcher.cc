@@ -284,8 +284,10 @@ Outcome Launch(const LaunchOptions& options, std::string* failure) {
         request.command_id(1);
         request.command(std::string(dds::control::kCheckpoint));
         request.issuer("launcher " + std::to_string(getpid()));
-        (*control)->Write(request);
-        spdlog::warn("interrupted: taking a checkpoint before stopping (again to stop at once)");
+        if (Status s = (*control)->Write(request); s.ok())
+          spdlog::warn("interrupted: taking a checkpoint before stopping (again to stop at once)");
+        else
+          spdlog::error("interrupted: the checkpoint request was not sent ({}); again to stop at once", s.ToString());
       }
       const std::vector<uint64_t> seen = checkpoint_asked ? io::ListCheckpoints(checkpoint_dir, "coordinator")
                                                           : std::vector<uint64_t>{};

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tests/io/xml_check.h"
+#include "tests/support/xml_check.h"
 
 namespace lcerl::io {
 namespace {

@@ -1,2 +1,8 @@
-# learner/: the elite-transition inbox, SGD mutation with its buffers and state sampling, the side thread.
-lcerl_add_test(learner_test SOURCES elite_inbox_test.cc sgd_mutation_test.cc side_thread_test.cc LIBS lcerl_learner_service)
+# The learner's units: TD3 and its losses, the replay buffer, the embedded trainer, trainer config, SGD mutation, the
+# side thread and CPU placement, the elite-transition inbox.
+lcerl_add_test(learner_test
+  SOURCES td3_test.cc replay_buffer_test.cc embedded_trainer_test.cc trainer_config_test.cc elite_inbox_test.cc
+    sgd_mutation_test.cc side_thread_test.cc
+  LIBS lcerl_learner_service
+  TIMEOUT 180)
+lcerl_tolerate_avx512_headers(learner_test)

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "tests/io/xml_check.h"
+#include "tests/support/xml_check.h"
 
 namespace lcerl {
 namespace {
