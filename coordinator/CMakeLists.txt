@@ -9,7 +9,7 @@ lcerl_library(lcerl_coordinator
 target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_io lcerl_rng lcerl_util spdlog::spdlog
   protobuf::libprotobuf)
 
-# The role process (docs/architecture.md).
+# The role process (docs/service.md).
 # run_metrics.cc: the service's metrics of every role (coordinator, learner, workers), written by the coordinator.
 lcerl_protoc(LCERL_COORDINATOR_PROTO coordinator_state.proto)  # coordinator/coordinator_state.pb.h
 lcerl_library(lcerl_coordinator_service coordinator_service.cc run_metrics.cc ${LCERL_COORDINATOR_PROTO})

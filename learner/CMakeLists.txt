@@ -6,7 +6,7 @@ lcerl_library(lcerl_learner
 target_link_libraries(lcerl_learner PUBLIC lcerl_episode lcerl_nn lcerl_env lcerl_config lcerl_io lcerl_rng lcerl_util Threads::Threads)
 lcerl_tolerate_avx512_headers(lcerl_learner)
 
-# The role process (docs/architecture.md).
+# The role process (docs/service.md).
 # elite_inbox.cc: the exactly-once intake of elite transitions (plain data over the IDL types, no DDS calls).
 lcerl_library(lcerl_learner_service learner_service.cc elite_inbox.cc)
 target_link_libraries(lcerl_learner_service PUBLIC lcerl_learner lcerl_dds)

@@ -1,6 +1,6 @@
-# The role graph of docs/architecture.md, checked on the sources: which folder's code may include which folder's
-# headers. A role (learner, rollout_worker, coordinator) uses common/ and the topic types, never another role; each
-# common/ library uses only the common/ libraries below it; deploy/ puts the roles together.
+# The role graph (docs/service.md, "Code layout"), checked on the sources: which folder's code may include which
+# folder's headers. A role (learner, rollout_worker, coordinator) uses common/ and the topic types, never another
+# role; each common/ library uses only the common/ libraries below it; deploy/ puts the roles together.
 #   cmake -DSOURCE_DIR=<repository root> -P check_includes.cmake
 # Prints each include that crosses the graph ("<file>:<line> includes <header>: <folder> may include only ...") and
 # fails if there is one.
