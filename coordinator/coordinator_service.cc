@@ -28,6 +28,7 @@
 #include "common/rng/lcerl_streams.h"
 #include "coordinator/archive.h"
 #include "coordinator/coordinator_state.pb.h"
+#include "coordinator/curve_rows.h"
 #include "coordinator/lcerl_driver.h"
 #include "coordinator/run_metrics.h"
 #include "common/io/run_records.h"
@@ -41,28 +42,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 using Actor = DriverActor;
-
-// A best-archive actor's learning-curve measurement, taken once per actor (EvaluatePolicy is a pure function of
-// the actor and the evaluation seed, so every row that shows this actor shows the same numbers).
-struct BestMeasure {
-  Actor actor;
-  uint64_t task_id = 0;  // 0 until the MEASURE task is submitted
-  bool done = false;
-  double mean = 0, std = 0;
-};
-
-struct PendingRow {
-  io::CurveRow row;
-  std::shared_ptr<BestMeasure> best;  // null: no archive actor yet
-};
-
-// What the service did to keep its counts exact, written to service.json at the end (the tests read it); the
-// scheduler keeps its own (re-issues, lost workers and assignments).
-struct ServiceCounters {
-  int64_t elite_transitions_expected = 0;  // the elites' episode steps within the budget, from their results
-  int64_t elite_transitions_applied = 0;   // what the learner reports it applied of them
-  msg::LearnerReport last_report;          // the learner's FINISH report: its j, updates, duplicates dropped
-};
 
 // A submitted task's message and, once the scheduler says it is done, its result.
 struct TaskMessages {
@@ -80,15 +59,15 @@ TaskScheduler::Options SchedulerOptions(const config::ServiceConfig& service) {
 }  // namespace
 
 // Algorithm 1's ports (lcerl_driver.h) over DDS: the learner trains, workers run episodes, this process schedules.
-class CoordinatorService::Impl : public LcerlPorts {
+class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
  public:
   Impl(dds::RoleProcess& role, const CoordinatorOptions& options)
       : role_(role), options_(options), config_(role.config()), lcerl_(config_.lcerl()),
-        driver_(config_, config_.output_dir(), this), scheduler_(SchedulerOptions(config_.service())) {}
+        driver_(config_, config_.output_dir(), this), curve_(this), scheduler_(SchedulerOptions(config_.service())) {}
   Status Run();
 
   // LcerlPorts
-  StepCounts Counts() const override { return {counted_, counted_ + fitness_steps_}; }
+  StepCounts Counts() const override { return {counted(), counted() + counts_.fitness_steps()}; }
   const nn::MlpShape& ActorShape() const override { return shape_; }
   bool TrainingDone() const override;
   Status BetweenEpisodes(const LcerlDriver& driver) override;
@@ -107,6 +86,12 @@ class CoordinatorService::Impl : public LcerlPorts {
   Status MeasureOutput(const DriverActor* best_elite, OutputMeasurement* out) override;
   RunTotals Totals() const override;
 
+  // CurveRows::Ports: the best archive actor measured by a MEASURE task; rows appended to curve.csv.
+  uint64_t SubmitMeasure(const DriverActor& actor) override;
+  bool MeasureDone(uint64_t task) override;
+  Status TakeMeasure(uint64_t task, PolicyReturn* result) override;
+  Status WriteRow(io::CurveRow row) override;
+
  private:
   Status Setup();
   // curve.csv and generations.jsonl: new (header written), or cut back to a checkpoint's sizes and appended to.
@@ -117,7 +102,7 @@ class CoordinatorService::Impl : public LcerlPorts {
   Status Checkpoint();
   Status Resume();
   void SaveState(CoordinatorState* state);
-  Status RestoreState(const CoordinatorState& state);
+  Status RestoreState(CoordinatorState state);
   std::string CheckpointDir() const { return out_dir_ + "/checkpoints"; }
   Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report,
                  uint64_t checkpoint_sequence = 0);
@@ -131,8 +116,7 @@ class CoordinatorService::Impl : public LcerlPorts {
   msg::Task FitnessTask(uint64_t generation) const;
   // Async: rows from the learner's progress reports, its j, and the exactly-once check of completed elites.
   void TakeProgress();
-  void AddRows(const msg::LearnerReport& report);
-  Status FlushRows(bool all);
+  void AddRows(const msg::LearnerReport& report);  // the report's RL measurements, as curve rows
   Status RlActor(uint64_t version, Actor* actor);
   uint64_t Submit(msg::Task task, const Actor& actor, std::string_view origin);
   Status TakeResult(uint64_t task_id, msg::TaskResult* result);
@@ -143,6 +127,12 @@ class CoordinatorService::Impl : public LcerlPorts {
   // RESUME; work already out finishes. Called before each of them; returns at once when not paused.
   Status WaitWhilePaused();
   void Housekeep();  // under mu_: liveness, dispatch, status
+  int64_t counted() const { return counts_.counted_steps(); }
+  void AddFitnessSteps(uint64_t steps) { counts_.set_fitness_steps(counts_.fitness_steps() + static_cast<int64_t>(steps)); }
+  // The next task, state/SGD request and learner command ids (never 0).
+  uint64_t NewTaskId() { const uint64_t id = counts_.next_task_id(); counts_.set_next_task_id(id + 1); return id; }
+  uint64_t NewRequestId() { const uint64_t id = counts_.next_request_id(); counts_.set_next_request_id(id + 1); return id; }
+  uint64_t NewCommandId() { const uint64_t id = counts_.next_command_id(); counts_.set_next_command_id(id + 1); return id; }
   void DispatchLocked();
   void PublishStatusLocked();
 
@@ -155,21 +145,16 @@ class CoordinatorService::Impl : public LcerlPorts {
   uint64_t run_async_command_ = 0;
   std::string out_dir_;
   int64_t budget_ = 0;
-  int64_t counted_ = 0, fitness_steps_ = 0;  // PAPER_LITERAL: total env steps = counted_ + fitness_steps_
-  uint64_t next_task_ = 1, next_request_ = 1, next_command_ = 1, rl_version_ = 0;
-  uint64_t checkpoint_sequence_ = 0, checkpoint_requests_seen_ = 0;
-  int64_t next_checkpoint_ = 0;  // counted steps of the next periodic checkpoint
+  ServiceCounts counts_;  // j, steps, ids, checkpoint schedule, elite counts: as a checkpoint stores them
+  uint64_t checkpoint_sequence_ = 0;
   // Test hook (LCERL_TEST_COORDINATOR_KILL_AT_STEP=j): SIGKILL itself before the first RL episode from j on.
   int64_t kill_at_step_ = -1;
   nn::MlpShape shape_;
-  std::shared_ptr<BestMeasure> best_measure_;
-  std::deque<PendingRow> rows_;
-  int64_t last_row_ = -1;
-  double last_eval_ = 0;
+  CurveRows curve_;
   std::string phase_ = "idle";
   Clock::time_point start_;
-  std::FILE* curve_ = nullptr;
-  std::FILE* generations_ = nullptr;
+  std::FILE* curve_file_ = nullptr;
+  std::FILE* generations_file_ = nullptr;
   ServiceMetrics metrics_;  // every role's metrics; declared before the readers that feed it, so it outlives them
 
   std::unique_ptr<dds::TopicWriter<msg::Task>> tasks_;
@@ -197,7 +182,7 @@ class CoordinatorService::Impl : public LcerlPorts {
   LatencyHistogram weights_latency_;  // lcerl/weights delivery to this process
   std::string failure_;
   Clock::time_point last_status_;
-  ServiceCounters counters_;
+  msg::LearnerReport last_report_;  // the learner's FINISH report: its j, updates, duplicates dropped (service.json)
   bool async_ = false;
   // Async mode, under mu_: the learner's progress reports merged (measurements, j); elite tasks submitted and not
   // yet applied by the learner (the lag bound: at most one generation's); applied steps per completed elite and
@@ -311,11 +296,12 @@ Status CoordinatorService::Impl::OpenRunFiles(bool fresh, uint64_t curve_bytes, 
       if (ec) return Status::IOError(path + ": cannot truncate: " + ec.message());
     }
   }
-  curve_ = std::fopen(curve.c_str(), fresh ? "w" : "a");
-  generations_ = std::fopen(generations.c_str(), fresh ? "w" : "a");
-  if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
-  if (fresh) std::fputs(io::CurveHeader().c_str(), curve_);
-  std::fflush(curve_);
+  curve_file_ = std::fopen(curve.c_str(), fresh ? "w" : "a");
+  generations_file_ = std::fopen(generations.c_str(), fresh ? "w" : "a");
+  if (curve_file_ == nullptr || generations_file_ == nullptr)
+    return Status::IOError(out_dir_ + ": cannot open output files");
+  if (fresh) std::fputs(io::CurveHeader().c_str(), curve_file_);
+  std::fflush(curve_file_);
   return Status::OK();
 }
 
@@ -327,8 +313,8 @@ void CoordinatorService::Impl::PublishStatusLocked() {
   s.run_id(role_.run_id());
   s.process_id(role_.process_id());
   s.phase(role_.paused() ? "paused" : phase_);  // paused wherever the run is held
-  s.counted_steps(static_cast<uint64_t>(counted_));
-  s.total_env_steps(static_cast<uint64_t>(counted_ + fitness_steps_));
+  s.counted_steps(static_cast<uint64_t>(counted()));
+  s.total_env_steps(static_cast<uint64_t>(counted() + counts_.fitness_steps()));
   s.budget_steps(static_cast<uint64_t>(budget_));
   s.generation(static_cast<uint32_t>(driver_.generation()));
   const Archive& archive = driver_.archive();
@@ -341,10 +327,10 @@ void CoordinatorService::Impl::PublishStatusLocked() {
     s.archive_mean_fitness(sum / archive.size());
     s.best_fitness(hi);
   }
-  s.last_eval_return(last_eval_);
+  s.last_eval_return(curve_.last_rl_return());
   const int alive = scheduler_.alive_workers();
   s.workers_alive(static_cast<uint32_t>(alive));
-  metrics_.Workers(counted_, alive);
+  metrics_.Workers(counted(), alive);
   status_->WriteBestEffort(s);
 }
 
@@ -380,7 +366,7 @@ Status CoordinatorService::Impl::WaitFor(const std::function<bool()>& done) {
 }
 
 uint64_t CoordinatorService::Impl::Submit(msg::Task task, const Actor& actor, std::string_view origin) {
-  const uint64_t id = next_task_++;
+  const uint64_t id = NewTaskId();
   task.run_id(role_.run_id());
   task.task_id(id);
   dds::WireActor wire{static_cast<uint64_t>(std::max<int64_t>(actor.id, 0)), 0, std::string(origin), -1, shape_,
@@ -404,9 +390,9 @@ Status CoordinatorService::Impl::TakeResult(uint64_t task_id, msg::TaskResult* r
 
 Status CoordinatorService::Impl::WaitWhilePaused() {
   if (!role_.paused()) return Status::OK();
-  spdlog::info("paused at j = {} (run control PAUSE); RESUME continues", counted_);
+  spdlog::info("paused at j = {} (run control PAUSE); RESUME continues", counted());
   const Status s = WaitFor([&] { return !role_.paused(); });
-  if (s.ok()) spdlog::info("resumed at j = {}", counted_);
+  if (s.ok()) spdlog::info("resumed at j = {}", counted());
   return s;
 }
 
@@ -418,8 +404,8 @@ Status CoordinatorService::Impl::Command(std::string_view kind, const std::vecto
   std::lock_guard<std::mutex> lock(mu_);
   *report = std::move(reports_[id]);
   reports_.erase(id);
-  counted_ = static_cast<int64_t>(report->counted_steps());
-  rl_version_ = report->actor_version();
+  counts_.set_counted_steps(static_cast<int64_t>(report->counted_steps()));
+  counts_.set_rl_actor_version(report->actor_version());
   return Status::OK();
 }
 
@@ -427,7 +413,7 @@ uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std:
                                                uint64_t checkpoint_sequence) {
   msg::LearnerCommand c;
   c.run_id(role_.run_id());
-  const uint64_t id = next_command_++;
+  const uint64_t id = NewCommandId();
   c.command_id(id);
   c.kind(std::string(kind));
   c.generation(static_cast<uint32_t>(driver_.generation()));
@@ -452,54 +438,36 @@ void CoordinatorService::Impl::SendStateRequest(uint64_t id, std::string_view so
 
 void CoordinatorService::Impl::AddRows(const msg::LearnerReport& report) {
   for (size_t i = 0; i < report.eval_steps().size(); ++i) {
-    PendingRow p;
-    p.row.counted_steps = static_cast<int64_t>(report.eval_steps()[i]);
-    p.row.total_env_steps = p.row.counted_steps + fitness_steps_;
-    p.row.rl_return_mean = report.eval_return_mean()[i];
-    p.row.rl_return_std = report.eval_return_std()[i];
-    last_eval_ = p.row.rl_return_mean;
-    p.best = best_measure_;
-    if (p.best && p.best->task_id == 0) {
-      msg::Task t;
-      t.kind(std::string(dds::task_kind::kMeasure));
-      t.seed(config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset()));
-      t.episodes(static_cast<uint32_t>(config_.eval().episodes()));
-      p.best->task_id = Submit(t, p.best->actor, dds::origin::kDopm);
-    }
-    last_row_ = p.row.counted_steps;
-    rows_.push_back(std::move(p));
+    const auto steps = static_cast<int64_t>(report.eval_steps()[i]);
+    curve_.Add(steps, steps + counts_.fitness_steps(), {report.eval_return_mean()[i], report.eval_return_std()[i]});
   }
 }
 
-// Writes the rows whose measurements are in, in order; with all, waits for every one.
-Status CoordinatorService::Impl::FlushRows(bool all) {
-  while (!rows_.empty()) {
-    PendingRow& p = rows_.front();
-    if (p.best && !p.best->done) {
-      bool ready;
-      {
-        std::lock_guard<std::mutex> lock(mu_);
-        ready = scheduler_.Done(p.best->task_id);
-      }
-      if (!ready && !all) return Status::OK();
-      msg::TaskResult r;
-      if (Status s = TakeResult(p.best->task_id, &r); !s.ok()) return s;
-      p.best->done = true;
-      p.best->mean = r.fitness();
-      p.best->std = r.return_std();
-    }
-    if (p.best) {
-      p.row.has_best_archive = true;
-      p.row.best_archive_return_mean = p.best->mean;
-      p.row.best_archive_return_std = p.best->std;
-    }
-    p.row.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-    std::fputs(io::CurveLine(p.row).c_str(), curve_);
-    metrics_.Curve(p.row);
-    std::fflush(curve_);
-    rows_.pop_front();
-  }
+uint64_t CoordinatorService::Impl::SubmitMeasure(const DriverActor& actor) {
+  msg::Task t;
+  t.kind(std::string(dds::task_kind::kMeasure));
+  t.seed(config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset()));
+  t.episodes(static_cast<uint32_t>(config_.eval().episodes()));
+  return Submit(t, actor, dds::origin::kDopm);
+}
+
+bool CoordinatorService::Impl::MeasureDone(uint64_t task) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return scheduler_.Done(task);
+}
+
+Status CoordinatorService::Impl::TakeMeasure(uint64_t task, PolicyReturn* result) {
+  msg::TaskResult r;
+  if (Status s = TakeResult(task, &r); !s.ok()) return s;
+  *result = {r.fitness(), r.return_std()};
   return Status::OK();
+}
+
+Status CoordinatorService::Impl::WriteRow(io::CurveRow row) {
+  row.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+  std::fputs(io::CurveLine(row).c_str(), curve_file_);
+  metrics_.Curve(row);
+  return std::fflush(curve_file_) == 0 ? Status::OK() : Status::IOError(out_dir_ + "/curve.csv: cannot write");
 }
 
 Status CoordinatorService::Impl::RlActor(uint64_t version, Actor* actor) {
@@ -535,7 +503,7 @@ Status CoordinatorService::Impl::Run() {
     return s;
   start_ = Clock::now();
   const int64_t interval = config_.checkpoint().interval_steps();
-  next_checkpoint_ = interval > 0 ? interval : -1;
+  counts_.set_next_checkpoint_step(interval > 0 ? interval : -1);
   if (options_.resume) {
     if (async_) return Status::InvalidArgument("--resume: checkpoints are taken in lockstep mode only");
     if (Status s = Resume(); !s.ok()) return s;
@@ -572,7 +540,7 @@ Status CoordinatorService::Impl::Run() {
 }
 
 bool CoordinatorService::Impl::TrainingDone() const {
-  if (!async_) return counted_ >= budget_;
+  if (!async_) return counted() >= budget_;
   std::lock_guard<std::mutex> lock(mu_);
   return reports_.count(run_async_command_) > 0;
 }
@@ -581,8 +549,8 @@ Status CoordinatorService::Impl::BetweenEpisodes(const LcerlDriver&) {
   if (async_) return Status::OK();
   if (CheckpointDue())
     if (Status s = Checkpoint(); !s.ok()) return s;
-  if (kill_at_step_ >= 0 && counted_ >= kill_at_step_) {
-    spdlog::warn("test hook: killing this coordinator at j = {}", counted_);
+  if (kill_at_step_ >= 0 && counted() >= kill_at_step_) {
+    spdlog::warn("test hook: killing this coordinator at j = {}", counted());
     std::raise(SIGKILL);
   }
   return Status::OK();
@@ -591,18 +559,18 @@ Status CoordinatorService::Impl::BetweenEpisodes(const LcerlDriver&) {
 Status CoordinatorService::Impl::RlPhase() {
   if (async_) {
     TakeProgress();
-    return FlushRows(false);
+    return curve_.Flush(false);
   }
-  phase_ = counted_ < config_.td3().start_steps() ? "warmup" : "rl-only";
+  phase_ = counted() < config_.td3().start_steps() ? "warmup" : "rl-only";
   msg::LearnerReport report;
   if (Status s = Command(dds::learner_command::kRlEpisode, {}, &report); !s.ok()) return s;
   AddRows(report);
-  return FlushRows(false);
+  return curve_.Flush(false);
 }
 
 Status CoordinatorService::Impl::AwaitRlProgress() {
   if (!async_) return Status::OK();
-  phase_ = counted_ < config_.td3().start_steps() ? "warmup" : "rl-only";
+  phase_ = counted() < config_.td3().start_steps() ? "warmup" : "rl-only";
   return WaitFor([&] { return progress_news_ || reports_.count(run_async_command_) > 0; });
 }
 
@@ -623,13 +591,13 @@ void CoordinatorService::Impl::TakeProgress() {
       if (it->second != episode->second && failure_.empty())
         failure_ = "learner applied " + std::to_string(it->second) + " transitions of elite task " +
                    std::to_string(it->first) + ", its episode has " + std::to_string(episode->second);
-      counters_.elite_transitions_expected += episode->second;
-      counters_.elite_transitions_applied += it->second;
+      counts_.set_elite_transitions_expected(counts_.elite_transitions_expected() + episode->second);
+      counts_.set_elite_transitions_applied(counts_.elite_transitions_applied() + it->second);
       elite_episode_.erase(episode);
       it = elite_applied_.erase(it);
     }
   }
-  counted_ = std::max<int64_t>(counted_, static_cast<int64_t>(p.counted_steps()));
+  counts_.set_counted_steps(std::max<int64_t>(counted(), static_cast<int64_t>(p.counted_steps())));
   AddRows(p);
 }
 
@@ -643,7 +611,7 @@ msg::Task CoordinatorService::Impl::FitnessTask(uint64_t generation) const {
 
 Status CoordinatorService::Impl::RlActor(DriverActor* actor) {
   phase_ = "evolution";
-  return RlActor(rl_version_, actor);  // async: the latest published
+  return RlActor(counts_.rl_actor_version(), actor);  // async: the latest published
 }
 
 Status CoordinatorService::Impl::Fitness(uint64_t generation, const std::vector<float>& params, double* fitness) {
@@ -651,7 +619,7 @@ Status CoordinatorService::Impl::Fitness(uint64_t generation, const std::vector<
   if (Status s = TakeResult(Submit(FitnessTask(generation), Actor{-1, 0, params}, dds::origin::kRl), &r); !s.ok())
     return s;
   *fitness = r.fitness();
-  fitness_steps_ += static_cast<int64_t>(r.env_steps());
+  AddFitnessSteps(r.env_steps());
   return Status::OK();
 }
 
@@ -666,7 +634,7 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
   std::vector<uint64_t> request(n), task(n, 0);
   for (int i = 0; i < n; ++i) {
     const uint64_t child_id = static_cast<uint64_t>(children[i].record.id);
-    request[i] = next_request_++;
+    request[i] = NewRequestId();
     if (children[i].record.op != "sgd") {
       SendStateRequest(request[i], dds::state_source::kPersonal, lcerl_.sensitivity_states(), child_id,
                        streams::kSensitivityStates);
@@ -722,7 +690,7 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
   for (int i = 0; i < n; ++i) {
     msg::TaskResult r;
     if (Status s = TakeResult(task[i], &r); !s.ok()) return s;
-    fitness_steps_ += static_cast<int64_t>(r.env_steps());
+    AddFitnessSteps(r.env_steps());
     io::ChildRecord& record = children[i].record;
     record.fitness = r.fitness();
     if (record.op != "sgd") {
@@ -738,7 +706,7 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
 
 Status CoordinatorService::Impl::ClusterStates(uint64_t g, std::vector<float>* states) {
   if (Status s = WaitWhilePaused(); !s.ok()) return s;
-  const uint64_t id = next_request_++;
+  const uint64_t id = NewRequestId();
   SendStateRequest(id, dds::state_source::kReplay, lcerl_.cluster_states(), g, streams::kClusterStates);
   if (Status s = WaitFor([&] { return replies_.count(id) > 0; }); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
@@ -788,27 +756,22 @@ Status CoordinatorService::Impl::RunElites(uint64_t g, const std::vector<DriverA
   return Status::OK();
 }
 
-void CoordinatorService::Impl::BestArchiveChanged(const DriverActor& best) {
-  if (!best_measure_ || best_measure_->actor.id != best.id) {
-    best_measure_ = std::make_shared<BestMeasure>();
-    best_measure_->actor = best;
-  }
-}
+void CoordinatorService::Impl::BestArchiveChanged(const DriverActor& best) { curve_.BestArchiveChanged(best); }
 
 Status CoordinatorService::Impl::GenerationDone(const io::GenerationRecord& record, double seconds) {
-  std::fputs(io::GenerationJson(record).c_str(), generations_);
+  std::fputs(io::GenerationJson(record).c_str(), generations_file_);
   metrics_.Generation(record, seconds);
-  std::fflush(generations_);
-  spdlog::info("generation {} done: j = {}, f_before {:.1f}, archive {}", record.generation, counted_,
+  if (std::fflush(generations_file_) != 0) return Status::IOError(out_dir_ + "/generations.jsonl: cannot write");
+  spdlog::info("generation {} done: j = {}, f_before {:.1f}, archive {}", record.generation, counted(),
                record.f_before, driver_.archive().size());
-  return FlushRows(false);
+  return curve_.Flush(false);
 }
 
 // Lockstep step 5: the learner applies the elites' transitions in E's order (ELITES); the budget cut is replayed
 // on the elites' per-step returns, and the learner's counts are checked against it.
 Status CoordinatorService::Impl::LockstepElites(const std::vector<uint64_t>& elite_tasks,
                                                 std::vector<EliteEpisode>* episodes) {
-  const int64_t counted_before_elites = counted_;
+  const int64_t counted_before_elites = counted();
   msg::TaskResult r;
   msg::LearnerReport report;
   if (Status s = Command(dds::learner_command::kElites, elite_tasks, &report); !s.ok()) return s;
@@ -827,11 +790,11 @@ Status CoordinatorService::Impl::LockstepElites(const std::vector<uint64_t>& eli
     if (applied != steps)
       return Status::Internal("learner applied " + std::to_string(applied) + " transitions of elite task " +
                               std::to_string(elite_tasks[e]) + ", its episode has " + std::to_string(steps));
-    counters_.elite_transitions_expected += steps;
-    counters_.elite_transitions_applied += applied;
+    counts_.set_elite_transitions_expected(counts_.elite_transitions_expected() + steps);
+    counts_.set_elite_transitions_applied(counts_.elite_transitions_applied() + applied);
   }
-  if (j != counted_)
-    return Status::Internal("learner counted " + std::to_string(counted_) + " after the elites, expected " +
+  if (j != counted())
+    return Status::Internal("learner counted " + std::to_string(counted()) + " after the elites, expected " +
                             std::to_string(j));
   return Status::OK();
 }
@@ -845,25 +808,25 @@ Status CoordinatorService::Impl::EndTraining() {
       reports_.erase(run_async_command_);
     }
     TakeProgress();  // progress written before the final report
-    counted_ = static_cast<int64_t>(report.counted_steps());
-    rl_version_ = report.actor_version();
+    counts_.set_counted_steps(static_cast<int64_t>(report.counted_steps()));
+    counts_.set_rl_actor_version(report.actor_version());
     AddRows(report);
-    if (Status s = FlushRows(false); !s.ok()) return s;
+    if (Status s = curve_.Flush(false); !s.ok()) return s;
   }
   phase_ = "final-eval";
   msg::LearnerReport report;
   if (Status s = Command(dds::learner_command::kFinish, {}, &report); !s.ok()) return s;
-  counters_.last_report = report;
+  last_report_ = report;
   AddRows(report);
-  if (Status s = FlushRows(true); !s.ok()) return s;
-  const bool closed = std::fclose(curve_) == 0 && std::fclose(generations_) == 0;
-  curve_ = generations_ = nullptr;
+  if (Status s = curve_.Flush(true); !s.ok()) return s;
+  const bool closed = std::fclose(curve_file_) == 0 && std::fclose(generations_file_) == 0;
+  curve_file_ = generations_file_ = nullptr;
   return closed ? Status::OK() : Status::IOError(out_dir_ + ": cannot write curve.csv / generations.jsonl");
 }
 
 Status CoordinatorService::Impl::MeasureOutput(const DriverActor* best_elite, OutputMeasurement* out) {
   Actor rl;
-  if (Status s = RlActor(rl_version_, &rl); !s.ok()) return s;
+  if (Status s = RlActor(counts_.rl_actor_version(), &rl); !s.ok()) return s;
   msg::Task measure;
   measure.kind(std::string(dds::task_kind::kMeasure));
   measure.seed(config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset()));
@@ -882,14 +845,14 @@ Status CoordinatorService::Impl::MeasureOutput(const DriverActor* best_elite, Ou
 
 RunTotals CoordinatorService::Impl::Totals() const {
   return {std::chrono::duration<double>(Clock::now() - start_).count(),
-          static_cast<int64_t>(counters_.last_report.updates()), counters_.last_report.update_seconds()};
+          static_cast<int64_t>(last_report_.updates()), last_report_.update_seconds()};
 }
 
 Status CoordinatorService::Impl::WriteServiceJson() {
   ServiceReport r;
   {
     std::lock_guard<std::mutex> lock(mu_);
-    const msg::LearnerReport& l = counters_.last_report;
+    const msg::LearnerReport& l = last_report_;
     r.mode = config::ServiceMode_Name(config_.service().mode());
     r.budget_steps = budget_;
     r.learner_counted_steps = static_cast<int64_t>(l.counted_steps());
@@ -902,8 +865,8 @@ Status CoordinatorService::Impl::WriteServiceJson() {
     r.transitions_received = static_cast<int64_t>(l.transitions_received());
     r.transition_latency_p50_ms = l.transition_latency_p50_ms();
     r.transition_latency_p99_ms = l.transition_latency_p99_ms();
-    r.elite_transitions_expected = counters_.elite_transitions_expected;
-    r.elite_transitions_applied = counters_.elite_transitions_applied;
+    r.elite_transitions_expected = counts_.elite_transitions_expected();
+    r.elite_transitions_applied = counts_.elite_transitions_applied();
     r.tasks_reissued = scheduler_.counters().tasks_reissued;
     r.workers_lost = scheduler_.counters().workers_lost;
     r.assignments_lost = scheduler_.counters().assignments_lost;
@@ -924,96 +887,54 @@ Status CoordinatorService::Impl::WriteServiceJson() {
   return WriteTextFileAtomically(out_dir_ + "/service.json", ServiceReportJson(r));
 }
 
-namespace {
-
-void SaveActorRecord(int64_t id, double fitness, const std::vector<float>& params, ActorRecord* out) {
-  out->set_id(id);
-  out->set_fitness(fitness);
-  out->mutable_params()->Assign(params.begin(), params.end());
-}
-
-Actor ActorOfRecord(const ActorRecord& r) { return Actor{r.id(), r.fitness(), {r.params().begin(), r.params().end()}}; }
-
-}  // namespace
-
 bool CoordinatorService::Impl::CheckpointDue() const {
-  return (next_checkpoint_ > 0 && counted_ >= next_checkpoint_) || role_.checkpoint_requests() > checkpoint_requests_seen_;
+  const int64_t next = counts_.next_checkpoint_step();
+  return (next > 0 && counted() >= next) || role_.checkpoint_requests() > counts_.checkpoint_requests_seen();
 }
 
 void CoordinatorService::Impl::SaveState(CoordinatorState* state) {
-  state->set_counted_steps(counted_);
-  state->set_fitness_steps(fitness_steps_);
-  state->set_next_task_id(next_task_);
-  state->set_next_request_id(next_request_);
-  state->set_next_command_id(next_command_);
-  state->set_rl_actor_version(rl_version_);
+  *state->mutable_counts() = counts_;
+  driver_.SaveTo(state->mutable_driver());
+  *state->mutable_curve() = curve_.state();
   for (int size : shape_.sizes) state->add_actor_layer_sizes(size);
   state->set_actor_max_action(shape_.max_action);
-  driver_.SaveTo(state->mutable_driver());
-  if (best_measure_) {
-    BestMeasureState* b = state->mutable_best_measure();
-    SaveActorRecord(best_measure_->actor.id, best_measure_->actor.fitness, best_measure_->actor.params, b->mutable_actor());
-    b->set_measured(best_measure_->done);
-    b->set_mean(best_measure_->mean);
-    b->set_std(best_measure_->std);
-  }
-  state->set_last_row_step(last_row_);
-  state->set_last_eval_return(last_eval_);
   state->set_wall_seconds(std::chrono::duration<double>(Clock::now() - start_).count());
-  state->set_curve_bytes(static_cast<uint64_t>(std::ftell(curve_)));
-  state->set_generations_bytes(static_cast<uint64_t>(std::ftell(generations_)));
-  state->set_next_checkpoint_step(next_checkpoint_);
-  state->set_checkpoint_requests_seen(checkpoint_requests_seen_);
+  state->set_curve_bytes(static_cast<uint64_t>(std::ftell(curve_file_)));
+  state->set_generations_bytes(static_cast<uint64_t>(std::ftell(generations_file_)));
   std::lock_guard<std::mutex> lock(mu_);
   state->set_tasks_reissued(scheduler_.counters().tasks_reissued);
   state->set_workers_lost(scheduler_.counters().workers_lost);
   state->set_assignments_lost(scheduler_.counters().assignments_lost);
-  state->set_elite_transitions_expected(counters_.elite_transitions_expected);
-  state->set_elite_transitions_applied(counters_.elite_transitions_applied);
 }
 
-Status CoordinatorService::Impl::RestoreState(const CoordinatorState& state) {
-  counted_ = state.counted_steps();
-  fitness_steps_ = state.fitness_steps();
-  next_task_ = state.next_task_id();
-  next_request_ = state.next_request_id();
-  rl_version_ = state.rl_actor_version();
+Status CoordinatorService::Impl::RestoreState(CoordinatorState state) {
+  if (!state.has_counts() || !state.has_driver())
+    return Status::Corruption("a checkpoint of an older lcerl (no service counts or Algorithm 1 state): start the "
+                              "run afresh");
   shape_.sizes.assign(state.actor_layer_sizes().begin(), state.actor_layer_sizes().end());
   shape_.output = nn::OutputActivation::kTanhScaled;
   shape_.max_action = state.actor_max_action();
   if (Status s = shape_.Validate(); !s.ok()) return Status::Corruption("actor shape: " + s.message());
-  if (!state.has_driver())
-    return Status::Corruption("no Algorithm 1 state (a checkpoint of an lcerl before the one driver): start the run "
-                              "afresh");
-  if (Status s = driver_.RestoreFrom(state.driver(), static_cast<size_t>(nn::ParamCount(shape_))); !s.ok()) return s;
-  best_measure_.reset();
-  if (state.has_best_measure()) {
-    best_measure_ = std::make_shared<BestMeasure>();
-    best_measure_->actor = ActorOfRecord(state.best_measure().actor());
-    best_measure_->done = state.best_measure().measured();
-    best_measure_->mean = state.best_measure().mean();
-    best_measure_->std = state.best_measure().std();
-    best_measure_->task_id = best_measure_->done ? 1 : 0;  // measured: never submitted again
-  }
-  last_row_ = state.last_row_step();
-  last_eval_ = state.last_eval_return();
+  const auto actor_size = static_cast<size_t>(nn::ParamCount(shape_));
+  if (Status s = driver_.RestoreFrom(state.driver(), actor_size); !s.ok()) return s;
+  if (Status s = curve_.Restore(state.curve(), actor_size); !s.ok()) return s;
+  // The RESTORE command that asked the learner for its side of this checkpoint took the next command id already.
+  const uint64_t next_command = counts_.next_command_id();
+  counts_ = std::move(*state.mutable_counts());
+  counts_.set_next_command_id(next_command);
   start_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(state.wall_seconds()));
-  next_checkpoint_ = state.next_checkpoint_step();
-  checkpoint_requests_seen_ = state.checkpoint_requests_seen();
   std::lock_guard<std::mutex> lock(mu_);
   scheduler_.set_counters({state.tasks_reissued(), state.workers_lost(), state.assignments_lost()});
-  counters_.elite_transitions_expected = state.elite_transitions_expected();
-  counters_.elite_transitions_applied = state.elite_transitions_applied();
   return Status::OK();
 }
 
 Status CoordinatorService::Impl::Checkpoint() {
   // Quiescent point: the rows still waiting for a best-archive measurement are completed first, so the
   // checkpoint holds no task in flight.
-  if (Status s = FlushRows(true); !s.ok()) return s;
-  checkpoint_requests_seen_ = role_.checkpoint_requests();
+  if (Status s = curve_.Flush(true); !s.ok()) return s;
+  counts_.set_checkpoint_requests_seen(role_.checkpoint_requests());
   const int64_t interval = config_.checkpoint().interval_steps();
-  if (interval > 0) next_checkpoint_ = (counted_ / interval + 1) * interval;
+  if (interval > 0) counts_.set_next_checkpoint_step((counted() / interval + 1) * interval);
   const uint64_t sequence = ++checkpoint_sequence_;
   msg::LearnerReport report;
   if (Status s = Command(dds::learner_command::kCheckpoint, {}, &report, sequence); !s.ok()) return s;
@@ -1026,7 +947,7 @@ Status CoordinatorService::Impl::Checkpoint() {
   io::CheckpointHeader header;
   header.set_role("coordinator");
   header.set_sequence(sequence);
-  header.set_counted_steps(counted_);
+  header.set_counted_steps(counted());
   header.set_config_text(config::DefiningConfigText(config_));
   const std::string dir = CheckpointDir(), path = io::CheckpointPath(dir, "coordinator", sequence);
   std::error_code ec;
@@ -1038,7 +959,7 @@ Status CoordinatorService::Impl::Checkpoint() {
     return Status::OK();
   }
   io::PruneCheckpoints(dir, "coordinator", 2);
-  spdlog::info("checkpoint {} at j = {}, generation {}: {}", sequence, counted_, driver_.generation(), path);
+  spdlog::info("checkpoint {} at j = {}, generation {}: {}", sequence, counted(), driver_.generation(), path);
   return Status::OK();
 }
 
@@ -1055,20 +976,24 @@ Status CoordinatorService::Impl::Resume() {
       spdlog::error("{}; trying the previous checkpoint", read.status().ToString());
       continue;
     }
-    next_command_ = state.next_command_id();
+    if (!state.has_counts()) {
+      spdlog::error("{}: a checkpoint of an older lcerl (no service counts); trying the previous checkpoint", path);
+      continue;
+    }
+    counts_.set_next_command_id(state.counts().next_command_id());
     msg::LearnerReport report;
     if (Status c = Command(dds::learner_command::kRestore, {}, &report, *it); !c.ok()) return c;
     if (!report.error().empty()) {
       spdlog::error("the learner cannot restore checkpoint {}: {}; trying the previous checkpoint", *it, report.error());
       continue;
     }
-    if (report.counted_steps() != static_cast<uint64_t>(state.counted_steps()))
+    if (report.counted_steps() != static_cast<uint64_t>(state.counts().counted_steps()))
       return Status::Internal("learner resumed at j = " + std::to_string(report.counted_steps()) + ", checkpoint " +
-                              std::to_string(*it) + " is at " + std::to_string(state.counted_steps()));
+                              std::to_string(*it) + " is at " + std::to_string(state.counts().counted_steps()));
     if (Status r = RestoreState(state); !r.ok()) return r.WithContext(path);
     if (Status f = OpenRunFiles(/*fresh=*/false, state.curve_bytes(), state.generations_bytes()); !f.ok()) return f;
     checkpoint_sequence_ = *it;
-    spdlog::info("resumed from checkpoint {}: j = {}, generation {}, archive {}", *it, counted_,
+    spdlog::info("resumed from checkpoint {}: j = {}, generation {}, archive {}", *it, counted(),
                  driver_.generation(), driver_.archive().size());
     return Status::OK();
   }
