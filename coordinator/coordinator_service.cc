@@ -67,7 +67,7 @@ class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
   Status Run();
 
   // LcerlPorts
-  StepCounts Counts() const override { return {counted(), counted() + counts_.fitness_steps()}; }
+  StepCounts Counts() const override { return {counted(), TotalEnvSteps()}; }
   const nn::MlpShape& ActorShape() const override { return shape_; }
   bool TrainingDone() const override;
   Status BetweenEpisodes(const LcerlDriver& driver) override;
@@ -105,8 +105,9 @@ class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
   Status RestoreState(CoordinatorState state);
   std::string CheckpointDir() const { return out_dir_ + "/checkpoints"; }
   Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report,
-                 uint64_t checkpoint_sequence = 0);
-  uint64_t SendCommand(std::string_view kind, const std::vector<uint64_t>& elites, uint64_t checkpoint_sequence = 0);
+                 uint64_t checkpoint_sequence = 0, const std::vector<uint64_t>& fitness_steps = {});
+  uint64_t SendCommand(std::string_view kind, const std::vector<uint64_t>& elites, uint64_t checkpoint_sequence = 0,
+                       const std::vector<uint64_t>& fitness_steps = {});
   // Asks the learner for `count` states drawn without replacement from source (PERSONAL or REPLAY) with the
   // stream (name, index); the reply comes under request id.
   void SendStateRequest(uint64_t id, std::string_view source, int count, uint64_t index, std::string_view stream);
@@ -128,6 +129,11 @@ class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
   Status WaitWhilePaused();
   void Housekeep();  // under mu_: liveness, dispatch, status
   int64_t counted() const { return counts_.counted_steps(); }
+  // Every training env step: EVERY_STEP counts them all in j; PAPER_LITERAL leaves the fitness steps out of it.
+  int64_t TotalEnvSteps() const { return every_step_ ? counted() : counted() + counts_.fitness_steps(); }
+  // EVERY_STEP: the learner advances j by each fitness evaluation's steps, in the reference runner's order, and
+  // measures the curve at every multiple passed. PAPER_LITERAL: nothing.
+  Status CountFitnessSteps(const std::vector<uint64_t>& steps_per_evaluation);
   void AddFitnessSteps(uint64_t steps) { counts_.set_fitness_steps(counts_.fitness_steps() + static_cast<int64_t>(steps)); }
   // The next task, state/SGD request and learner command ids (never 0).
   uint64_t NewTaskId() { const uint64_t id = counts_.next_task_id(); counts_.set_next_task_id(id + 1); return id; }
@@ -184,6 +190,7 @@ class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
   Clock::time_point last_status_;
   msg::LearnerReport last_report_;  // the learner's FINISH report: its j, updates, duplicates dropped (service.json)
   bool async_ = false;
+  bool every_step_ = false;  // budget.counting EVERY_STEP (lockstep only)
   // Async mode, under mu_: the learner's progress reports merged (measurements, j); elite tasks submitted and not
   // yet applied by the learner (the lag bound: at most one generation's); applied steps per completed elite and
   // episode steps per elite result, compared and erased once both are in.
@@ -247,6 +254,7 @@ Status CoordinatorService::Impl::Setup() {
         progress_.eval_steps().push_back(m.eval_steps()[i]);
         progress_.eval_return_mean().push_back(m.eval_return_mean()[i]);
         progress_.eval_return_std().push_back(m.eval_return_std()[i]);
+        progress_.eval_counted_steps().push_back(m.eval_counted_steps()[i]);
       }
       for (size_t i = 0; i < m.completed_task_ids().size(); ++i) {
         unapplied_elites_.erase(m.completed_task_ids()[i]);
@@ -314,7 +322,7 @@ void CoordinatorService::Impl::PublishStatusLocked() {
   s.process_id(role_.process_id());
   s.phase(role_.paused() ? "paused" : phase_);  // paused wherever the run is held
   s.counted_steps(static_cast<uint64_t>(counted()));
-  s.total_env_steps(static_cast<uint64_t>(counted() + counts_.fitness_steps()));
+  s.total_env_steps(static_cast<uint64_t>(TotalEnvSteps()));
   s.budget_steps(static_cast<uint64_t>(budget_));
   s.generation(static_cast<uint32_t>(driver_.generation()));
   const Archive& archive = driver_.archive();
@@ -397,9 +405,10 @@ Status CoordinatorService::Impl::WaitWhilePaused() {
 }
 
 Status CoordinatorService::Impl::Command(std::string_view kind, const std::vector<uint64_t>& elites,
-                                         msg::LearnerReport* report, uint64_t checkpoint_sequence) {
+                                         msg::LearnerReport* report, uint64_t checkpoint_sequence,
+                                         const std::vector<uint64_t>& fitness_steps) {
   if (Status s = WaitWhilePaused(); !s.ok()) return s;
-  const uint64_t id = SendCommand(kind, elites, checkpoint_sequence);
+  const uint64_t id = SendCommand(kind, elites, checkpoint_sequence, fitness_steps);
   if (Status s = WaitFor([&] { return reports_.count(id) > 0; }); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
   *report = std::move(reports_[id]);
@@ -410,7 +419,8 @@ Status CoordinatorService::Impl::Command(std::string_view kind, const std::vecto
 }
 
 uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std::vector<uint64_t>& elites,
-                                               uint64_t checkpoint_sequence) {
+                                               uint64_t checkpoint_sequence,
+                                               const std::vector<uint64_t>& fitness_steps) {
   msg::LearnerCommand c;
   c.run_id(role_.run_id());
   const uint64_t id = NewCommandId();
@@ -419,6 +429,7 @@ uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std:
   c.generation(static_cast<uint32_t>(driver_.generation()));
   c.elite_task_ids(elites);
   c.checkpoint_sequence(checkpoint_sequence);
+  c.fitness_steps(fitness_steps);
   commands_->WriteRetrying(c, [this] { return role_.stop_requested(); });
   return id;
 }
@@ -439,7 +450,10 @@ void CoordinatorService::Impl::SendStateRequest(uint64_t id, std::string_view so
 void CoordinatorService::Impl::AddRows(const msg::LearnerReport& report) {
   for (size_t i = 0; i < report.eval_steps().size(); ++i) {
     const auto steps = static_cast<int64_t>(report.eval_steps()[i]);
-    curve_.Add(steps, steps + counts_.fitness_steps(), {report.eval_return_mean()[i], report.eval_return_std()[i]});
+    // The total at the measurement: EVERY_STEP's j then (past the label when fitness steps passed it).
+    const int64_t total = every_step_ ? static_cast<int64_t>(report.eval_counted_steps()[i])
+                                      : steps + counts_.fitness_steps();
+    curve_.Add(steps, total, {report.eval_return_mean()[i], report.eval_return_std()[i]});
   }
 }
 
@@ -485,9 +499,11 @@ Status CoordinatorService::Impl::RlActor(uint64_t version, Actor* actor) {
 
 Status CoordinatorService::Impl::Run() {
   if (config_.algorithm() != config::LCERL) return Status::InvalidArgument("the service runs LCERL configs only");
-  if (config_.budget().counting() != config::PAPER_LITERAL)
-    return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
   async_ = config_.service().mode() == config::ASYNC;
+  every_step_ = config_.budget().counting() == config::EVERY_STEP;
+  if (async_ && every_step_)
+    return Status::InvalidArgument("budget.counting EVERY_STEP needs service.mode LOCKSTEP (async mode counts "
+                                   "PAPER_LITERAL only)");
   budget_ = config_.budget().counted_steps();
   kill_at_step_ = TestHookStep("LCERL_TEST_COORDINATOR_KILL_AT_STEP");
   if (Status s = Setup(); !s.ok()) return s;
@@ -620,7 +636,16 @@ Status CoordinatorService::Impl::Fitness(uint64_t generation, const std::vector<
     return s;
   *fitness = r.fitness();
   AddFitnessSteps(r.env_steps());
-  return Status::OK();
+  return CountFitnessSteps(r.fitness_call_steps());
+}
+
+Status CoordinatorService::Impl::CountFitnessSteps(const std::vector<uint64_t>& steps_per_evaluation) {
+  if (!every_step_ || steps_per_evaluation.empty()) return Status::OK();
+  msg::LearnerReport report;
+  if (Status s = Command(dds::learner_command::kFitnessSteps, {}, &report, 0, steps_per_evaluation); !s.ok())
+    return s;
+  AddRows(report);
+  return curve_.Flush(false);
 }
 
 // Even i proximal (states from P), odd i SGD (made by the learner). Requests go out at once; each child's task
@@ -687,10 +712,12 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
       }
     }
   }
+  std::vector<uint64_t> evaluation_steps;  // every child's fitness evaluations, in the children's order
   for (int i = 0; i < n; ++i) {
     msg::TaskResult r;
     if (Status s = TakeResult(task[i], &r); !s.ok()) return s;
     AddFitnessSteps(r.env_steps());
+    evaluation_steps.insert(evaluation_steps.end(), r.fitness_call_steps().begin(), r.fitness_call_steps().end());
     io::ChildRecord& record = children[i].record;
     record.fitness = r.fitness();
     if (record.op != "sgd") {
@@ -701,7 +728,7 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
       children[i].params = r.actor_parameters();
     }
   }
-  return Status::OK();
+  return CountFitnessSteps(evaluation_steps);
 }
 
 Status CoordinatorService::Impl::ClusterStates(uint64_t g, std::vector<float>* states) {

@@ -156,6 +156,7 @@ class LearnerService::Impl {
   double eval_seconds_ = 0, sgd_seconds_ = 0;
   struct EvalRow {
     int64_t label;
+    int64_t counted;  // j when measured
     double mean, std;
   };
   std::vector<EvalRow> side_evals_;  // under mu_: evaluations the side thread finished, not reported yet
@@ -200,11 +201,12 @@ void LearnerService::Impl::OnTransitions(const msg::TransitionBatch& b) {
 
 Status LearnerService::Impl::Run() {
   if (config_.algorithm() != config::LCERL) return Status::InvalidArgument("the service runs LCERL configs only");
-  if (config_.budget().counting() != config::PAPER_LITERAL)
-    return Status::InvalidArgument("the service counts steps PAPER_LITERAL only (EVERY_STEP: --runner reference)");
   budget_ = config_.budget().counted_steps();
   kill_at_step_ = TestHookStep("LCERL_TEST_LEARNER_KILL_AT_STEP");
   async_ = config_.service().mode() == config::ASYNC;
+  if (async_ && config_.budget().counting() == config::EVERY_STEP)
+    return Status::InvalidArgument("budget.counting EVERY_STEP needs service.mode LOCKSTEP (async mode counts "
+                                   "PAPER_LITERAL only)");
   update_to_data_ = config_.service().update_to_data_ratio();
   if (!(update_to_data_ > 0 && update_to_data_ <= 1000))
     return Status::InvalidArgument("service.update_to_data_ratio must be in (0, 1000]");
@@ -331,14 +333,14 @@ void LearnerService::Impl::PlaceThreads(const std::vector<int>& allowed_cpus) {
 void LearnerService::Impl::Measure(int64_t label, msg::LearnerReport* report) {
   last_row_ = label;
   // The actor as it is at j = label; the evaluation reads only this copy and eval_env_ (no one else's).
-  auto evaluate = [this, label, actor = trainer_->td3().actor()] {
+  auto evaluate = [this, label, counted = counted_, actor = trainer_->td3().actor()] {
     const ScopedSeconds timed(&eval_seconds_);
     episode::ActorPolicy policy(actor_shape_, actor.data(), eval_env_->spec());
     const uint64_t eval_seed = config_.seed() + static_cast<uint64_t>(config_.eval().seed_offset());
     const episode::EvalResult eval = episode::EvaluatePolicy(
         *eval_env_, [&policy](const float* obs, float* action) { policy(obs, action); }, eval_seed,
         config_.eval().episodes());
-    return EvalRow{label, eval.return_mean, eval.return_std};
+    return EvalRow{label, counted, eval.return_mean, eval.return_std};
   };
   if (side_) {
     side_->Post([this, evaluate = std::move(evaluate)] {
@@ -351,6 +353,7 @@ void LearnerService::Impl::Measure(int64_t label, msg::LearnerReport* report) {
   }
   const EvalRow row = evaluate();
   report->eval_steps().push_back(static_cast<uint64_t>(row.label));
+  report->eval_counted_steps().push_back(static_cast<uint64_t>(row.counted));
   report->eval_return_mean().push_back(row.mean);
   report->eval_return_std().push_back(row.std);
 }
@@ -360,6 +363,7 @@ void LearnerService::Impl::TakeSideEvals(msg::LearnerReport* report) {
   std::lock_guard<std::mutex> lock(mu_);
   for (const EvalRow& row : side_evals_) {
     report->eval_steps().push_back(static_cast<uint64_t>(row.label));
+    report->eval_counted_steps().push_back(static_cast<uint64_t>(row.counted));
     report->eval_return_mean().push_back(row.mean);
     report->eval_return_std().push_back(row.std);
   }
@@ -461,6 +465,7 @@ void LearnerService::Impl::SendProgress(msg::LearnerReport* report, bool force) 
   FillCounters(&p);
   WriteRetrying(*reports_, p, role_);
   report->eval_steps().clear();
+  report->eval_counted_steps().clear();
   report->eval_return_mean().clear();
   report->eval_return_std().clear();
   report->completed_task_ids().clear();
@@ -514,6 +519,13 @@ void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
     }
     std::lock_guard<std::mutex> lock(mu_);
     for (uint64_t task : c.elite_task_ids()) elites_->MarkApplied(task);
+  } else if (c.kind() == dds::learner_command::kFitnessSteps) {
+    // EVERY_STEP: the fitness episodes a generation ran count, one evaluation at a time, as in the reference
+    // runner; the RL actor does not change meanwhile, so a row measured here is the one measured there.
+    for (uint64_t steps : c.fitness_steps()) {
+      counted_ += static_cast<int64_t>(steps);
+      MaybeEvaluate(&report);
+    }
   } else if (c.kind() == dds::learner_command::kRunAsync && async_) {
     RunAsync(&report);
   } else if (c.kind() == dds::learner_command::kFinish) {

@@ -222,9 +222,16 @@ msg::TaskResult WorkerService::Impl::Execute(const msg::Task& task, env::Env& en
   const uint64_t seed = config_.seed();
   const nn::MlpShape& shape = actor->shape;
   int64_t env_steps = 0;
+  // One fitness evaluation of generation g's resets; its steps are recorded one evaluation at a time, the
+  // granularity at which EVERY_STEP counting passes curve points (as the reference runner does).
+  auto fitness_of = [&](const std::vector<float>& params, int episodes) {
+    const int64_t before = env_steps;
+    const double f = GenerationFitness(env, shape, params.data(), seed, task.generation(), episodes, &env_steps);
+    result.fitness_call_steps().push_back(static_cast<uint64_t>(env_steps - before));
+    return f;
+  };
   if (task.kind() == dds::task_kind::kEvaluate) {
-    result.fitness(GenerationFitness(env, shape, actor->params.data(), seed, task.generation(),
-                                     static_cast<int>(task.episodes()), &env_steps));
+    result.fitness(fitness_of(actor->params, static_cast<int>(task.episodes())));
     result.evaluations(1);
   } else if (task.kind() == dds::task_kind::kMutate) {
     MutationOptions options = MutationOptionsFromConfig(config_.lcerl());
@@ -233,9 +240,7 @@ msg::TaskResult WorkerService::Impl::Execute(const msg::Task& task, env::Env& en
     const int episodes = static_cast<int>(std::max<uint32_t>(1, task.episodes()));
     const MutationResult child = MutateChild(
         shape, actor->params, task.states(), task.f_before(), options, seed, task.seed(),
-        [&](const std::vector<float>& params) {
-          return GenerationFitness(env, shape, params.data(), seed, task.generation(), episodes, &env_steps);
-        });
+        [&](const std::vector<float>& params) { return fitness_of(params, episodes); });
     result.fitness(child.fitness);
     result.mutation_winner(MutationWinnerName(child.winner));
     for (const MutationRound& r : child.rounds) {

@@ -174,6 +174,7 @@ msg::LearnerReport DemoLearnerReport(const std::string& run_id, uint64_t index) 
   m.updates(1000 * index);
   m.actor_version(index);
   m.eval_steps({25000});
+  m.eval_counted_steps({25000});
   m.eval_return_mean({312.5});
   m.eval_return_std({12.25});
   m.elite_steps({1000, 250, 1000});

@@ -128,6 +128,8 @@ Status Validate(const msg::LearnerReport& m) {
     return SizeMismatch("LearnerReport", "eval_return_mean", m.eval_return_mean().size(), n, "eval_steps");
   if (m.eval_return_std().size() != n)
     return SizeMismatch("LearnerReport", "eval_return_std", m.eval_return_std().size(), n, "eval_steps");
+  if (m.eval_counted_steps().size() != n)
+    return SizeMismatch("LearnerReport", "eval_counted_steps", m.eval_counted_steps().size(), n, "eval_steps");
   if (m.completed_task_steps().size() != m.completed_task_ids().size())
     return SizeMismatch("LearnerReport", "completed_task_steps", m.completed_task_steps().size(),
                         m.completed_task_ids().size(), "completed_task_ids");

@@ -30,8 +30,9 @@ inline constexpr std::array kAll = {kReplay, kPersonal};
 
 namespace learner_command {
 inline constexpr std::string_view kRlEpisode = "RL_EPISODE", kElites = "ELITES", kFinish = "FINISH",
-                                  kRunAsync = "RUN_ASYNC", kCheckpoint = "CHECKPOINT", kRestore = "RESTORE";
-inline constexpr std::array kAll = {kRlEpisode, kElites, kFinish, kRunAsync, kCheckpoint, kRestore};
+                                  kRunAsync = "RUN_ASYNC", kCheckpoint = "CHECKPOINT", kRestore = "RESTORE",
+                                  kFitnessSteps = "FITNESS_STEPS";
+inline constexpr std::array kAll = {kRlEpisode, kElites, kFinish, kRunAsync, kCheckpoint, kRestore, kFitnessSteps};
 }  // namespace learner_command
 
 namespace control {

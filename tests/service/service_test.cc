@@ -303,6 +303,30 @@ TEST(ServiceLockstep, StudyVariantsMatchReferenceBitForBit) {
   ExpectSameAsReference(run.out, run.sets);
 }
 
+// EVERY_STEP counting: the fitness episodes count in j, one evaluation at a time (FITNESS_STEPS), so curve rows are
+// taken inside a generation's fitness evaluations, with the total past the label, exactly where the reference runner
+// takes them.
+TEST(ServiceLockstep, EveryStepCountingMatchesReferenceBitForBit) {
+  ServiceRun run;
+  run.domain = 186;
+  run.out = TempDir("every_step");
+  // A row every 100 steps, so that some fall inside a batch of fitness steps (10 of 30 on this run).
+  run.sets = {"budget.counting=EVERY_STEP", "eval.interval_steps=100"};
+  ASSERT_EQ(RunService(run), 0);
+  ExpectSameAsReference(run.out, run.sets);
+  const std::vector<std::vector<std::string>> rows = CsvCells(run.out + "/curve.csv");
+  ASSERT_GT(rows.size(), 2u);
+  ASSERT_EQ(rows[0][0], "counted_steps");
+  ASSERT_EQ(rows[0][1], "total_env_steps");
+  int passed_by_fitness = 0;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_GE(std::stoll(rows[i][1]), std::stoll(rows[i][0])) << "row " << i;
+    passed_by_fitness += std::stoll(rows[i][1]) > std::stoll(rows[i][0]);
+  }
+  EXPECT_GT(passed_by_fitness, 0) << "no curve point was passed inside a batch of fitness steps: the test would not "
+                                     "cover FITNESS_STEPS";
+}
+
 // Run control as a user sends it (lcerl-topics control), to a live run: PAUSE, then (the coordinator reporting
 // "paused", and once the work already out has finished) j stands still over several status samples, then RESUME.
 // Returns what went wrong, or "".
