@@ -1,12 +1,13 @@
 # lcerl_coordinator: Algorithm 1's driver (lcerl_driver.h: the loop and a generation's steps, over ports) and its
 # control-flow units (late-start gate, step accounting, archive, clustering selection, elite set, output choice).
 # Plain data in and out: the reference runner and the DDS service implement the ports. The service's own units
-# with no DDS in them: the task scheduler (task_scheduler.h), the curve's rows (curve_rows.h) and service.json
-# (service_report.h).
+# with no DDS in them: the task scheduler (task_scheduler.h), the curve's rows (curve_rows.h), async mode's
+# exactly-once elite check (elite_ledger.h) and service.json (service_report.h).
 lcerl_protoc(LCERL_DRIVER_PROTO lcerl_driver_state.proto curve_rows_state.proto)  # coordinator/*_state.pb.h
 lcerl_library(lcerl_coordinator
   late_start_gate.cc archive.cc clustering.cc elite_selection.cc output_choice.cc
-  generation_selection.cc lcerl_driver.cc task_scheduler.cc curve_rows.cc service_report.cc ${LCERL_DRIVER_PROTO})
+  generation_selection.cc lcerl_driver.cc task_scheduler.cc curve_rows.cc elite_ledger.cc service_report.cc
+  ${LCERL_DRIVER_PROTO})
 target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_io lcerl_rng lcerl_util spdlog::spdlog
   protobuf::libprotobuf)
 

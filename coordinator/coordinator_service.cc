@@ -14,7 +14,6 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <thread>
 
 #include "common/config/config.h"
@@ -29,6 +28,7 @@
 #include "coordinator/archive.h"
 #include "coordinator/coordinator_state.pb.h"
 #include "coordinator/curve_rows.h"
+#include "coordinator/elite_ledger.h"
 #include "coordinator/lcerl_driver.h"
 #include "coordinator/run_metrics.h"
 #include "common/io/run_records.h"
@@ -196,8 +196,7 @@ class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
   // episode steps per elite result, compared and erased once both are in.
   msg::LearnerReport progress_;
   bool progress_news_ = false;
-  std::set<uint64_t> unapplied_elites_;
-  std::map<uint64_t, int64_t> elite_applied_, elite_episode_;
+  EliteLedger elite_ledger_;
 };
 
 CoordinatorService::CoordinatorService(dds::RoleProcess& role, const CoordinatorOptions& options)
@@ -257,8 +256,7 @@ Status CoordinatorService::Impl::Setup() {
         progress_.eval_counted_steps().push_back(m.eval_counted_steps()[i]);
       }
       for (size_t i = 0; i < m.completed_task_ids().size(); ++i) {
-        unapplied_elites_.erase(m.completed_task_ids()[i]);
-        elite_applied_[m.completed_task_ids()[i]] = static_cast<int64_t>(m.completed_task_steps()[i]);
+        elite_ledger_.Applied(m.completed_task_ids()[i], static_cast<int64_t>(m.completed_task_steps()[i]));
       }
       progress_.counted_steps(std::max(progress_.counted_steps(), m.counted_steps()));
       progress_.duplicates_dropped(m.duplicates_dropped());
@@ -598,20 +596,11 @@ void CoordinatorService::Impl::TakeProgress() {
     progress_ = msg::LearnerReport();
     progress_.counted_steps(p.counted_steps());
     progress_news_ = false;
-    for (auto it = elite_applied_.begin(); it != elite_applied_.end();) {
-      auto episode = elite_episode_.find(it->first);
-      if (episode == elite_episode_.end()) {
-        ++it;
-        continue;
-      }
-      if (it->second != episode->second && failure_.empty())
-        failure_ = "learner applied " + std::to_string(it->second) + " transitions of elite task " +
-                   std::to_string(it->first) + ", its episode has " + std::to_string(episode->second);
-      counts_.set_elite_transitions_expected(counts_.elite_transitions_expected() + episode->second);
-      counts_.set_elite_transitions_applied(counts_.elite_transitions_applied() + it->second);
-      elite_episode_.erase(episode);
-      it = elite_applied_.erase(it);
-    }
+    int64_t expected = counts_.elite_transitions_expected(), applied = counts_.elite_transitions_applied();
+    const Status exact = elite_ledger_.Reconcile(&expected, &applied);
+    if (!exact.ok() && failure_.empty()) failure_ = exact.message();
+    counts_.set_elite_transitions_expected(expected);
+    counts_.set_elite_transitions_applied(applied);
   }
   counts_.set_counted_steps(std::max<int64_t>(counted(), static_cast<int64_t>(p.counted_steps())));
   AddRows(p);
@@ -750,7 +739,7 @@ Status CoordinatorService::Impl::RunElites(uint64_t g, const std::vector<DriverA
     // Bounded lag: this generation's elites wait until the learner applied the previous generation's (or
     // reached the budget); meanwhile it trains on those, and this generation's children ran on the workers.
     if (Status s = WaitFor([&] {
-          return unapplied_elites_.empty() || progress_.counted_steps() >= static_cast<uint64_t>(budget_);
+          return elite_ledger_.AllApplied() || progress_.counted_steps() >= static_cast<uint64_t>(budget_);
         });
         !s.ok())
       return s;
@@ -766,7 +755,7 @@ Status CoordinatorService::Impl::RunElites(uint64_t g, const std::vector<DriverA
     elite_tasks.push_back(task_id);
     if (async_) {
       std::lock_guard<std::mutex> lock(mu_);
-      unapplied_elites_.insert(task_id);
+      elite_ledger_.Submitted(task_id);
     }
   }
   if (!async_) return LockstepElites(elite_tasks, episodes);
@@ -777,7 +766,7 @@ Status CoordinatorService::Impl::RunElites(uint64_t g, const std::vector<DriverA
     const int64_t steps = static_cast<int64_t>(r.step_returns().size());
     episodes->push_back({steps > 0 ? r.step_returns()[steps - 1] : 0.0, steps, /*whole=*/true});
     std::lock_guard<std::mutex> lock(mu_);
-    elite_episode_[task_id] = steps;
+    elite_ledger_.EpisodeRan(task_id, steps);
   }
   TakeProgress();
   return Status::OK();

@@ -2,6 +2,6 @@
 # clustering selection, the task scheduler, the curve's rows, service.json; and the service's metrics queue (run_metrics_test).
 lcerl_add_test(coordinator_test
   SOURCES lcerl_driver_test.cc gate_and_accounting_test.cc archive_test.cc clustering_test.cc task_scheduler_test.cc
-    curve_rows_test.cc service_report_test.cc
+    curve_rows_test.cc elite_ledger_test.cc service_report_test.cc
   LIBS lcerl_coordinator)
 lcerl_add_test(run_metrics_test SOURCES run_metrics_test.cc LIBS lcerl_coordinator_service)
