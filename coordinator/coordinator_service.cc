@@ -2,52 +2,36 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
-#include <cstdlib>
-#include <condition_variable>
-#include <cstdio>
-#include <deque>
 #include <filesystem>
 #include <fstream>
-#include <functional>
-#include <map>
-#include <mutex>
 #include <optional>
-#include <thread>
 
 #include "common/config/config.h"
 #include "common/dds/actor_message.h"
 #include "common/dds/vocabulary.h"
 #include "common/io/checkpoint_file.h"
-#include "common/nn/actor_file.h"
-#include "common/util/latency.h"
-#include "common/util/test_hooks.h"
+#include "common/io/record_file.h"
+#include "common/io/run_records.h"
 #include "common/nn/flat_params.h"
 #include "common/rng/lcerl_streams.h"
+#include "common/util/test_hooks.h"
+#include "common/util/text.h"
 #include "coordinator/archive.h"
+#include "coordinator/coordinator_link.h"
 #include "coordinator/coordinator_state.pb.h"
 #include "coordinator/curve_rows.h"
 #include "coordinator/elite_ledger.h"
 #include "coordinator/lcerl_driver.h"
 #include "coordinator/run_metrics.h"
-#include "common/io/run_records.h"
 #include "coordinator/service_report.h"
-#include "coordinator/task_scheduler.h"
-#include "common/util/text.h"
 
 namespace lcerl::coordinator {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-using Actor = DriverActor;
-
-// A submitted task's message and, once the scheduler says it is done, its result.
-struct TaskMessages {
-  msg::Task task;
-  msg::TaskResult result;
-};
 
 TaskScheduler::Options SchedulerOptions(const config::ServiceConfig& service) {
   TaskScheduler::Options o;
@@ -58,12 +42,13 @@ TaskScheduler::Options SchedulerOptions(const config::ServiceConfig& service) {
 
 }  // namespace
 
-// Algorithm 1's ports (lcerl_driver.h) over DDS: the learner trains, workers run episodes, this process schedules.
+// Algorithm 1's ports (lcerl_driver.h) over DDS (coordinator_link.h): the learner trains, workers run episodes,
+// this process decides and keeps the run's files and checkpoints.
 class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
  public:
   Impl(dds::RoleProcess& role, const CoordinatorOptions& options)
       : role_(role), options_(options), config_(role.config()), lcerl_(config_.lcerl()),
-        driver_(config_, config_.output_dir(), this), curve_(this), scheduler_(SchedulerOptions(config_.service())) {}
+        driver_(config_, config_.output_dir(), this), curve_(this) {}
   Status Run();
 
   // LcerlPorts
@@ -80,7 +65,7 @@ class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
   Status ClusterStates(uint64_t generation, std::vector<float>* states) override;
   Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites,
                    std::vector<EliteEpisode>* episodes) override;
-  void BestArchiveChanged(const DriverActor& best) override;
+  void BestArchiveChanged(const DriverActor& best) override { curve_.BestArchiveChanged(best); }
   Status GenerationDone(const io::GenerationRecord& record, double seconds) override;
   Status EndTraining() override;
   Status MeasureOutput(const DriverActor* best_elite, OutputMeasurement* out) override;
@@ -88,22 +73,21 @@ class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
 
   // CurveRows::Ports: the best archive actor measured by a MEASURE task; rows appended to curve.csv.
   uint64_t SubmitMeasure(const DriverActor& actor) override;
-  bool MeasureDone(uint64_t task) override;
+  bool MeasureDone(uint64_t task) override { return link_->ResultReady(task); }
   Status TakeMeasure(uint64_t task, PolicyReturn* result) override;
   Status WriteRow(io::CurveRow row) override;
 
  private:
   Status Setup();
-  // curve.csv and generations.jsonl: new (header written), or cut back to a checkpoint's sizes and appended to.
-  Status OpenRunFiles(bool fresh, uint64_t curve_bytes, uint64_t generations_bytes);
   // Lockstep checkpoints: due at every checkpoint.interval_steps and on a CHECKPOINT request; Checkpoint() takes
   // one (a failed write is logged and the run goes on); Resume() finds the newest usable one and restores it.
   bool CheckpointDue() const;
   Status Checkpoint();
   Status Resume();
-  void SaveState(CoordinatorState* state);
+  Status SaveState(CoordinatorState* state);
   Status RestoreState(CoordinatorState state);
   std::string CheckpointDir() const { return out_dir_ + "/checkpoints"; }
+  // A learner command and its answer (which sets j and the RL actor's version).
   Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report,
                  uint64_t checkpoint_sequence = 0, const std::vector<uint64_t>& fitness_steps = {});
   uint64_t SendCommand(std::string_view kind, const std::vector<uint64_t>& elites, uint64_t checkpoint_sequence = 0,
@@ -115,19 +99,20 @@ class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
   Status LockstepElites(const std::vector<uint64_t>& elite_tasks, std::vector<EliteEpisode>* episodes);
   // A fitness evaluation of generation g (f_before, SGD children).
   msg::Task FitnessTask(uint64_t generation) const;
-  // Async: rows from the learner's progress reports, its j, and the exactly-once check of completed elites.
+  // Async: the learner's progress reports moved from the link into progress_ (the exactly-once ledger told of
+  // each completed elite); TakeProgress() then writes their rows and checks the ledger.
+  void DrainProgress();
   void TakeProgress();
   void AddRows(const msg::LearnerReport& report);  // the report's RL measurements, as curve rows
-  Status RlActor(uint64_t version, Actor* actor);
-  uint64_t Submit(msg::Task task, const Actor& actor, std::string_view origin);
-  Status TakeResult(uint64_t task_id, msg::TaskResult* result);
+  // The RL actor of this version (async: of at least this version).
+  Status RlActor(uint64_t version, DriverActor* actor);
+  // A new task with this actor; its id.
+  uint64_t Submit(msg::Task task, const DriverActor& actor, std::string_view origin);
   Status WriteServiceJson();
-  // Waits until done() (called under mu_) holds; Unavailable when stopped or failed.
-  Status WaitFor(const std::function<bool()>& done);
   // Run control PAUSE: no new work goes out (learner commands, state and SGD requests, task dispatch) until
   // RESUME; work already out finishes. Called before each of them; returns at once when not paused.
   Status WaitWhilePaused();
-  void Housekeep();  // under mu_: liveness, dispatch, status
+  void PublishStatus(bool now = false);  // at most once a second unless now
   int64_t counted() const { return counts_.counted_steps(); }
   // Every training env step: EVERY_STEP counts them all in j; PAPER_LITERAL leaves the fitness steps out of it.
   int64_t TotalEnvSteps() const { return every_step_ ? counted() : counted() + counts_.fitness_steps(); }
@@ -139,14 +124,14 @@ class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
   uint64_t NewTaskId() { const uint64_t id = counts_.next_task_id(); counts_.set_next_task_id(id + 1); return id; }
   uint64_t NewRequestId() { const uint64_t id = counts_.next_request_id(); counts_.set_next_request_id(id + 1); return id; }
   uint64_t NewCommandId() { const uint64_t id = counts_.next_command_id(); counts_.set_next_command_id(id + 1); return id; }
-  void DispatchLocked();
-  void PublishStatusLocked();
 
   dds::RoleProcess& role_;
   const CoordinatorOptions options_;
   const config::RunConfig& config_;
   const config::LcerlConfig& lcerl_;
   LcerlDriver driver_;  // Algorithm 1; calls back into this object's ports
+  bool async_ = false;
+  bool every_step_ = false;  // budget.counting EVERY_STEP (lockstep only)
   // Async mode: the RUN_ASYNC command, answered by the learner's final report when it reached the budget.
   uint64_t run_async_command_ = 0;
   std::string out_dir_;
@@ -158,45 +143,16 @@ class CoordinatorService::Impl : public LcerlPorts, public CurveRows::Ports {
   nn::MlpShape shape_;
   CurveRows curve_;
   std::string phase_ = "idle";
-  Clock::time_point start_;
-  std::FILE* curve_file_ = nullptr;
-  std::FILE* generations_file_ = nullptr;
-  ServiceMetrics metrics_;  // every role's metrics; declared before the readers that feed it, so it outlives them
-
-  std::unique_ptr<dds::TopicWriter<msg::Task>> tasks_;
-  std::unique_ptr<dds::TopicWriter<msg::StateSampleRequest>> state_requests_;
-  std::unique_ptr<dds::TopicWriter<msg::SgdChildRequest>> sgd_requests_;
-  std::unique_ptr<dds::TopicWriter<msg::LearnerCommand>> commands_;
-  std::unique_ptr<dds::TopicWriter<msg::CoordinatorStatus>> status_;
-  std::unique_ptr<dds::TopicWriter<msg::RunControl>> control_;
-  std::unique_ptr<dds::TopicReader<msg::TaskResult>> results_reader_;
-  std::unique_ptr<dds::TopicReader<msg::StateSampleReply>> replies_reader_;
-  std::unique_ptr<dds::TopicReader<msg::ActorWeights>> actors_reader_, weights_reader_;
-  std::unique_ptr<dds::TopicReader<msg::LearnerReport>> reports_reader_;
-  std::unique_ptr<dds::TopicReader<msg::WorkerStatus>> workers_reader_;
-  std::unique_ptr<dds::TopicReader<msg::LearnerStatus>> learner_status_reader_;  // for metrics only
-
-  mutable std::mutex mu_;
-  std::condition_variable cv_;
-  TaskScheduler scheduler_;
-  std::map<uint64_t, TaskMessages> tasks_in_flight_;  // submitted, result not yet taken: a generation's worth
-  std::map<std::string, msg::WorkerStatus> worker_status_;  // each worker's latest heartbeat (for service.json)
-  std::map<uint64_t, msg::StateSampleReply> replies_;
-  std::map<uint64_t, msg::ActorWeights> sgd_children_;
-  std::map<uint64_t, msg::LearnerReport> reports_;
-  std::optional<msg::ActorWeights> weights_;
-  LatencyHistogram weights_latency_;  // lcerl/weights delivery to this process
-  std::string failure_;
-  Clock::time_point last_status_;
+  Clock::time_point start_, last_status_;
+  std::optional<io::RecordFile> curve_file_, generations_file_;
   msg::LearnerReport last_report_;  // the learner's FINISH report: its j, updates, duplicates dropped (service.json)
-  bool async_ = false;
-  bool every_step_ = false;  // budget.counting EVERY_STEP (lockstep only)
-  // Async mode, under mu_: the learner's progress reports merged (measurements, j); elite tasks submitted and not
-  // yet applied by the learner (the lag bound: at most one generation's); applied steps per completed elite and
-  // episode steps per elite result, compared and erased once both are in.
+  // Async mode: the learner's progress not yet written (measurements, j); elite tasks submitted and not yet
+  // applied by the learner (the lag bound: at most one generation's).
   msg::LearnerReport progress_;
   bool progress_news_ = false;
   EliteLedger elite_ledger_;
+  ServiceMetrics metrics_;  // every role's metrics; declared before the link that feeds it, so it outlives it
+  std::unique_ptr<CoordinatorLink> link_;
 };
 
 CoordinatorService::CoordinatorService(dds::RoleProcess& role, const CoordinatorOptions& options)
@@ -205,77 +161,10 @@ CoordinatorService::~CoordinatorService() = default;
 Status CoordinatorService::Run() { return impl_->Run(); }
 
 Status CoordinatorService::Impl::Setup() {
-  auto& part = role_.participant();
-  const std::string& run = role_.run_id();
-#define LCERL_WRITER(member, Type, topic)                                  \
-  {                                                                        \
-    auto made = dds::TopicWriter<Type>::Create(part, dds::TopicId::topic); \
-    if (!made.ok()) return made.status();                                  \
-    member = std::move(*made);                                             \
-  }
-  LCERL_WRITER(tasks_, msg::Task, kTasks)
-  LCERL_WRITER(state_requests_, msg::StateSampleRequest, kStateRequests)
-  LCERL_WRITER(sgd_requests_, msg::SgdChildRequest, kSgdRequests)
-  LCERL_WRITER(commands_, msg::LearnerCommand, kLearnerCommands)
-  LCERL_WRITER(status_, msg::CoordinatorStatus, kCoordinatorStatus)
-  LCERL_WRITER(control_, msg::RunControl, kControl)
-#undef LCERL_WRITER
-#define LCERL_READER(member, Type, topic, body)                                                               \
-  {                                                                                                           \
-    auto made = dds::TopicReader<Type>::Create(part, dds::TopicId::topic, run, [this](const Type& m) {        \
-      std::lock_guard<std::mutex> lock(mu_);                                                                  \
-      body;                                                                                                   \
-      cv_.notify_all();                                                                                       \
-    });                                                                                                       \
-    if (!made.ok()) return made.status();                                                                     \
-    member = std::move(*made);                                                                                \
-  }
-  LCERL_READER(results_reader_, msg::TaskResult, kTaskResults, {
-    if (!scheduler_.OnResult(m.task_id(), m.worker_id())) return;  // not ours, or a re-issued task's second answer
-    if (!m.ok()) {
-      failure_ = "task " + std::to_string(m.task_id()) + " failed on " + m.worker_id() + ": " + m.error();
-    }
-    tasks_in_flight_[m.task_id()].result = m;
-  })
-  LCERL_READER(replies_reader_, msg::StateSampleReply, kStateReplies, { replies_[m.request_id()] = m; })
-  LCERL_READER(actors_reader_, msg::ActorWeights, kActors, {
-    if (m.request_id() != 0) sgd_children_[m.request_id()] = m;
-  })
-  LCERL_READER(weights_reader_, msg::ActorWeights, kWeights, {
-    weights_latency_.Add(MillisecondsSince(m.publish_time_ns()));
-    weights_ = m;
-  })
-  LCERL_READER(reports_reader_, msg::LearnerReport, kLearnerReports, {
-    if (m.command_id() != 0) {
-      reports_[m.command_id()] = m;
-    } else {  // async progress
-      for (size_t i = 0; i < m.eval_steps().size(); ++i) {
-        progress_.eval_steps().push_back(m.eval_steps()[i]);
-        progress_.eval_return_mean().push_back(m.eval_return_mean()[i]);
-        progress_.eval_return_std().push_back(m.eval_return_std()[i]);
-        progress_.eval_counted_steps().push_back(m.eval_counted_steps()[i]);
-      }
-      for (size_t i = 0; i < m.completed_task_ids().size(); ++i) {
-        elite_ledger_.Applied(m.completed_task_ids()[i], static_cast<int64_t>(m.completed_task_steps()[i]));
-      }
-      progress_.counted_steps(std::max(progress_.counted_steps(), m.counted_steps()));
-      progress_.duplicates_dropped(m.duplicates_dropped());
-      progress_news_ = true;
-    }
-  })
-  LCERL_READER(workers_reader_, msg::WorkerStatus, kWorkerStatus, {
-    const auto beat = scheduler_.OnHeartbeat({m.worker_id(), m.tasks_running(), m.tasks_done()}, Clock::now());
-    if (beat.joined) spdlog::info("worker {} on {} joined", m.worker_id(), m.host());
-    worker_status_[m.worker_id()] = m;
-    metrics_.Heartbeat(m);
-    if (beat.requeued > 0) {
-      spdlog::warn("worker {} never received {} task(s): re-issued", m.worker_id(), beat.requeued);
-      DispatchLocked();
-    }
-  })
-  LCERL_READER(learner_status_reader_, msg::LearnerStatus, kLearnerStatus, { metrics_.Learner(m); })
-#undef LCERL_READER
-
+  auto link = CoordinatorLink::Create(role_, SchedulerOptions(config_.service()), &metrics_);
+  if (!link.ok()) return link.status();
+  link_ = std::move(*link);
+  link_->SetIdleHook([this] { PublishStatus(); });
   out_dir_ = config_.output_dir();
   std::error_code ec;
   std::filesystem::create_directories(out_dir_, ec);
@@ -286,35 +175,20 @@ Status CoordinatorService::Impl::Setup() {
     text << config::EffectiveConfigText(config_);
     if (!text) return Status::IOError(out_dir_ + "/config.pbtxt: cannot write");
   }
-  return options_.resume ? Status::OK() : OpenRunFiles(/*fresh=*/true, 0, 0);
-}
-
-Status CoordinatorService::Impl::OpenRunFiles(bool fresh, uint64_t curve_bytes, uint64_t generations_bytes) {
-  const std::string curve = out_dir_ + "/curve.csv", generations = out_dir_ + "/generations.jsonl";
-  if (!fresh) {
-    // Rows written after the checkpoint are written again by the resumed run.
-    for (auto [path, bytes] : {std::pair{curve, curve_bytes}, std::pair{generations, generations_bytes}}) {
-      std::error_code ec;
-      const auto size = std::filesystem::file_size(path, ec);
-      if (ec || size < bytes)
-        return Status::Corruption(path + ": shorter than the checkpoint's " + std::to_string(bytes) + " bytes");
-      std::filesystem::resize_file(path, bytes, ec);
-      if (ec) return Status::IOError(path + ": cannot truncate: " + ec.message());
-    }
-  }
-  curve_file_ = std::fopen(curve.c_str(), fresh ? "w" : "a");
-  generations_file_ = std::fopen(generations.c_str(), fresh ? "w" : "a");
-  if (curve_file_ == nullptr || generations_file_ == nullptr)
-    return Status::IOError(out_dir_ + ": cannot open output files");
-  if (fresh) std::fputs(io::CurveHeader().c_str(), curve_file_);
-  std::fflush(curve_file_);
+  if (options_.resume) return Status::OK();  // Resume() reopens the files at the checkpoint's lengths
+  auto curve = io::RecordFile::Create(out_dir_ + "/curve.csv", io::CurveHeader());
+  if (!curve.ok()) return curve.status();
+  auto generations = io::RecordFile::Create(out_dir_ + "/generations.jsonl", "");
+  if (!generations.ok()) return generations.status();
+  curve_file_.emplace(std::move(*curve));
+  generations_file_.emplace(std::move(*generations));
   return Status::OK();
 }
 
-void CoordinatorService::Impl::PublishStatusLocked() {
-  const auto now = Clock::now();
-  if (now - last_status_ < std::chrono::seconds(1)) return;
-  last_status_ = now;
+void CoordinatorService::Impl::PublishStatus(bool now) {
+  const auto t = Clock::now();
+  if (!now && t - last_status_ < std::chrono::seconds(1)) return;
+  last_status_ = t;
   msg::CoordinatorStatus s;
   s.run_id(role_.run_id());
   s.process_id(role_.process_id());
@@ -334,70 +208,27 @@ void CoordinatorService::Impl::PublishStatusLocked() {
     s.best_fitness(hi);
   }
   s.last_eval_return(curve_.last_rl_return());
-  const int alive = scheduler_.alive_workers();
+  const int alive = link_->alive_workers();
   s.workers_alive(static_cast<uint32_t>(alive));
   metrics_.Workers(counted(), alive);
-  status_->WriteBestEffort(s);
+  link_->Publish(s);
 }
 
-void CoordinatorService::Impl::DispatchLocked() {
-  if (role_.paused()) return;  // queued tasks wait for RESUME
-  // A worker takes tasks once our task writer has matched every live worker's reader (volatile topic: a task
-  // written before the match would be lost).
-  for (const TaskScheduler::Assignment& a : scheduler_.Dispatch(tasks_->matched_readers(), Clock::now())) {
-    msg::Task& task = tasks_in_flight_[a.task].task;
-    task.worker_id(a.worker);
-    task.publish_time_ns(RealtimeNs());
-    tasks_->WriteRetrying(task, [this] { return role_.stop_requested(); });
-  }
-}
-
-void CoordinatorService::Impl::Housekeep() {
-  for (const TaskScheduler::WorkerLoss& lost : scheduler_.ExpireLeases(Clock::now()))
-    spdlog::warn("worker {} silent for {:.1f} s: dead; {} task(s) re-issued", lost.worker,
-                 config_.service().worker_lease_seconds(), lost.requeued);
-  DispatchLocked();
-  PublishStatusLocked();
-}
-
-Status CoordinatorService::Impl::WaitFor(const std::function<bool()>& done) {
-  std::unique_lock<std::mutex> lock(mu_);
-  for (;;) {
-    if (!failure_.empty()) return Status::Internal(failure_);
-    if (done()) return Status::OK();
-    if (role_.stop_requested()) return Status::Unavailable("stopped");
-    Housekeep();
-    cv_.wait_for(lock, std::chrono::milliseconds(50));
-  }
-}
-
-uint64_t CoordinatorService::Impl::Submit(msg::Task task, const Actor& actor, std::string_view origin) {
+uint64_t CoordinatorService::Impl::Submit(msg::Task task, const DriverActor& actor, std::string_view origin) {
   const uint64_t id = NewTaskId();
   task.run_id(role_.run_id());
   task.task_id(id);
   dds::WireActor wire{static_cast<uint64_t>(std::max<int64_t>(actor.id, 0)), 0, std::string(origin), -1, shape_,
                       actor.params};
   dds::SetTaskActor(wire, &task);
-  std::lock_guard<std::mutex> lock(mu_);
-  tasks_in_flight_[id].task = std::move(task);
-  scheduler_.Submit(id);
-  DispatchLocked();
+  link_->Submit(std::move(task));
   return id;
-}
-
-Status CoordinatorService::Impl::TakeResult(uint64_t task_id, msg::TaskResult* result) {
-  if (Status s = WaitFor([&] { return scheduler_.Done(task_id); }); !s.ok()) return s;
-  std::lock_guard<std::mutex> lock(mu_);
-  *result = std::move(tasks_in_flight_[task_id].result);
-  tasks_in_flight_.erase(task_id);
-  scheduler_.Forget(task_id);
-  return Status::OK();
 }
 
 Status CoordinatorService::Impl::WaitWhilePaused() {
   if (!role_.paused()) return Status::OK();
   spdlog::info("paused at j = {} (run control PAUSE); RESUME continues", counted());
-  const Status s = WaitFor([&] { return !role_.paused(); });
+  const Status s = link_->Await([&] { return !role_.paused(); });
   if (s.ok()) spdlog::info("resumed at j = {}", counted());
   return s;
 }
@@ -407,10 +238,7 @@ Status CoordinatorService::Impl::Command(std::string_view kind, const std::vecto
                                          const std::vector<uint64_t>& fitness_steps) {
   if (Status s = WaitWhilePaused(); !s.ok()) return s;
   const uint64_t id = SendCommand(kind, elites, checkpoint_sequence, fitness_steps);
-  if (Status s = WaitFor([&] { return reports_.count(id) > 0; }); !s.ok()) return s;
-  std::lock_guard<std::mutex> lock(mu_);
-  *report = std::move(reports_[id]);
-  reports_.erase(id);
+  if (Status s = link_->TakeReport(id, report); !s.ok()) return s;
   counts_.set_counted_steps(static_cast<int64_t>(report->counted_steps()));
   counts_.set_rl_actor_version(report->actor_version());
   return Status::OK();
@@ -428,7 +256,7 @@ uint64_t CoordinatorService::Impl::SendCommand(std::string_view kind, const std:
   c.elite_task_ids(elites);
   c.checkpoint_sequence(checkpoint_sequence);
   c.fitness_steps(fitness_steps);
-  commands_->WriteRetrying(c, [this] { return role_.stop_requested(); });
+  link_->Send(c);
   return id;
 }
 
@@ -442,7 +270,7 @@ void CoordinatorService::Impl::SendStateRequest(uint64_t id, std::string_view so
   q.seed(index);
   q.without_replacement(true);
   q.stream(std::string(stream));
-  state_requests_->WriteRetrying(q, [this] { return role_.stop_requested(); });
+  link_->Send(q);
 }
 
 void CoordinatorService::Impl::AddRows(const msg::LearnerReport& report) {
@@ -463,31 +291,30 @@ uint64_t CoordinatorService::Impl::SubmitMeasure(const DriverActor& actor) {
   return Submit(t, actor, dds::origin::kDopm);
 }
 
-bool CoordinatorService::Impl::MeasureDone(uint64_t task) {
-  std::lock_guard<std::mutex> lock(mu_);
-  return scheduler_.Done(task);
-}
-
 Status CoordinatorService::Impl::TakeMeasure(uint64_t task, PolicyReturn* result) {
   msg::TaskResult r;
-  if (Status s = TakeResult(task, &r); !s.ok()) return s;
+  if (Status s = link_->TakeResult(task, &r); !s.ok()) return s;
   *result = {r.fitness(), r.return_std()};
   return Status::OK();
 }
 
 Status CoordinatorService::Impl::WriteRow(io::CurveRow row) {
   row.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-  std::fputs(io::CurveLine(row).c_str(), curve_file_);
   metrics_.Curve(row);
-  return std::fflush(curve_file_) == 0 ? Status::OK() : Status::IOError(out_dir_ + "/curve.csv: cannot write");
+  return curve_file_->Append(io::CurveLine(row));
 }
 
-Status CoordinatorService::Impl::RlActor(uint64_t version, Actor* actor) {
-  if (Status s = WaitFor([&] { return weights_ && weights_->version() >= version; }); !s.ok()) return s;
-  std::lock_guard<std::mutex> lock(mu_);
+Status CoordinatorService::Impl::RlActor(uint64_t version, DriverActor* actor) {
+  if (Status s = link_->Await([&] {
+        const std::optional<uint64_t> latest = link_->LatestWeightsVersion();
+        return latest && *latest >= version;
+      });
+      !s.ok())
+    return s;
+  const msg::ActorWeights weights = *link_->LatestWeights();
   // Async: any version at least this one is the current parent.
-  if (!async_ && weights_->version() != version) return Status::Internal("missed RL actor version " + std::to_string(version));
-  auto wire = dds::FromMessage(*weights_);
+  if (!async_ && weights.version() != version) return Status::Internal("missed RL actor version " + std::to_string(version));
+  auto wire = dds::FromMessage(weights);
   if (!wire.ok()) return wire.status();
   shape_ = wire->shape;
   actor->id = -1;
@@ -506,15 +333,7 @@ Status CoordinatorService::Impl::Run() {
   kill_at_step_ = TestHookStep("LCERL_TEST_COORDINATOR_KILL_AT_STEP");
   if (Status s = Setup(); !s.ok()) return s;
   spdlog::info("waiting for the learner and a worker");
-  phase_ = "idle";
-  if (Status s = WaitFor([&] {
-        return commands_->matched_readers() > 0 && state_requests_->matched_readers() > 0 &&
-               sgd_requests_->matched_readers() > 0 && reports_reader_->matched_writers() > 0 &&
-               replies_reader_->matched_writers() > 0 && actors_reader_->matched_writers() > 0 && weights_ &&
-               scheduler_.has_workers();
-      });
-      !s.ok())
-    return s;
+  if (Status s = link_->Await([&] { return link_->PeersReady(); }); !s.ok()) return s;
   start_ = Clock::now();
   const int64_t interval = config_.checkpoint().interval_steps();
   counts_.set_next_checkpoint_step(interval > 0 ? interval : -1);
@@ -532,12 +351,8 @@ Status CoordinatorService::Impl::Run() {
   if (Status s = driver_.Run(); !s.ok()) return s;
 
   if (Status s = WriteServiceJson(); !s.ok()) return s;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    phase_ = "done";
-    last_status_ = Clock::time_point();
-    PublishStatusLocked();
-  }
+  phase_ = "done";
+  PublishStatus(/*now=*/true);
   const io::OutputRecord& out = driver_.output();
   spdlog::info("done in {:.1f} s: {} generations, {} counted / {} total env steps, output {} (rl {:.1f})",
                out.wall_seconds, out.generations, out.counted_steps, out.total_env_steps, out.output,
@@ -548,15 +363,12 @@ Status CoordinatorService::Impl::Run() {
   stop.command(std::string(dds::control::kStop));
   stop.issuer("coordinator " + role_.process_id());
   // The launcher also stops the roles when this process exits, so a STOP not delivered is only logged.
-  if (Status s = control_->Write(stop); !s.ok() || !control_->WaitForAcknowledgments(std::chrono::seconds(2)))
-    spdlog::warn("run control STOP not acknowledged by every role{}", s.ok() ? "" : ": " + s.ToString());
+  if (!link_->Control(stop, std::chrono::seconds(2))) spdlog::warn("run control STOP not acknowledged by every role");
   return Status::OK();
 }
 
 bool CoordinatorService::Impl::TrainingDone() const {
-  if (!async_) return counted() >= budget_;
-  std::lock_guard<std::mutex> lock(mu_);
-  return reports_.count(run_async_command_) > 0;
+  return async_ ? link_->ReportArrived(run_async_command_) : counted() >= budget_;
 }
 
 Status CoordinatorService::Impl::BetweenEpisodes(const LcerlDriver&) {
@@ -585,23 +397,37 @@ Status CoordinatorService::Impl::RlPhase() {
 Status CoordinatorService::Impl::AwaitRlProgress() {
   if (!async_) return Status::OK();
   phase_ = counted() < config_.td3().start_steps() ? "warmup" : "rl-only";
-  return WaitFor([&] { return progress_news_ || reports_.count(run_async_command_) > 0; });
+  return link_->Await([&] {
+    DrainProgress();
+    return progress_news_ || link_->ReportArrived(run_async_command_);
+  });
+}
+
+void CoordinatorService::Impl::DrainProgress() {
+  msg::LearnerReport p;
+  if (!link_->TakeProgress(&p)) return;
+  for (size_t i = 0; i < p.eval_steps().size(); ++i) {
+    progress_.eval_steps().push_back(p.eval_steps()[i]);
+    progress_.eval_return_mean().push_back(p.eval_return_mean()[i]);
+    progress_.eval_return_std().push_back(p.eval_return_std()[i]);
+    progress_.eval_counted_steps().push_back(p.eval_counted_steps()[i]);
+  }
+  for (size_t i = 0; i < p.completed_task_ids().size(); ++i)
+    elite_ledger_.Applied(p.completed_task_ids()[i], static_cast<int64_t>(p.completed_task_steps()[i]));
+  progress_.counted_steps(std::max(progress_.counted_steps(), p.counted_steps()));
+  progress_news_ = true;
 }
 
 void CoordinatorService::Impl::TakeProgress() {
-  msg::LearnerReport p;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    p = std::move(progress_);
-    progress_ = msg::LearnerReport();
-    progress_.counted_steps(p.counted_steps());
-    progress_news_ = false;
-    int64_t expected = counts_.elite_transitions_expected(), applied = counts_.elite_transitions_applied();
-    const Status exact = elite_ledger_.Reconcile(&expected, &applied);
-    if (!exact.ok() && failure_.empty()) failure_ = exact.message();
-    counts_.set_elite_transitions_expected(expected);
-    counts_.set_elite_transitions_applied(applied);
-  }
+  DrainProgress();
+  msg::LearnerReport p = std::move(progress_);
+  progress_ = msg::LearnerReport();
+  progress_.counted_steps(p.counted_steps());
+  progress_news_ = false;
+  int64_t expected = counts_.elite_transitions_expected(), applied = counts_.elite_transitions_applied();
+  if (Status exact = elite_ledger_.Reconcile(&expected, &applied); !exact.ok()) link_->Fail(exact.message());
+  counts_.set_elite_transitions_expected(expected);
+  counts_.set_elite_transitions_applied(applied);
   counts_.set_counted_steps(std::max<int64_t>(counted(), static_cast<int64_t>(p.counted_steps())));
   AddRows(p);
 }
@@ -621,8 +447,8 @@ Status CoordinatorService::Impl::RlActor(DriverActor* actor) {
 
 Status CoordinatorService::Impl::Fitness(uint64_t generation, const std::vector<float>& params, double* fitness) {
   msg::TaskResult r;
-  if (Status s = TakeResult(Submit(FitnessTask(generation), Actor{-1, 0, params}, dds::origin::kRl), &r); !s.ok())
-    return s;
+  const uint64_t task = Submit(FitnessTask(generation), DriverActor{-1, 0, params}, dds::origin::kRl);
+  if (Status s = link_->TakeResult(task, &r); !s.ok()) return s;
   *fitness = r.fitness();
   AddFitnessSteps(r.env_steps());
   return CountFitnessSteps(r.fitness_call_steps());
@@ -643,10 +469,10 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
                                               std::vector<DriverChild>* population) {
   if (Status s = WaitWhilePaused(); !s.ok()) return s;
   std::vector<DriverChild>& children = *population;
-  const int n = static_cast<int>(children.size());
-  const Actor parent{-1, 0, parent_params};
+  const size_t n = children.size();
+  const DriverActor parent{-1, 0, parent_params};
   std::vector<uint64_t> request(n), task(n, 0);
-  for (int i = 0; i < n; ++i) {
+  for (size_t i = 0; i < n; ++i) {
     const uint64_t child_id = static_cast<uint64_t>(children[i].record.id);
     request[i] = NewRequestId();
     if (children[i].record.op != "sgd") {
@@ -659,26 +485,17 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
       q.child_actor_id(child_id);
       q.seed(child_id);
       q.steps(static_cast<uint32_t>(lcerl_.sgd_steps()));
-      sgd_requests_->WriteRetrying(q, [this] { return role_.stop_requested(); });
+      link_->Send(q);
     }
   }
-  int submitted = 0;
-  while (submitted < n) {
-    if (Status s = WaitFor([&] {
-          for (int i = 0; i < n; ++i)
-            if (task[i] == 0 && (replies_.count(request[i]) || sgd_children_.count(request[i]))) return true;
-          return false;
-        });
-        !s.ok())
-      return s;
-    for (int i = 0; i < n; ++i) {
+  // Each child's task goes out as its input arrives, in the children's order among those that arrived together.
+  size_t submitted = 0;
+  auto submit_arrived = [&] {
+    for (size_t i = 0; i < n; ++i) {
       if (task[i] != 0) continue;
-      const bool proximal = children[i].record.op != "sgd";
-      std::unique_lock<std::mutex> lock(mu_);
-      if (proximal && replies_.count(request[i])) {
-        msg::StateSampleReply reply = std::move(replies_[request[i]]);
-        replies_.erase(request[i]);
-        lock.unlock();
+      msg::StateSampleReply reply;
+      msg::ActorWeights child;
+      if (children[i].record.op != "sgd" && link_->TakeStateReply(request[i], &reply)) {
         msg::Task t;
         t.kind(std::string(dds::task_kind::kMutate));
         t.generation(static_cast<uint32_t>(g));
@@ -691,20 +508,19 @@ Status CoordinatorService::Impl::MakeChildren(uint64_t g, const std::vector<floa
         t.states(reply.states());
         task[i] = Submit(t, parent, dds::origin::kRl);
         ++submitted;
-      } else if (!proximal && sgd_children_.count(request[i])) {
-        msg::ActorWeights child = std::move(sgd_children_[request[i]]);
-        sgd_children_.erase(request[i]);
-        lock.unlock();
+      } else if (children[i].record.op == "sgd" && link_->TakeSgdChild(request[i], &child)) {
         children[i].params = child.parameters();
-        task[i] = Submit(FitnessTask(g), Actor{children[i].record.id, 0, children[i].params}, dds::origin::kSgd);
+        task[i] = Submit(FitnessTask(g), DriverActor{children[i].record.id, 0, children[i].params}, dds::origin::kSgd);
         ++submitted;
       }
     }
-  }
+    return submitted == n;
+  };
+  if (Status s = link_->Await(submit_arrived); !s.ok()) return s;
   std::vector<uint64_t> evaluation_steps;  // every child's fitness evaluations, in the children's order
-  for (int i = 0; i < n; ++i) {
+  for (size_t i = 0; i < n; ++i) {
     msg::TaskResult r;
-    if (Status s = TakeResult(task[i], &r); !s.ok()) return s;
+    if (Status s = link_->TakeResult(task[i], &r); !s.ok()) return s;
     AddFitnessSteps(r.env_steps());
     evaluation_steps.insert(evaluation_steps.end(), r.fitness_call_steps().begin(), r.fitness_call_steps().end());
     io::ChildRecord& record = children[i].record;
@@ -724,10 +540,9 @@ Status CoordinatorService::Impl::ClusterStates(uint64_t g, std::vector<float>* s
   if (Status s = WaitWhilePaused(); !s.ok()) return s;
   const uint64_t id = NewRequestId();
   SendStateRequest(id, dds::state_source::kReplay, lcerl_.cluster_states(), g, streams::kClusterStates);
-  if (Status s = WaitFor([&] { return replies_.count(id) > 0; }); !s.ok()) return s;
-  std::lock_guard<std::mutex> lock(mu_);
-  *states = std::move(replies_[id].states());
-  replies_.erase(id);
+  msg::StateSampleReply reply;
+  if (Status s = link_->Await([&] { return link_->TakeStateReply(id, &reply); }); !s.ok()) return s;
+  *states = std::move(reply.states());
   return Status::OK();
 }
 
@@ -738,7 +553,8 @@ Status CoordinatorService::Impl::RunElites(uint64_t g, const std::vector<DriverA
   if (async_) {
     // Bounded lag: this generation's elites wait until the learner applied the previous generation's (or
     // reached the budget); meanwhile it trains on those, and this generation's children ran on the workers.
-    if (Status s = WaitFor([&] {
+    if (Status s = link_->Await([&] {
+          DrainProgress();
           return elite_ledger_.AllApplied() || progress_.counted_steps() >= static_cast<uint64_t>(budget_);
         });
         !s.ok())
@@ -753,31 +569,24 @@ Status CoordinatorService::Impl::RunElites(uint64_t g, const std::vector<DriverA
     t.episodes(1);
     const uint64_t task_id = Submit(t, elites[e], dds::origin::kDopm);
     elite_tasks.push_back(task_id);
-    if (async_) {
-      std::lock_guard<std::mutex> lock(mu_);
-      elite_ledger_.Submitted(task_id);
-    }
+    if (async_) elite_ledger_.Submitted(task_id);
   }
   if (!async_) return LockstepElites(elite_tasks, episodes);
   // The learner takes the transitions as they come; the record keeps each elite's whole episode.
   for (uint64_t task_id : elite_tasks) {
     msg::TaskResult r;
-    if (Status s = TakeResult(task_id, &r); !s.ok()) return s;
+    if (Status s = link_->TakeResult(task_id, &r); !s.ok()) return s;
     const int64_t steps = static_cast<int64_t>(r.step_returns().size());
     episodes->push_back({steps > 0 ? r.step_returns()[steps - 1] : 0.0, steps, /*whole=*/true});
-    std::lock_guard<std::mutex> lock(mu_);
     elite_ledger_.EpisodeRan(task_id, steps);
   }
   TakeProgress();
   return Status::OK();
 }
 
-void CoordinatorService::Impl::BestArchiveChanged(const DriverActor& best) { curve_.BestArchiveChanged(best); }
-
 Status CoordinatorService::Impl::GenerationDone(const io::GenerationRecord& record, double seconds) {
-  std::fputs(io::GenerationJson(record).c_str(), generations_file_);
   metrics_.Generation(record, seconds);
-  if (std::fflush(generations_file_) != 0) return Status::IOError(out_dir_ + "/generations.jsonl: cannot write");
+  if (Status s = generations_file_->Append(io::GenerationJson(record)); !s.ok()) return s;
   spdlog::info("generation {} done: j = {}, f_before {:.1f}, archive {}", record.generation, counted(),
                record.f_before, driver_.archive().size());
   return curve_.Flush(false);
@@ -794,7 +603,7 @@ Status CoordinatorService::Impl::LockstepElites(const std::vector<uint64_t>& eli
   AddRows(report);
   int64_t j = counted_before_elites;
   for (size_t e = 0; e < elite_tasks.size(); ++e) {
-    if (Status s = TakeResult(elite_tasks[e], &r); !s.ok()) return s;
+    if (Status s = link_->TakeResult(elite_tasks[e], &r); !s.ok()) return s;
     if (j >= budget_) continue;  // the budget ended E before this elite (its result is dropped)
     const int64_t episode_steps = static_cast<int64_t>(r.step_returns().size());
     const int64_t steps = std::min<int64_t>(episode_steps, budget_ - j);
@@ -818,11 +627,7 @@ Status CoordinatorService::Impl::LockstepElites(const std::vector<uint64_t>& eli
 Status CoordinatorService::Impl::EndTraining() {
   if (async_) {
     msg::LearnerReport report;
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      report = std::move(reports_[run_async_command_]);
-      reports_.erase(run_async_command_);
-    }
+    if (Status s = link_->TakeReport(run_async_command_, &report); !s.ok()) return s;
     TakeProgress();  // progress written before the final report
     counts_.set_counted_steps(static_cast<int64_t>(report.counted_steps()));
     counts_.set_rl_actor_version(report.actor_version());
@@ -835,13 +640,12 @@ Status CoordinatorService::Impl::EndTraining() {
   last_report_ = report;
   AddRows(report);
   if (Status s = curve_.Flush(true); !s.ok()) return s;
-  const bool closed = std::fclose(curve_file_) == 0 && std::fclose(generations_file_) == 0;
-  curve_file_ = generations_file_ = nullptr;
-  return closed ? Status::OK() : Status::IOError(out_dir_ + ": cannot write curve.csv / generations.jsonl");
+  if (Status s = curve_file_->Close(); !s.ok()) return s;
+  return generations_file_->Close();
 }
 
 Status CoordinatorService::Impl::MeasureOutput(const DriverActor* best_elite, OutputMeasurement* out) {
-  Actor rl;
+  DriverActor rl;
   if (Status s = RlActor(counts_.rl_actor_version(), &rl); !s.ok()) return s;
   msg::Task measure;
   measure.kind(std::string(dds::task_kind::kMeasure));
@@ -850,9 +654,9 @@ Status CoordinatorService::Impl::MeasureOutput(const DriverActor* best_elite, Ou
   const uint64_t rl_task = Submit(measure, rl, dds::origin::kRl);
   const uint64_t elite_task = best_elite ? Submit(measure, *best_elite, dds::origin::kDopm) : 0;
   msg::TaskResult rl_eval, elite_eval;
-  if (Status s = TakeResult(rl_task, &rl_eval); !s.ok()) return s;
+  if (Status s = link_->TakeResult(rl_task, &rl_eval); !s.ok()) return s;
   if (best_elite)
-    if (Status s = TakeResult(elite_task, &elite_eval); !s.ok()) return s;
+    if (Status s = link_->TakeResult(elite_task, &elite_eval); !s.ok()) return s;
   out->rl_params = std::move(rl.params);
   out->rl = {rl_eval.fitness(), rl_eval.return_std()};
   out->best_elite = {elite_eval.fitness(), elite_eval.return_std()};
@@ -866,40 +670,22 @@ RunTotals CoordinatorService::Impl::Totals() const {
 
 Status CoordinatorService::Impl::WriteServiceJson() {
   ServiceReport r;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    const msg::LearnerReport& l = last_report_;
-    r.mode = config::ServiceMode_Name(config_.service().mode());
-    r.budget_steps = budget_;
-    r.learner_counted_steps = static_cast<int64_t>(l.counted_steps());
-    r.learner_updates = static_cast<int64_t>(l.updates());
-    r.duplicates_dropped = static_cast<int64_t>(l.duplicates_dropped());
-    r.learner_update_seconds = l.update_seconds();
-    r.learner_run_seconds = l.run_seconds();
-    r.learner_update_phase_seconds = l.update_phase_seconds();
-    r.transition_batches = static_cast<int64_t>(l.transition_batches());
-    r.transitions_received = static_cast<int64_t>(l.transitions_received());
-    r.transition_latency_p50_ms = l.transition_latency_p50_ms();
-    r.transition_latency_p99_ms = l.transition_latency_p99_ms();
-    r.elite_transitions_expected = counts_.elite_transitions_expected();
-    r.elite_transitions_applied = counts_.elite_transitions_applied();
-    r.tasks_reissued = scheduler_.counters().tasks_reissued;
-    r.workers_lost = scheduler_.counters().workers_lost;
-    r.assignments_lost = scheduler_.counters().assignments_lost;
-    r.weights_received = weights_latency_.count();
-    r.weights_latency_p50_ms = weights_latency_.Percentile(0.5);
-    r.weights_latency_p99_ms = weights_latency_.Percentile(0.99);
-    for (const auto& [id, results] : scheduler_.ResultsPerWorker()) {
-      WorkerDelivery& w = r.workers[id];
-      w.results = results;
-      const msg::WorkerStatus& st = worker_status_[id];
-      w.tasks_received = st.tasks_received();
-      w.task_latency_p50_ms = st.task_latency_p50_ms();
-      w.task_latency_p99_ms = st.task_latency_p99_ms();
-      w.task_latency_max_ms = st.task_latency_max_ms();
-      w.env_steps = st.env_steps();
-    }
-  }
+  const msg::LearnerReport& l = last_report_;
+  r.mode = config::ServiceMode_Name(config_.service().mode());
+  r.budget_steps = budget_;
+  r.learner_counted_steps = static_cast<int64_t>(l.counted_steps());
+  r.learner_updates = static_cast<int64_t>(l.updates());
+  r.duplicates_dropped = static_cast<int64_t>(l.duplicates_dropped());
+  r.learner_update_seconds = l.update_seconds();
+  r.learner_run_seconds = l.run_seconds();
+  r.learner_update_phase_seconds = l.update_phase_seconds();
+  r.transition_batches = static_cast<int64_t>(l.transition_batches());
+  r.transitions_received = static_cast<int64_t>(l.transitions_received());
+  r.transition_latency_p50_ms = l.transition_latency_p50_ms();
+  r.transition_latency_p99_ms = l.transition_latency_p99_ms();
+  r.elite_transitions_expected = counts_.elite_transitions_expected();
+  r.elite_transitions_applied = counts_.elite_transitions_applied();
+  link_->FillDelivery(&r);
   return WriteTextFileAtomically(out_dir_ + "/service.json", ServiceReportJson(r));
 }
 
@@ -908,19 +694,25 @@ bool CoordinatorService::Impl::CheckpointDue() const {
   return (next > 0 && counted() >= next) || role_.checkpoint_requests() > counts_.checkpoint_requests_seen();
 }
 
-void CoordinatorService::Impl::SaveState(CoordinatorState* state) {
+Status CoordinatorService::Impl::SaveState(CoordinatorState* state) {
   *state->mutable_counts() = counts_;
   driver_.SaveTo(state->mutable_driver());
   *state->mutable_curve() = curve_.state();
   for (int size : shape_.sizes) state->add_actor_layer_sizes(size);
   state->set_actor_max_action(shape_.max_action);
   state->set_wall_seconds(std::chrono::duration<double>(Clock::now() - start_).count());
-  state->set_curve_bytes(static_cast<uint64_t>(std::ftell(curve_file_)));
-  state->set_generations_bytes(static_cast<uint64_t>(std::ftell(generations_file_)));
-  std::lock_guard<std::mutex> lock(mu_);
-  state->set_tasks_reissued(scheduler_.counters().tasks_reissued);
-  state->set_workers_lost(scheduler_.counters().workers_lost);
-  state->set_assignments_lost(scheduler_.counters().assignments_lost);
+  // On disk before the checkpoint that records their lengths.
+  auto curve_bytes = curve_file_->Sync();
+  if (!curve_bytes.ok()) return curve_bytes.status();
+  auto generations_bytes = generations_file_->Sync();
+  if (!generations_bytes.ok()) return generations_bytes.status();
+  state->set_curve_bytes(*curve_bytes);
+  state->set_generations_bytes(*generations_bytes);
+  const TaskScheduler::Counters scheduling = link_->counters();
+  state->set_tasks_reissued(scheduling.tasks_reissued);
+  state->set_workers_lost(scheduling.workers_lost);
+  state->set_assignments_lost(scheduling.assignments_lost);
+  return Status::OK();
 }
 
 Status CoordinatorService::Impl::RestoreState(CoordinatorState state) {
@@ -934,13 +726,19 @@ Status CoordinatorService::Impl::RestoreState(CoordinatorState state) {
   const auto actor_size = static_cast<size_t>(nn::ParamCount(shape_));
   if (Status s = driver_.RestoreFrom(state.driver(), actor_size); !s.ok()) return s;
   if (Status s = curve_.Restore(state.curve(), actor_size); !s.ok()) return s;
+  // Rows and generations written after the checkpoint are written again by the resumed run.
+  auto curve = io::RecordFile::Reopen(out_dir_ + "/curve.csv", state.curve_bytes());
+  if (!curve.ok()) return curve.status();
+  auto generations = io::RecordFile::Reopen(out_dir_ + "/generations.jsonl", state.generations_bytes());
+  if (!generations.ok()) return generations.status();
+  curve_file_.emplace(std::move(*curve));
+  generations_file_.emplace(std::move(*generations));
   // The RESTORE command that asked the learner for its side of this checkpoint took the next command id already.
   const uint64_t next_command = counts_.next_command_id();
   counts_ = std::move(*state.mutable_counts());
   counts_.set_next_command_id(next_command);
   start_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(state.wall_seconds()));
-  std::lock_guard<std::mutex> lock(mu_);
-  scheduler_.set_counters({state.tasks_reissued(), state.workers_lost(), state.assignments_lost()});
+  link_->RestoreCounters({state.tasks_reissued(), state.workers_lost(), state.assignments_lost()});
   return Status::OK();
 }
 
@@ -959,7 +757,6 @@ Status CoordinatorService::Impl::Checkpoint() {
     return Status::OK();
   }
   CoordinatorState state;
-  SaveState(&state);
   io::CheckpointHeader header;
   header.set_role("coordinator");
   header.set_sequence(sequence);
@@ -968,8 +765,8 @@ Status CoordinatorService::Impl::Checkpoint() {
   const std::string dir = CheckpointDir(), path = io::CheckpointPath(dir, "coordinator", sequence);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  Status s = ec ? Status::IOError(dir + ": cannot create: " + ec.message())
-                : io::WriteCheckpointFile(path, header, state, {});
+  Status s = ec ? Status::IOError(dir + ": cannot create: " + ec.message()) : SaveState(&state);
+  if (s.ok()) s = io::WriteCheckpointFile(path, header, state, {});
   if (!s.ok()) {
     spdlog::error("checkpoint {} not taken: {}", sequence, s.ToString());
     return Status::OK();
@@ -1007,7 +804,6 @@ Status CoordinatorService::Impl::Resume() {
       return Status::Internal("learner resumed at j = " + std::to_string(report.counted_steps()) + ", checkpoint " +
                               std::to_string(*it) + " is at " + std::to_string(state.counts().counted_steps()));
     if (Status r = RestoreState(state); !r.ok()) return r.WithContext(path);
-    if (Status f = OpenRunFiles(/*fresh=*/false, state.curve_bytes(), state.generations_bytes()); !f.ok()) return f;
     checkpoint_sequence_ = *it;
     spdlog::info("resumed from checkpoint {}: j = {}, generation {}, archive {}", *it, counted(),
                  driver_.generation(), driver_.archive().size());

@@ -15,6 +15,7 @@
 #include "common/io/checkpoint_file.h"
 #include "common/io/eval_scalars.h"
 #include "common/io/metrics_writer.h"
+#include "common/io/record_file.h"
 #include "common/io/run_records.h"
 #include "common/nn/actor_file.h"
 #include "common/rng/rng.h"
@@ -178,19 +179,13 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   }
   const int64_t kill_at = TestHookStep("LCERL_TEST_TRAINER_KILL_AT_STEP");  // a crash mid-run
 
+  // Resumed: rows after the checkpoint are written again.
   const std::string curve_path = out_dir + "/curve.csv";
-  if (options.resume) {  // rows after the checkpoint are written again
-    std::filesystem::resize_file(curve_path, progress.curve_bytes, ec);
-    if (ec) return Status::IOError(curve_path + ": cannot cut back to the checkpoint: " + ec.message());
-  }
-  std::FILE* curve = std::fopen(curve_path.c_str(), options.resume ? "a" : "w");
-  if (curve == nullptr) return Status::IOError(curve_path + ": cannot open for writing");
-  if (!options.resume) std::fputs(io::CurveHeader().c_str(), curve);
+  auto curve = options.resume ? io::RecordFile::Reopen(curve_path, progress.curve_bytes)
+                              : io::RecordFile::Create(curve_path, io::CurveHeader());
+  if (!curve.ok()) return curve.status();
   auto metrics = io::MetricsWriter::Open(out_dir, "trainer");  // curve rows again, for TensorBoard
-  if (!metrics.ok()) {
-    std::fclose(curve);
-    return metrics.status();
-  }
+  if (!metrics.ok()) return metrics.status();
 
   const Clock::time_point start =
       Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress.wall_seconds));
@@ -198,6 +193,7 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   EvalResult last_eval = progress.last_eval;
   double last_critic_loss = 0, last_mean_q = 0;  // for metrics only
   int64_t updates_here = 0;
+  Status write_error;  // the first curve row that could not be written: the run stops there
   auto evaluate = [&](int64_t counted) {
     last_eval = EvaluatePolicy(eval_env, greedy, eval_seed, options.eval_episodes);
     // Evaluation episodes are neither counted nor stored (spec): total env steps = counted steps here.
@@ -206,8 +202,7 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     row.wall_seconds = seconds_since_start();
     row.rl_return_mean = last_eval.return_mean;
     row.rl_return_std = last_eval.return_std;
-    std::fputs(io::CurveLine(row).c_str(), curve);
-    std::fflush(curve);
+    if (Status s = curve->Append(io::CurveLine(row)); !s.ok() && write_error.ok()) write_error = s;
     io::EvalPoint point;
     point.rl_return_mean = last_eval.return_mean;
     point.rl_return_std = last_eval.return_std;
@@ -275,13 +270,14 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
         progress.last_episode_return = last_episode_return;
         progress.last_eval = last_eval;
         progress.wall_seconds = seconds_since_start();
-        progress.curve_bytes = static_cast<uint64_t>(std::ftell(curve));
-        const Status s = SaveCheckpoint(checkpoint_dir, ++checkpoint_sequence, options.config_text, td3, buffer,
+        auto curve_bytes = curve->Sync();
+        progress.curve_bytes = curve_bytes.ok() ? *curve_bytes : 0;
+        const Status s = !curve_bytes.ok() ? curve_bytes.status() : SaveCheckpoint(checkpoint_dir, ++checkpoint_sequence, options.config_text, td3, buffer,
                                         reset_rng, random_action_rng, exploration_rng, progress);
         if (s.ok()) spdlog::info("checkpoint {} at step {}", checkpoint_sequence, counted);
         else spdlog::error("checkpoint {} not taken: {}", checkpoint_sequence, s.ToString());
         if (stopping) {
-          std::fclose(curve);
+          (void)curve->Close();  // a write that failed was reported by Append or Sync already
           if (!s.ok()) return Status::Cancelled("stopped at step " + std::to_string(counted) + " without a checkpoint");
           return Status::Cancelled("stopped at step " + std::to_string(counted) + "; checkpoint " +
                                    std::to_string(checkpoint_sequence) + " continues it (lcerl train --resume)");
@@ -294,6 +290,7 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     }
 
     if (counted % options.eval_interval == 0 || counted == options.total_steps) evaluate(counted);
+    if (!write_error.ok()) return write_error;
 
     if (options.progress_seconds > 0) {
       const Clock::time_point now = Clock::now();
@@ -311,7 +308,7 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
       }
     }
   }
-  std::fclose(curve);
+  if (Status closed = curve->Close(); !closed.ok()) return closed;
 
   if (Status saved = nn::SaveActor(out_dir + "/final_actor.pb", td3.actor_shape(), td3.actor().data()); !saved.ok()) {
     return saved;

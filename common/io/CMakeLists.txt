@@ -4,5 +4,5 @@
 lcerl_protoc(LCERL_IO_PROTO tf_event.proto checkpoint.proto)  # common/io/*.pb.h
 lcerl_library(lcerl_io
   crc32c.cc tfrecord.cc event_file_writer.cc event_file_reader.cc metrics_writer.cc eval_scalars.cc svg_chart.cc
-  checkpoint_file.cc run_records.cc ${LCERL_IO_PROTO})
+  checkpoint_file.cc run_records.cc record_file.cc ${LCERL_IO_PROTO})
 target_link_libraries(lcerl_io PUBLIC protobuf::libprotobuf lcerl_rng lcerl_util)

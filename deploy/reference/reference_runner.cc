@@ -15,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
 
 #include "common/util/text.h"
 #include "common/config/config.h"
@@ -23,6 +22,7 @@
 #include "common/io/checkpoint_file.h"
 #include "common/io/eval_scalars.h"
 #include "common/io/metrics_writer.h"
+#include "common/io/record_file.h"
 #include "common/nn/actor_file.h"
 #include "common/rng/rng.h"
 #include "common/util/test_hooks.h"
@@ -122,8 +122,8 @@ class ReferenceRun : public coordinator::LcerlPorts {
   env::TaskSpec spec_;
   std::unique_ptr<learner::RlTrainer> trainer_;
   learner::Td3* td3_ = nullptr;  // trainer_'s
-  std::FILE* curve_ = nullptr;
-  std::FILE* generations_ = nullptr;
+  std::optional<io::RecordFile> curve_, generations_;  // curve.csv, generations.jsonl
+  Status write_error_;  // the first curve row that could not be written
   std::unique_ptr<io::MetricsWriter> metrics_;  // curve rows again, for TensorBoard
   int64_t next_eval_ = 0;
   int64_t last_row_ = -1;
@@ -157,25 +157,18 @@ Status ReferenceRun::Setup() {
   std::filesystem::create_directories(out_dir_, ec);
   if (ec) return Status::IOError(out_dir_ + ": cannot create directory: " + ec.message());
   const std::string curve_path = out_dir_ + "/curve.csv", generations_path = out_dir_ + "/generations.jsonl";
-  if (resume_) {
-    uint64_t curve_bytes = 0, generations_bytes = 0;
+  uint64_t curve_bytes = 0, generations_bytes = 0;
+  if (resume_)
     if (Status s = RestoreNewestCheckpoint(&curve_bytes, &generations_bytes); !s.ok()) return s;
-    // Rows and generations after the checkpoint are written again.
-    for (auto [path, bytes] : {std::pair{curve_path, curve_bytes}, std::pair{generations_path, generations_bytes}}) {
-      // Shorter than the checkpoint says (lost in a crash of the host): resize_file would pad it with zeros.
-      const uintmax_t size = std::filesystem::file_size(path, ec);
-      if (ec || size < bytes)
-        return Status::Corruption(path + ": shorter than the checkpoint recorded (" + std::to_string(bytes) +
-                                  " bytes): the run cannot continue from it; start it afresh");
-      std::filesystem::resize_file(path, bytes, ec);
-      if (ec) return Status::IOError(path + ": cannot cut back to the checkpoint: " + ec.message());
-    }
-  }
-  curve_ = std::fopen(curve_path.c_str(), resume_ ? "a" : "w");
-  generations_ = std::fopen(generations_path.c_str(), resume_ ? "a" : "w");
-  if (curve_ == nullptr || generations_ == nullptr) return Status::IOError(out_dir_ + ": cannot open output files");
-  if (!resume_) std::fputs(io::CurveHeader().c_str(), curve_);
-  std::fflush(curve_);  // a reader (lcerl report, lcerl sweep) sees the header from the start
+  // Resumed: rows and generations after the checkpoint are written again.
+  auto curve = resume_ ? io::RecordFile::Reopen(curve_path, curve_bytes)
+                       : io::RecordFile::Create(curve_path, io::CurveHeader());
+  if (!curve.ok()) return curve.status();
+  auto generations = resume_ ? io::RecordFile::Reopen(generations_path, generations_bytes)
+                             : io::RecordFile::Create(generations_path, "");
+  if (!generations.ok()) return generations.status();
+  curve_.emplace(std::move(*curve));
+  generations_.emplace(std::move(*generations));
   kill_at_ = TestHookStep("LCERL_TEST_REFERENCE_KILL_AT_STEP");
   auto metrics = io::MetricsWriter::Open(out_dir_, "reference");
   if (!metrics.ok()) return metrics.status();
@@ -196,11 +189,12 @@ Status ReferenceRun::SaveCheckpoint() {
   state.set_last_best_eval(last_best_eval_);
   state.set_wall_seconds(Seconds());
   // On disk before the checkpoint that records their lengths.
-  if (std::fflush(curve_) != 0 || std::fflush(generations_) != 0 || fsync(fileno(curve_)) != 0 ||
-      fsync(fileno(generations_)) != 0)
-    return Status::IOError(out_dir_ + ": cannot flush curve.csv / generations.jsonl");
-  state.set_curve_bytes(static_cast<uint64_t>(std::ftell(curve_)));
-  state.set_generations_bytes(static_cast<uint64_t>(std::ftell(generations_)));
+  auto curve_bytes = curve_->Sync();
+  if (!curve_bytes.ok()) return curve_bytes.status();
+  auto generations_bytes = generations_->Sync();
+  if (!generations_bytes.ok()) return generations_bytes.status();
+  state.set_curve_bytes(*curve_bytes);
+  state.set_generations_bytes(*generations_bytes);
   state.set_next_checkpoint_step(next_checkpoint_);
   io::CheckpointHeader header;
   header.set_role(kRole);
@@ -286,8 +280,8 @@ void ReferenceRun::WriteCurveRow(int64_t counted_label) {
     row.best_archive_return_mean = best_eval.return_mean;
     row.best_archive_return_std = best_eval.return_std;
   }
-  std::fputs(io::CurveLine(row).c_str(), curve_);
-  std::fflush(curve_);
+  // Rows are written from inside episodes: the first failure stops the run at the next episode's end.
+  if (Status s = curve_->Append(io::CurveLine(row)); !s.ok() && write_error_.ok()) write_error_ = s;
   const io::EvalPoint point{row.rl_return_mean, row.rl_return_std,
                             row.has_best_archive ? row.best_archive_return_mean : NAN,
                             row.has_best_archive ? row.best_archive_return_std : NAN, row.total_env_steps,
@@ -337,6 +331,7 @@ bool ReferenceRun::OnTrainingStep(const rollout_worker::StepRecord& step, Episod
 }
 
 Status ReferenceRun::BetweenEpisodes(const coordinator::LcerlDriver&) {
+  if (!write_error_.ok()) return write_error_;
   const int64_t j = steps_.counted_steps();
   const bool stopping = stop_ != nullptr && stop_->load();
   if (!stopping && (next_checkpoint_ <= 0 || j < next_checkpoint_)) return Status::OK();
@@ -348,8 +343,8 @@ Status ReferenceRun::BetweenEpisodes(const coordinator::LcerlDriver&) {
   if (saved.ok()) spdlog::info("checkpoint {} at counted step {}", checkpoint_sequence_, j);
   else spdlog::error("checkpoint {} not taken: {}", checkpoint_sequence_, saved.ToString());
   if (!stopping) return Status::OK();
-  std::fclose(curve_);
-  std::fclose(generations_);
+  (void)curve_->Close();  // a write that failed was reported by Append or Sync already
+  (void)generations_->Close();
   if (!saved.ok()) return Status::Cancelled("stopped at counted step " + std::to_string(j) + " without a checkpoint");
   return Status::Cancelled("stopped at counted step " + std::to_string(j) + "; checkpoint " +
                            std::to_string(checkpoint_sequence_) + " continues it (lcerl train --resume)");
@@ -442,16 +437,14 @@ Status ReferenceRun::RunElites(uint64_t generation, const std::vector<DriverActo
 }
 
 Status ReferenceRun::GenerationDone(const io::GenerationRecord& record, double) {
-  std::fputs(io::GenerationJson(record).c_str(), generations_);
-  std::fflush(generations_);
-  return Status::OK();
+  return generations_->Append(io::GenerationJson(record));
 }
 
 Status ReferenceRun::EndTraining() {
   if (last_row_ != budget_) WriteCurveRow(budget_);
-  const bool closed = std::fclose(curve_) == 0 && std::fclose(generations_) == 0;
-  curve_ = generations_ = nullptr;
-  return closed ? Status::OK() : Status::IOError(out_dir_ + ": cannot write curve.csv / generations.jsonl");
+  if (!write_error_.ok()) return write_error_;
+  if (Status s = curve_->Close(); !s.ok()) return s;
+  return generations_->Close();
 }
 
 Status ReferenceRun::MeasureOutput(const DriverActor* best_elite, coordinator::OutputMeasurement* out) {

@@ -1,0 +1,298 @@
+#include "coordinator/coordinator_link.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "coordinator/run_metrics.h"
+#include "coordinator/service_report.h"
+
+namespace lcerl::coordinator {
+
+StatusOr<std::unique_ptr<CoordinatorLink>> CoordinatorLink::Create(dds::RoleProcess& role,
+                                                                   const TaskScheduler::Options& scheduling,
+                                                                   ServiceMetrics* metrics) {
+  std::unique_ptr<CoordinatorLink> link(new CoordinatorLink(role, scheduling, metrics));
+  if (Status s = link->CreateEndpoints(); !s.ok()) return s;
+  return link;
+}
+
+CoordinatorLink::CoordinatorLink(dds::RoleProcess& role, const TaskScheduler::Options& scheduling,
+                                 ServiceMetrics* metrics)
+    : role_(role), metrics_(metrics), lease_seconds_(scheduling.lease_seconds), scheduler_(scheduling) {}
+
+// The readers go first: their callbacks use the maps and the scheduler, which outlive them.
+CoordinatorLink::~CoordinatorLink() {
+  results_reader_.reset();
+  replies_reader_.reset();
+  actors_reader_.reset();
+  weights_reader_.reset();
+  reports_reader_.reset();
+  workers_reader_.reset();
+  learner_status_reader_.reset();
+}
+
+Status CoordinatorLink::CreateEndpoints() {
+  auto& part = role_.participant();
+  const std::string& run = role_.run_id();
+  auto writer = [&part](auto& member, dds::TopicId topic) -> Status {
+    using Writer = typename std::remove_reference_t<decltype(member)>::element_type;
+    auto made = Writer::Create(part, topic);
+    if (!made.ok()) return made.status();
+    member = std::move(*made);
+    return Status::OK();
+  };
+  // Every callback records the sample under mu_ and wakes Await().
+  auto reader = [&part, &run, this](auto& member, dds::TopicId topic, auto on_sample) -> Status {
+    using Reader = typename std::remove_reference_t<decltype(member)>::element_type;
+    auto made = Reader::Create(part, topic, run, [this, on_sample](const auto& m) {
+      std::lock_guard<std::mutex> lock(mu_);
+      on_sample(m);
+      ++arrivals_;
+      arrived_.notify_all();
+    });
+    if (!made.ok()) return made.status();
+    member = std::move(*made);
+    return Status::OK();
+  };
+  for (Status s : {writer(tasks_, dds::TopicId::kTasks), writer(state_requests_, dds::TopicId::kStateRequests),
+                   writer(sgd_requests_, dds::TopicId::kSgdRequests),
+                   writer(commands_, dds::TopicId::kLearnerCommands),
+                   writer(status_, dds::TopicId::kCoordinatorStatus), writer(control_, dds::TopicId::kControl)})
+    if (!s.ok()) return s;
+  for (Status s : {
+           reader(results_reader_, dds::TopicId::kTaskResults, [this](const msg::TaskResult& m) { OnResult(m); }),
+           reader(replies_reader_, dds::TopicId::kStateReplies,
+                  [this](const msg::StateSampleReply& m) { replies_[m.request_id()] = m; }),
+           reader(actors_reader_, dds::TopicId::kActors,
+                  [this](const msg::ActorWeights& m) {
+                    if (m.request_id() != 0) sgd_children_[m.request_id()] = m;  // an SGD child
+                  }),
+           reader(weights_reader_, dds::TopicId::kWeights,
+                  [this](const msg::ActorWeights& m) {
+                    weights_latency_.Add(MillisecondsSince(m.publish_time_ns()));
+                    weights_ = m;
+                  }),
+           reader(reports_reader_, dds::TopicId::kLearnerReports,
+                  [this](const msg::LearnerReport& m) {
+                    if (m.command_id() != 0) reports_[m.command_id()] = m;
+                    else OnProgress(m);
+                  }),
+           reader(workers_reader_, dds::TopicId::kWorkerStatus,
+                  [this](const msg::WorkerStatus& m) { OnHeartbeat(m); }),
+           reader(learner_status_reader_, dds::TopicId::kLearnerStatus,
+                  [this](const msg::LearnerStatus& m) { metrics_->Learner(m); }),
+       })
+    if (!s.ok()) return s;
+  return Status::OK();
+}
+
+void CoordinatorLink::OnResult(const msg::TaskResult& m) {
+  if (!scheduler_.OnResult(m.task_id(), m.worker_id())) return;  // not ours, or a re-issued task's second answer
+  if (!m.ok() && failure_.empty())
+    failure_ = "task " + std::to_string(m.task_id()) + " failed on " + m.worker_id() + ": " + m.error();
+  tasks_in_flight_[m.task_id()].result = m;
+}
+
+void CoordinatorLink::OnProgress(const msg::LearnerReport& m) {
+  for (size_t i = 0; i < m.eval_steps().size(); ++i) {
+    progress_.eval_steps().push_back(m.eval_steps()[i]);
+    progress_.eval_return_mean().push_back(m.eval_return_mean()[i]);
+    progress_.eval_return_std().push_back(m.eval_return_std()[i]);
+    progress_.eval_counted_steps().push_back(m.eval_counted_steps()[i]);
+  }
+  for (size_t i = 0; i < m.completed_task_ids().size(); ++i) {
+    progress_.completed_task_ids().push_back(m.completed_task_ids()[i]);
+    progress_.completed_task_steps().push_back(m.completed_task_steps()[i]);
+  }
+  progress_.counted_steps(std::max(progress_.counted_steps(), m.counted_steps()));
+  progress_.duplicates_dropped(m.duplicates_dropped());
+  progress_arrived_ = true;
+}
+
+void CoordinatorLink::OnHeartbeat(const msg::WorkerStatus& m) {
+  const auto beat = scheduler_.OnHeartbeat({m.worker_id(), m.tasks_running(), m.tasks_done()}, Clock::now());
+  if (beat.joined) spdlog::info("worker {} on {} joined", m.worker_id(), m.host());
+  worker_status_[m.worker_id()] = m;
+  metrics_->Heartbeat(m);
+  if (beat.requeued > 0) {
+    spdlog::warn("worker {} never received {} task(s): re-issued", m.worker_id(), beat.requeued);
+    DispatchLocked();
+  }
+}
+
+void CoordinatorLink::DispatchLocked() {
+  if (role_.paused()) return;  // queued tasks wait for RESUME
+  // A worker takes tasks once our task writer has matched every live worker's reader (volatile topic: a task
+  // written before the match would be lost).
+  for (const TaskScheduler::Assignment& a : scheduler_.Dispatch(tasks_->matched_readers(), Clock::now())) {
+    msg::Task& task = tasks_in_flight_[a.task].task;
+    task.worker_id(a.worker);
+    task.publish_time_ns(RealtimeNs());
+    WriteRetrying(*tasks_, task);
+  }
+}
+
+Status CoordinatorLink::Await(const std::function<bool()>& done) {
+  for (;;) {
+    uint64_t seen = 0;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (!failure_.empty()) return Status::Internal(failure_);
+      seen = arrivals_;
+    }
+    if (done()) return Status::OK();
+    if (role_.stop_requested()) return Status::Unavailable("stopped");
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      for (const TaskScheduler::WorkerLoss& lost : scheduler_.ExpireLeases(Clock::now()))
+        spdlog::warn("worker {} silent for {:.1f} s: dead; {} task(s) re-issued", lost.worker, lease_seconds_,
+                     lost.requeued);
+      DispatchLocked();
+      // Whatever arrived since done() was tried is seen at once: only an unchanged count sleeps.
+      arrived_.wait_for(lock, std::chrono::milliseconds(50), [&] { return arrivals_ != seen; });
+    }
+    if (on_idle_) on_idle_();
+  }
+}
+
+void CoordinatorLink::Fail(const std::string& message) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (failure_.empty()) failure_ = message;
+  ++arrivals_;
+  arrived_.notify_all();
+}
+
+bool CoordinatorLink::PeersReady() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return commands_->matched_readers() > 0 && state_requests_->matched_readers() > 0 &&
+         sgd_requests_->matched_readers() > 0 && reports_reader_->matched_writers() > 0 &&
+         replies_reader_->matched_writers() > 0 && actors_reader_->matched_writers() > 0 && weights_ &&
+         scheduler_.has_workers();
+}
+
+void CoordinatorLink::Submit(msg::Task task) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const uint64_t id = task.task_id();
+  tasks_in_flight_[id].task = std::move(task);
+  scheduler_.Submit(id);
+  DispatchLocked();
+}
+
+bool CoordinatorLink::ResultReady(uint64_t task_id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return scheduler_.Done(task_id);
+}
+
+Status CoordinatorLink::TakeResult(uint64_t task_id, msg::TaskResult* result) {
+  if (Status s = Await([&] { return ResultReady(task_id); }); !s.ok()) return s;
+  std::lock_guard<std::mutex> lock(mu_);
+  *result = std::move(tasks_in_flight_[task_id].result);
+  tasks_in_flight_.erase(task_id);
+  scheduler_.Forget(task_id);
+  return Status::OK();
+}
+
+void CoordinatorLink::Send(const msg::LearnerCommand& command) { WriteRetrying(*commands_, command); }
+void CoordinatorLink::Send(const msg::StateSampleRequest& request) { WriteRetrying(*state_requests_, request); }
+void CoordinatorLink::Send(const msg::SgdChildRequest& request) { WriteRetrying(*sgd_requests_, request); }
+void CoordinatorLink::Publish(const msg::CoordinatorStatus& status) { status_->WriteBestEffort(status); }
+
+bool CoordinatorLink::Control(const msg::RunControl& control, std::chrono::milliseconds timeout) {
+  if (Status s = control_->Write(control); !s.ok()) {
+    spdlog::warn("run control {}: {}", control.command(), s.ToString());
+    return false;
+  }
+  return control_->WaitForAcknowledgments(timeout);
+}
+
+bool CoordinatorLink::ReportArrived(uint64_t command_id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return reports_.count(command_id) > 0;
+}
+
+Status CoordinatorLink::TakeReport(uint64_t command_id, msg::LearnerReport* report) {
+  if (Status s = Await([&] { return ReportArrived(command_id); }); !s.ok()) return s;
+  std::lock_guard<std::mutex> lock(mu_);
+  *report = std::move(reports_[command_id]);
+  reports_.erase(command_id);
+  return Status::OK();
+}
+
+bool CoordinatorLink::TakeStateReply(uint64_t request_id, msg::StateSampleReply* reply) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = replies_.find(request_id);
+  if (it == replies_.end()) return false;
+  *reply = std::move(it->second);
+  replies_.erase(it);
+  return true;
+}
+
+bool CoordinatorLink::TakeSgdChild(uint64_t request_id, msg::ActorWeights* child) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = sgd_children_.find(request_id);
+  if (it == sgd_children_.end()) return false;
+  *child = std::move(it->second);
+  sgd_children_.erase(it);
+  return true;
+}
+
+std::optional<msg::ActorWeights> CoordinatorLink::LatestWeights() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return weights_;
+}
+
+std::optional<uint64_t> CoordinatorLink::LatestWeightsVersion() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!weights_) return std::nullopt;
+  return weights_->version();
+}
+
+bool CoordinatorLink::TakeProgress(msg::LearnerReport* progress) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!progress_arrived_) return false;
+  *progress = std::move(progress_);
+  progress_ = msg::LearnerReport();
+  progress_.counted_steps(progress->counted_steps());
+  progress_arrived_ = false;
+  return true;
+}
+
+int CoordinatorLink::alive_workers() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return scheduler_.alive_workers();
+}
+
+TaskScheduler::Counters CoordinatorLink::counters() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return scheduler_.counters();
+}
+
+void CoordinatorLink::RestoreCounters(const TaskScheduler::Counters& counters) {
+  std::lock_guard<std::mutex> lock(mu_);
+  scheduler_.set_counters(counters);
+}
+
+void CoordinatorLink::FillDelivery(ServiceReport* r) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  r->tasks_reissued = scheduler_.counters().tasks_reissued;
+  r->workers_lost = scheduler_.counters().workers_lost;
+  r->assignments_lost = scheduler_.counters().assignments_lost;
+  r->weights_received = weights_latency_.count();
+  r->weights_latency_p50_ms = weights_latency_.Percentile(0.5);
+  r->weights_latency_p99_ms = weights_latency_.Percentile(0.99);
+  for (const auto& [id, results] : scheduler_.ResultsPerWorker()) {
+    WorkerDelivery& w = r->workers[id];
+    w.results = results;
+    auto beat = worker_status_.find(id);
+    if (beat == worker_status_.end()) continue;
+    const msg::WorkerStatus& st = beat->second;
+    w.tasks_received = st.tasks_received();
+    w.task_latency_p50_ms = st.task_latency_p50_ms();
+    w.task_latency_p99_ms = st.task_latency_p99_ms();
+    w.task_latency_max_ms = st.task_latency_max_ms();
+    w.env_steps = st.env_steps();
+  }
+}
+
+}  // namespace lcerl::coordinator
