@@ -247,7 +247,9 @@ struct Run {
   bool resume = false;       // continue from its checkpoint
   pid_t pid = -1;
   int cpu = -1;
-  int64_t counted_at_start = 0;  // counted steps when this sweep process first saw it
+  // Counted steps at the last progress line. A resumed run first cuts curve.csv back to its checkpoint, so the
+  // rate adds only the increases.
+  int64_t counted_seen = 0;
   Clock::time_point started;
 };
 
@@ -415,7 +417,7 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
       run.budget = run.config.budget().counted_steps();
       if (Status s = Inspect(&run); !s.ok()) return UsageError(kProgram, s);
       double unused = 0;
-      LastCurveRow(run.dir, &run.counted_at_start, &unused);
+      LastCurveRow(run.dir, &run.counted_seen, &unused);
       runs.push_back(std::move(run));
     }
   // Runs under way first (they hold work), then the longest budgets.
@@ -445,6 +447,7 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
 
   const Clock::time_point start = Clock::now();
   Clock::time_point last_progress = start;
+  int64_t made_steps = 0;  // counted steps made by the runs since this process started
   int signals_handled = 0;
   auto running = [&runs] {
     int n = 0;
@@ -509,14 +512,15 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
     const Clock::time_point now = Clock::now();
     if (std::chrono::duration<double>(now - last_progress).count() >= progress_seconds) {
       last_progress = now;
-      int64_t made = 0, left = 0;
+      int64_t left = 0;
       int done = 0, failed = 0, pending = 0;
       std::vector<std::string> lines;
-      for (const Run& r : runs) {
+      for (Run& r : runs) {
         int64_t counted = r.state == Run::State::kDone ? r.budget : 0;
         double rl = NAN;
         if (r.state != Run::State::kDone) LastCurveRow(r.dir, &counted, &rl);
-        made += std::max<int64_t>(0, counted - r.counted_at_start);
+        made_steps += std::max<int64_t>(0, counted - r.counted_seen);
+        r.counted_seen = counted;
         if (r.state != Run::State::kFailed) left += r.budget - counted;
         done += r.state == Run::State::kDone;
         failed += r.state == Run::State::kFailed;
@@ -527,7 +531,7 @@ int Execute(const std::string& dir, const Plan& parsed, int64_t jobs_flag, bool 
                                       FormatDuration(std::chrono::duration<double>(now - r.started).count())));
       }
       const double elapsed = std::chrono::duration<double>(now - start).count();
-      const double rate = made / std::max(elapsed, 1e-9);
+      const double rate = made_steps / std::max(elapsed, 1e-9);
       spdlog::info("sweep: {} done, {} running, {} left{}; {:.0f} counted steps/s; ETA {}", done, running(), pending,
                    failed ? fmt::format(", {} failed", failed) : "", rate,
                    rate > 0 ? FormatDuration(left / rate) : std::string("unknown (no curve row yet)"));
