@@ -7,8 +7,9 @@ target_link_libraries(lcerl_learner PUBLIC lcerl_episode lcerl_nn lcerl_env lcer
 lcerl_tolerate_avx512_headers(lcerl_learner)
 
 # The role process (docs/service.md).
-# elite_inbox.cc: the exactly-once intake of elite transitions (plain data over the IDL types, no DDS calls).
-lcerl_library(lcerl_learner_service learner_service.cc elite_inbox.cc)
+# elite_inbox.cc: the exactly-once intake of elite transitions; learner_run.cc: what each coordinator command does
+# to the trainer and j (both plain data over the IDL types, no DDS calls).
+lcerl_library(lcerl_learner_service learner_service.cc learner_run.cc elite_inbox.cc)
 target_link_libraries(lcerl_learner_service PUBLIC lcerl_learner lcerl_dds)
 add_executable(lcerl-learner lcerl_learner_main.cc)
 target_link_libraries(lcerl-learner PRIVATE lcerl_learner_service)
