@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "common/dds/demo_samples.h"
@@ -275,12 +276,14 @@ int RunDemoPublish(int argc, char** argv) {
 // next point between two RL episodes). Returns once the roles have it: the topic is volatile and discovery finds
 // the run's processes one at a time, so a role matched after a write would never see it. The same sample (same
 // command_id: roles apply it once) is therefore written again whenever a new reader matches, until every matched
-// reader acknowledged, none has joined for a second and, for PAUSE and RESUME, the run's coordinator reports the
-// new phase in its status.
+// reader acknowledged, none has joined for a second, at least as many readers matched as the run has roles
+// (each role publishes a status sample about once a second: the roles heard so far, after listening for two
+// seconds), and, for PAUSE and RESUME, the run's coordinator reports the new phase in its status. (A one-second
+// quiet period alone was not enough: on a loaded host a CHECKPOINT reached one worker and was reported sent.)
 int RunControlCommand(int argc, char** argv) {
   CommonFlags flags;
   std::string command, run_id;
-  double wait_s = 10;
+  double wait_s = 30;
   ArgParser p("lcerl-topics control",
               "Sends run control to a live run: STOP, PAUSE, RESUME or CHECKPOINT. The run id is in every status\n"
               "sample (lcerl-topics echo lcerl/status/coordinator) and in the launcher's \"run <id> on domain\" line.\n"
@@ -298,18 +301,34 @@ int RunControlCommand(int argc, char** argv) {
   options.role = "control";
   auto participant = dds::Participant::Create(options);
   if (!participant.ok()) return spdlog::error("{}", participant.status().message()), 1;
-  // What the coordinator says after the write: the phase of its latest status sample, and whether one came.
+  // What the coordinator says after the write: the phase of its latest status sample, and whether one came. The
+  // run's roles, by their status samples: each follows lcerl/control with one reader.
   std::mutex mu;
   bool written = false, heard = false;
   std::string phase;
+  std::set<std::string> roles;
   auto status = dds::TopicReader<msg::CoordinatorStatus>::Create(
       **participant, dds::TopicId::kCoordinatorStatus, run_id, [&](const msg::CoordinatorStatus& s) {
         std::lock_guard<std::mutex> lock(mu);
+        roles.insert("coordinator " + s.process_id());
         if (!written) return;
         heard = true;
         phase = s.phase();
       });
   if (!status.ok()) return spdlog::error("{}", status.status().message()), 1;
+  auto learners = dds::TopicReader<msg::LearnerStatus>::Create(
+      **participant, dds::TopicId::kLearnerStatus, run_id, [&](const msg::LearnerStatus& s) {
+        std::lock_guard<std::mutex> lock(mu);
+        roles.insert("learner " + s.process_id());
+      });
+  auto workers = dds::TopicReader<msg::WorkerStatus>::Create(
+      **participant, dds::TopicId::kWorkerStatus, run_id, [&](const msg::WorkerStatus& s) {
+        std::lock_guard<std::mutex> lock(mu);
+        roles.insert("worker " + s.worker_id());
+      });
+  if (!learners.ok() || !workers.ok())
+    return spdlog::error("cannot follow the run's status topics"), 1;
+  const auto listening_since = Clock::now();
   auto writer = dds::TopicWriter<msg::RunControl>::Create(**participant, dds::TopicId::kControl);
   if (!writer.ok()) return spdlog::error("{}", writer.status().message()), 1;
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000));
@@ -340,11 +359,20 @@ int RunControlCommand(int argc, char** argv) {
       written = true;
     }
     const bool acked = (*writer)->WaitForAcknowledgments(std::chrono::milliseconds(50));
-    if (acked && taken() && Clock::now() - stable_since >= std::chrono::seconds(1)) break;
+    const bool every_role = [&] {
+      std::lock_guard<std::mutex> lock(mu);
+      return !roles.empty() && matched >= static_cast<int>(roles.size()) &&
+             Clock::now() - listening_since >= std::chrono::seconds(2);
+    }();
+    if (acked && every_role && taken() && Clock::now() - stable_since >= std::chrono::seconds(1)) break;
     if (g_stop) return 130;
     if (Clock::now() >= deadline) {
       std::lock_guard<std::mutex> lock(mu);
       if (!acked) return spdlog::error("{} not acknowledged within {} s", command, wait_s), 1;
+      if (roles.empty()) return spdlog::error("no status from any role of run {} within {} s", run_id, wait_s), 1;
+      if (matched < static_cast<int>(roles.size()))
+        return spdlog::error("{} reached {} control reader(s), the run has {} roles, within {} s", command, matched,
+                             roles.size(), wait_s), 1;
       if (!heard) return spdlog::error("no status from the coordinator of run {} within {} s", run_id, wait_s), 1;
       return spdlog::error("the coordinator of run {} still reports phase {} {} s after {}", run_id, phase, wait_s,
                            command), 1;

@@ -5,3 +5,5 @@ lcerl_add_test(coordinator_test
     curve_rows_test.cc elite_ledger_test.cc service_report_test.cc
   LIBS lcerl_coordinator)
 lcerl_add_test(run_metrics_test SOURCES run_metrics_test.cc LIBS lcerl_coordinator_service)
+# The coordinator's DDS link, against participants of the test process standing in for a worker and the learner.
+lcerl_add_test(coordinator_link_test SOURCES coordinator_link_test.cc LIBS lcerl_coordinator_service)

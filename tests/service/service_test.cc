@@ -384,7 +384,10 @@ std::string PauseAndResume(const ServiceRun& run) {
                   std::to_string(samples[i].counted_steps()) + " (held at j " +
                   std::to_string(samples[settled].counted_steps()) + ")";
   }
-  if (control("RESUME") != 0 && failure.empty()) failure = "lcerl-topics control RESUME failed";
+  if (control("RESUME") != 0) {
+    if (failure.empty()) failure = "lcerl-topics control RESUME failed";
+    control("STOP");  // a run left paused would never end: the test fails instead of timing out
+  }
   return failure;
 }
 
