@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "common/dds/open_endpoint.h"
 #include "coordinator/run_metrics.h"
 #include "coordinator/service_report.h"
 
@@ -35,25 +36,15 @@ CoordinatorLink::~CoordinatorLink() {
 Status CoordinatorLink::CreateEndpoints() {
   auto& part = role_.participant();
   const std::string& run = role_.run_id();
-  auto writer = [&part](auto& member, dds::TopicId topic) -> Status {
-    using Writer = typename std::remove_reference_t<decltype(member)>::element_type;
-    auto made = Writer::Create(part, topic);
-    if (!made.ok()) return made.status();
-    member = std::move(*made);
-    return Status::OK();
-  };
+  auto writer = [&part](auto& member, dds::TopicId topic) { return dds::OpenWriter(part, topic, &member); };
   // Every callback records the sample under mu_ and wakes Await().
-  auto reader = [&part, &run, this](auto& member, dds::TopicId topic, auto on_sample) -> Status {
-    using Reader = typename std::remove_reference_t<decltype(member)>::element_type;
-    auto made = Reader::Create(part, topic, run, [this, on_sample](const auto& m) {
+  auto reader = [&part, &run, this](auto& member, dds::TopicId topic, auto on_sample) {
+    return dds::OpenReader(part, topic, run, [this, on_sample](const auto& m) {
       std::lock_guard<std::mutex> lock(mu_);
       on_sample(m);
       ++arrivals_;
       arrived_.notify_all();
-    });
-    if (!made.ok()) return made.status();
-    member = std::move(*made);
-    return Status::OK();
+    }, &member);
   };
   for (Status s : {writer(tasks_, dds::TopicId::kTasks), writer(state_requests_, dds::TopicId::kStateRequests),
                    writer(sgd_requests_, dds::TopicId::kSgdRequests),
@@ -219,22 +210,24 @@ Status CoordinatorLink::TakeReport(uint64_t command_id, msg::LearnerReport* repo
   return Status::OK();
 }
 
+// Moves the entry for id out of arrived into *out; false when it has not arrived.
+template <typename Msg>
+bool TakeArrived(std::map<uint64_t, Msg>& arrived, uint64_t id, Msg* out) {
+  auto it = arrived.find(id);
+  if (it == arrived.end()) return false;
+  *out = std::move(it->second);
+  arrived.erase(it);
+  return true;
+}
+
 bool CoordinatorLink::TakeStateReply(uint64_t request_id, msg::StateSampleReply* reply) {
   std::lock_guard<std::mutex> lock(mu_);
-  auto it = replies_.find(request_id);
-  if (it == replies_.end()) return false;
-  *reply = std::move(it->second);
-  replies_.erase(it);
-  return true;
+  return TakeArrived(replies_, request_id, reply);
 }
 
 bool CoordinatorLink::TakeSgdChild(uint64_t request_id, msg::ActorWeights* child) {
   std::lock_guard<std::mutex> lock(mu_);
-  auto it = sgd_children_.find(request_id);
-  if (it == sgd_children_.end()) return false;
-  *child = std::move(it->second);
-  sgd_children_.erase(it);
-  return true;
+  return TakeArrived(sgd_children_, request_id, child);
 }
 
 std::optional<msg::ActorWeights> CoordinatorLink::LatestWeights() const {

@@ -14,6 +14,7 @@
 
 #include "common/config/config.h"
 #include "common/dds/actor_message.h"
+#include "common/dds/open_endpoint.h"
 #include "common/dds/vocabulary.h"
 #include "common/io/checkpoint_file.h"
 #include "common/util/latency.h"
@@ -138,19 +139,9 @@ void LearnerService::Impl::OnTransitions(const msg::TransitionBatch& b) {
 Status LearnerService::Impl::CreateEndpoints() {
   auto& part = role_.participant();
   const std::string& run = role_.run_id();
-  auto writer = [&part](auto& member, dds::TopicId topic) -> Status {
-    using Writer = typename std::remove_reference_t<decltype(member)>::element_type;
-    auto made = Writer::Create(part, topic);
-    if (!made.ok()) return made.status();
-    member = std::move(*made);
-    return Status::OK();
-  };
-  auto reader = [&part, &run](auto& member, dds::TopicId topic, auto on_sample) -> Status {
-    using Reader = typename std::remove_reference_t<decltype(member)>::element_type;
-    auto made = Reader::Create(part, topic, run, on_sample);
-    if (!made.ok()) return made.status();
-    member = std::move(*made);
-    return Status::OK();
+  auto writer = [&part](auto& member, dds::TopicId topic) { return dds::OpenWriter(part, topic, &member); };
+  auto reader = [&part, &run](auto& member, dds::TopicId topic, auto on_sample) {
+    return dds::OpenReader(part, topic, run, on_sample, &member);
   };
   for (Status s : {writer(weights_, dds::TopicId::kWeights), writer(actors_, dds::TopicId::kActors),
                    writer(state_replies_, dds::TopicId::kStateReplies), writer(reports_, dds::TopicId::kLearnerReports),
