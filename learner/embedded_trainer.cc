@@ -10,18 +10,18 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "common/util/text.h"
 #include "common/config/config.h"
 #include "common/io/checkpoint_file.h"
 #include "common/io/eval_scalars.h"
 #include "common/io/metrics_writer.h"
 #include "common/io/record_file.h"
 #include "common/io/run_records.h"
+#include "common/episode/episode_runner.h"
 #include "common/nn/actor_file.h"
-#include "common/rng/rng.h"
 #include "common/util/test_hooks.h"
+#include "common/util/text.h"
 #include "learner/learner_state.pb.h"
-#include "learner/replay_buffer.h"
+#include "learner/rl_trainer.h"
 
 namespace lcerl::learner {
 namespace {
@@ -46,7 +46,7 @@ StatusOr<std::unique_ptr<env::Env>> MakeTaskEnv(const TrainerOptions& o) {
   return env::MakeEnv(o.task, o.task_options);
 }
 
-// What a checkpoint restores besides the networks and the buffer.
+// What a checkpoint restores besides the trainer (TD3, D, the streams).
 struct Progress {
   int64_t counted = 0, episodes = 0, next_checkpoint = -1;
   double last_episode_return = std::nan(""), wall_seconds = 0;
@@ -56,16 +56,11 @@ struct Progress {
 
 constexpr char kRole[] = "trainer";
 
-Status SaveCheckpoint(const std::string& dir, uint64_t sequence, const std::string& config_text, const Td3& td3,
-                      const ReplayBuffer& buffer, const Rng& reset, const Rng& random_action, const Rng& exploration,
-                      const Progress& p) {
+Status SaveCheckpoint(const std::string& dir, uint64_t sequence, const std::string& config_text,
+                      const RlTrainer& trainer, const Progress& p) {
   EmbeddedTrainerState state;
-  td3.SaveTo(state.mutable_td3());
   std::vector<io::CheckpointBlob> blobs;
-  buffer.SaveTo(state.mutable_replay(), &blobs);
-  io::RngToProto(reset, state.mutable_reset_rng());
-  io::RngToProto(random_action, state.mutable_random_action_rng());
-  io::RngToProto(exploration, state.mutable_exploration_rng());
+  trainer.SaveTo(state.mutable_trainer(), &blobs);
   state.set_counted_steps(p.counted);
   state.set_episodes(p.episodes);
   state.set_last_episode_return(p.last_episode_return);
@@ -89,8 +84,8 @@ Status SaveCheckpoint(const std::string& dir, uint64_t sequence, const std::stri
 }
 
 // The newest checkpoint in dir that reads and fits; *sequence is its number.
-Status LoadNewestCheckpoint(const std::string& dir, const std::string& config_text, Td3* td3, ReplayBuffer* buffer,
-                            Rng* reset, Rng* random_action, Rng* exploration, Progress* p, uint64_t* sequence) {
+Status LoadNewestCheckpoint(const std::string& dir, const std::string& config_text, RlTrainer* trainer,
+                            Progress* p, uint64_t* sequence) {
   const std::vector<uint64_t> sequences = io::ListCheckpoints(dir, kRole);
   for (auto it = sequences.rbegin(); it != sequences.rend(); ++it) {
     const std::string path = io::CheckpointPath(dir, kRole, *it);
@@ -98,12 +93,11 @@ Status LoadNewestCheckpoint(const std::string& dir, const std::string& config_te
     auto contents = io::ReadCheckpointState(path, kRole, *it, config_text, &state,
                                             config::NormalizeDefiningConfigText);
     Status s = contents.status();
-    if (s.ok()) s = td3->RestoreFrom(state.td3()).WithContext(path);
-    if (s.ok()) s = buffer->RestoreFrom(state.replay(), *contents).WithContext(path);
-    for (auto [proto, rng] : {std::pair{&state.reset_rng(), reset}, std::pair{&state.random_action_rng(), random_action},
-                              std::pair{&state.exploration_rng(), exploration}}) {
-      if (s.ok()) s = io::RestoreRng(*proto, rng).WithContext(path);
+    if (s.ok() && !state.has_trainer()) {
+      s = Status::Corruption(path + ": no trainer state (written by a version before the trainer ran on RlTrainer; "
+                             "such checkpoints cannot be resumed: start the run again)");
     }
+    if (s.ok()) s = trainer->RestoreFrom(state.trainer(), *contents).WithContext(path);
     if (!s.ok()) {
       spdlog::error("{}; trying the previous checkpoint", s.ToString());
       continue;
@@ -133,46 +127,23 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   env::Env& train_env = **train_env_or;
   env::Env& eval_env = **eval_env_or;
   const env::TaskSpec& spec = train_env.spec();
-  const int obs_dim = spec.obs_dim, act_dim = spec.action_dim;
-
-  // The actor's tanh scale is one number (sfujim's max_action = high[0]): insist that the bounds allow it.
-  const double max_action = spec.action_high.at(0);
-  for (int i = 0; i < act_dim; ++i) {
-    if (spec.action_high[i] != max_action || spec.action_low[i] != -max_action) {
-      return Status::InvalidArgument(spec.name + ": action bounds are not symmetric and equal in every dimension");
-    }
-  }
-
-  Td3Options td3_options = options.td3;
-  if (options.algorithm == Algorithm::kDdpg) {
-    Td3Options ddpg = Td3Options::Ddpg(obs_dim, act_dim, static_cast<float>(max_action), options.seed);
-    td3_options.num_critics = ddpg.num_critics;
-    td3_options.policy_noise = ddpg.policy_noise;
-    td3_options.noise_clip = ddpg.noise_clip;
-    td3_options.policy_delay = ddpg.policy_delay;
-  }
-  td3_options.obs_dim = obs_dim;
-  td3_options.act_dim = act_dim;
-  td3_options.max_action = static_cast<float>(max_action);
-  td3_options.seed = options.seed;
+  auto trainer_or = RlTrainer::Create(options, spec, /*personal_buffer_capacity=*/0);
+  if (!trainer_or.ok()) return trainer_or.status();
+  RlTrainer& trainer = **trainer_or;
+  const Td3& td3 = trainer.td3();
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return Status::IOError(out_dir + ": cannot create directory: " + ec.message());
-  Td3 td3(td3_options);
-  ReplayBuffer buffer(std::min(options.replay_capacity, std::max<int64_t>(options.total_steps, 1)), obs_dim, act_dim);
-  Rng reset_rng = Rng::Stream(options.seed, "env-reset");
-  Rng random_action_rng = Rng::Stream(options.seed, "random-actions");
-  Rng exploration_rng = Rng::Stream(options.seed, "exploration");
-  const Policy greedy = [&td3](const float* obs, float* action) { td3.Act(obs, action); };
+  const Policy greedy = [&trainer](const float* obs, float* action) { trainer.td3().Act(obs, action); };
   const uint64_t eval_seed = options.seed + options.eval_seed_offset;
   const std::string checkpoint_dir = out_dir + "/checkpoints";
   Progress progress;
   progress.next_checkpoint = options.checkpoint_interval > 0 ? options.checkpoint_interval : -1;
   uint64_t checkpoint_sequence = 0;
   if (options.resume) {
-    if (Status s = LoadNewestCheckpoint(checkpoint_dir, options.config_text, &td3, &buffer, &reset_rng,
-                                        &random_action_rng, &exploration_rng, &progress, &checkpoint_sequence);
+    if (Status s = LoadNewestCheckpoint(checkpoint_dir, options.config_text, &trainer, &progress,
+                                        &checkpoint_sequence);
         !s.ok())
       return s;
     spdlog::info("resumed from checkpoint {} at step {}", checkpoint_sequence, progress.counted);
@@ -191,7 +162,6 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
       Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress.wall_seconds));
   auto seconds_since_start = [&start] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   EvalResult last_eval = progress.last_eval;
-  double last_critic_loss = 0, last_mean_q = 0;  // for metrics only
   int64_t updates_here = 0;
   Status write_error;  // the first curve row that could not be written: the run stops there
   auto evaluate = [&](int64_t counted) {
@@ -211,101 +181,74 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     // Metrics are for watching; a full disk shows in curve.csv's own writes, so a failure here only warns.
     std::vector<io::Scalar> scalars = io::EvalScalars(point);
     // Only once this process has updated (a resumed run's first row would show the figures' zero start).
-    if (updates_here > 0) io::AppendLearnerScalars(td3.updates(), last_critic_loss, last_mean_q, &scalars);
+    if (updates_here > 0)
+      io::AppendLearnerScalars(td3.updates(), trainer.last_critic_loss(), trainer.last_mean_q(), &scalars);
     if (Status s = (*metrics)->Write(counted, scalars); !s.ok()) spdlog::warn("{}", s.ToString());
   };
 
-  std::vector<double> obs(obs_dim), next_obs(obs_dim), action(act_dim);
-  std::vector<float> obs_f(obs_dim), next_obs_f(obs_dim), action_f(act_dim);
-  train_env.Reset(reset_rng, obs.data());
-  for (int i = 0; i < obs_dim; ++i) obs_f[i] = static_cast<float>(obs[i]);
-  double episode_return = 0, last_episode_return = progress.last_episode_return;
-  int64_t episodes = progress.episodes;
+  const char* algorithm = options.algorithm == Algorithm::kTd3 ? "TD3" : "DDPG";
+  int64_t counted = progress.counted, episodes = progress.episodes;
+  double last_episode_return = progress.last_episode_return;
   Clock::time_point last_progress = Clock::now();
-  int64_t progress_steps = progress.counted;
+  int64_t progress_steps = counted;
+  auto maybe_report_progress = [&] {
+    if (options.progress_seconds <= 0) return;
+    const Clock::time_point now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_progress).count();
+    if (since < options.progress_seconds) return;
+    const double rate = (counted - progress_steps) / since;
+    spdlog::info("{} {} seed {}: step {}/{} ({:.1f}%), {:.0f} steps/s, ETA {}, episodes {}, last return {:.1f}, "
+                 "last eval {:.1f} +- {:.1f}",
+                 algorithm, spec.name, options.seed, counted, options.total_steps,
+                 100.0 * counted / options.total_steps, rate,
+                 FormatDuration((options.total_steps - counted) / std::max(rate, 1e-9)), episodes, last_episode_return,
+                 last_eval.return_mean, last_eval.return_std);
+    last_progress = now;
+    progress_steps = counted;
+  };
 
-  // A checkpoint is taken where an episode ended, before the next reset and that step's evaluation.
+  // A resumed run's checkpoint followed its step's evaluation, so only a fresh run evaluates here.
   if (!options.resume) evaluate(0);
-  else if (progress.counted % options.eval_interval == 0 || progress.counted == options.total_steps)
-    evaluate(progress.counted);
-  for (int64_t counted = progress.counted; counted < options.total_steps;) {
-    if (counted < options.start_steps) {
-      for (int i = 0; i < act_dim; ++i) {
-        action_f[i] = static_cast<float>(random_action_rng.Uniform(spec.action_low[i], spec.action_high[i]));
-      }
-    } else {
-      td3.Act(obs_f.data(), action_f.data());
-      const double noise_std = options.exploration_noise * max_action;
-      for (int i = 0; i < act_dim; ++i) {
-        const double noisy = action_f[i] + exploration_rng.Normal(0.0, noise_std);
-        action_f[i] = static_cast<float>(std::clamp(noisy, spec.action_low[i], spec.action_high[i]));
-      }
-    }
-    for (int i = 0; i < act_dim; ++i) action[i] = action_f[i];
-    const env::StepResult step = train_env.Step(action.data(), next_obs.data());
-    for (int i = 0; i < obs_dim; ++i) next_obs_f[i] = static_cast<float>(next_obs[i]);
-    buffer.Add(obs_f.data(), action_f.data(), static_cast<float>(step.reward), next_obs_f.data(), step.terminated);
-    episode_return += step.reward;
+  // The sfujim/TD3 protocol is Algorithm 1's RL actor alone: its action rule, and every step stored and trained on.
+  const episode::ActionFn act = [&](const float* obs, float* action) { trainer.RlAction(counted, obs, action); };
+  const episode::StepFn on_step = [&](const episode::StepRecord& step) {
     ++counted;
-    if (counted >= options.start_steps) {
-      const Td3UpdateStats stats = td3.Update(buffer);
-      last_critic_loss = stats.critic_loss;
-      if (stats.actor_updated) last_mean_q = -stats.actor_loss;
-      ++updates_here;
-    }
+    trainer.Train(step.obs, step.action, step.reward, step.next_obs, step.terminated, /*rl_step=*/false, counted);
+    if (counted >= trainer.start_steps()) ++updates_here;
     if (counted == kill_at) std::raise(SIGKILL);
-
-    if (step.done()) {
-      last_episode_return = episode_return;
-      episode_return = 0;
-      ++episodes;
-      const bool stopping = options.stop != nullptr && options.stop->load() && counted < options.total_steps;
-      const bool periodic =
-          progress.next_checkpoint > 0 && counted >= progress.next_checkpoint && counted < options.total_steps;
-      if (stopping || periodic) {
-        if (periodic)
-          progress.next_checkpoint = (counted / options.checkpoint_interval + 1) * options.checkpoint_interval;
-        progress.counted = counted;
-        progress.episodes = episodes;
-        progress.last_episode_return = last_episode_return;
-        progress.last_eval = last_eval;
-        progress.wall_seconds = seconds_since_start();
-        auto curve_bytes = curve->Sync();
-        progress.curve_bytes = curve_bytes.ok() ? *curve_bytes : 0;
-        const Status s = !curve_bytes.ok() ? curve_bytes.status() : SaveCheckpoint(checkpoint_dir, ++checkpoint_sequence, options.config_text, td3, buffer,
-                                        reset_rng, random_action_rng, exploration_rng, progress);
-        if (s.ok()) spdlog::info("checkpoint {} at step {}", checkpoint_sequence, counted);
-        else spdlog::error("checkpoint {} not taken: {}", checkpoint_sequence, s.ToString());
-        if (stopping) {
-          (void)curve->Close();  // a write that failed was reported by Append or Sync already
-          if (!s.ok()) return Status::Cancelled("stopped at step " + std::to_string(counted) + " without a checkpoint");
-          return Status::Cancelled("stopped at step " + std::to_string(counted) + "; checkpoint " +
-                                   std::to_string(checkpoint_sequence) + " continues it (lcerl train --resume)");
-        }
-      }
-      train_env.Reset(reset_rng, obs.data());
-      for (int i = 0; i < obs_dim; ++i) obs_f[i] = static_cast<float>(obs[i]);
-    } else {
-      obs_f.swap(next_obs_f);
-    }
-
     if (counted % options.eval_interval == 0 || counted == options.total_steps) evaluate(counted);
+    maybe_report_progress();
+    return counted < options.total_steps && write_error.ok();  // the budget may end an episode early
+  };
+  while (counted < options.total_steps) {
+    const episode::EpisodeResult episode = episode::RunEpisode(train_env, trainer.rl_reset_rng(), act, on_step);
     if (!write_error.ok()) return write_error;
-
-    if (options.progress_seconds > 0) {
-      const Clock::time_point now = Clock::now();
-      const double since = std::chrono::duration<double>(now - last_progress).count();
-      if (since >= options.progress_seconds) {
-        const double rate = (counted - progress_steps) / since;
-        spdlog::info("{} {} seed {}: step {}/{} ({:.1f}%), {:.0f} steps/s, ETA {}, episodes {}, last return {:.1f}, "
-                     "last eval {:.1f} +- {:.1f}",
-                     options.algorithm == Algorithm::kTd3 ? "TD3" : "DDPG", spec.name, options.seed, counted,
-                     options.total_steps, 100.0 * counted / options.total_steps, rate,
-                     FormatDuration((options.total_steps - counted) / std::max(rate, 1e-9)), episodes,
-                     last_episode_return, last_eval.return_mean, last_eval.return_std);
-        last_progress = now;
-        progress_steps = counted;
-      }
+    if (episode.stopped) break;
+    last_episode_return = episode.episode_return;
+    ++episodes;
+    // A checkpoint is taken where an episode ended, before the next reset.
+    const bool stopping = options.stop != nullptr && options.stop->load() && counted < options.total_steps;
+    const bool periodic =
+        progress.next_checkpoint > 0 && counted >= progress.next_checkpoint && counted < options.total_steps;
+    if (!stopping && !periodic) continue;
+    if (periodic) progress.next_checkpoint = (counted / options.checkpoint_interval + 1) * options.checkpoint_interval;
+    progress.counted = counted;
+    progress.episodes = episodes;
+    progress.last_episode_return = last_episode_return;
+    progress.last_eval = last_eval;
+    progress.wall_seconds = seconds_since_start();
+    auto curve_bytes = curve->Sync();
+    progress.curve_bytes = curve_bytes.ok() ? *curve_bytes : 0;
+    const Status s = !curve_bytes.ok() ? curve_bytes.status()
+                                       : SaveCheckpoint(checkpoint_dir, ++checkpoint_sequence, options.config_text,
+                                                        trainer, progress);
+    if (s.ok()) spdlog::info("checkpoint {} at step {}", checkpoint_sequence, counted);
+    else spdlog::error("checkpoint {} not taken: {}", checkpoint_sequence, s.ToString());
+    if (stopping) {
+      (void)curve->Close();  // a write that failed was reported by Append or Sync already
+      if (!s.ok()) return Status::Cancelled("stopped at step " + std::to_string(counted) + " without a checkpoint");
+      return Status::Cancelled("stopped at step " + std::to_string(counted) + "; checkpoint " +
+                               std::to_string(checkpoint_sequence) + " continues it (lcerl train --resume)");
     }
   }
   if (Status closed = curve->Close(); !closed.ok()) return closed;
@@ -314,8 +257,7 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     return saved;
   }
   const double wall = seconds_since_start();
-  spdlog::info("{} {} seed {}: done, {} steps in {}, final eval {:.1f} +- {:.1f}",
-               options.algorithm == Algorithm::kTd3 ? "TD3" : "DDPG", spec.name, options.seed, options.total_steps,
+  spdlog::info("{} {} seed {}: done, {} steps in {}, final eval {:.1f} +- {:.1f}", algorithm, spec.name, options.seed, options.total_steps,
                FormatDuration(wall), last_eval.return_mean, last_eval.return_std);
   if (result != nullptr) {
     result->final_eval = last_eval;

@@ -1,7 +1,8 @@
 // The embedded TD3/DDPG trainer: one process, no DDS, the sfujim/TD3 protocol on any registered task (or an
-// injected env): uniform random actions for the first start_steps steps, then clip(pi(s) + N(0, (0.1 max_a)^2));
-// every step stored in the replay buffer (terminated only on true termination: truncation bootstraps) and, once
-// counted_steps >= start_steps, one update; every eval_interval steps (and at step 0 and at the budget) a
+// injected env), which is Algorithm 1's RL actor alone, so it runs on the same RlTrainer and RunEpisode: uniform
+// random actions for the first start_steps steps, then clip(pi(s) + N(0, (0.1 max_a)^2)); every step stored in the
+// replay buffer (terminated only on true termination: truncation bootstraps) and, once counted_steps >=
+// start_steps, one update; every eval_interval steps (and at step 0 and at the budget) a
 // noise-free evaluation on a separate env with resets from seed + 100. Writes into out_dir:
 //   curve.csv       counted_steps,total_env_steps,wall_seconds,rl_return_mean,rl_return_std,
 //                   best_archive_return_mean,best_archive_return_std   (archive columns empty; %.17g numbers)
@@ -14,51 +15,17 @@
 // Every random draw follows from seed. Thread safety: TrainEmbedded may run concurrently on different out_dirs.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "common/env/env.h"
-#include "common/env/registry.h"
 #include "common/nn/mlp_shape.h"
-#include "learner/evaluation.h"
 #include "common/util/status.h"
-#include "learner/td3.h"
+#include "learner/evaluation.h"
+#include "learner/trainer_options.h"
 
 namespace lcerl::learner {
-
-enum class Algorithm { kTd3, kDdpg };
-
-struct TrainerOptions {
-  std::string task = "Hopper-v4";
-  env::TaskOptions task_options;
-  // If set, makes the envs instead of the registry (tests bring their own tasks); called twice (train, eval).
-  std::function<StatusOr<std::unique_ptr<env::Env>>()> env_factory;
-
-  Algorithm algorithm = Algorithm::kTd3;
-  uint64_t seed = 0;
-  int64_t total_steps = 1'000'000;   // counted env steps (the budget)
-  int64_t start_steps = 25'000;      // uniform random actions and no updates before this
-  double exploration_noise = 0.1;    // Gaussian std, times max_action
-  int64_t replay_capacity = 1'000'000;
-  int64_t eval_interval = 5'000;     // counted steps between evaluations
-  int eval_episodes = 10;
-  uint64_t eval_seed_offset = 100;   // evaluation resets from seed + eval_seed_offset
-  double progress_seconds = 5.0;     // 0 = no progress lines
-  int64_t checkpoint_interval = 0;   // counted steps between checkpoints; 0 = none
-  bool resume = false;               // continue from out_dir/checkpoints (NotFound if none reads)
-  std::string config_text;           // bound into checkpoints: a resume under another config is refused
-  // Set (by a signal handler, say) to stop: at the end of the current episode a checkpoint is taken and
-  // TrainEmbedded returns Cancelled; a resume continues as if nothing had happened.
-  const std::atomic<bool>* stop = nullptr;
-
-  // Network and update hyperparameters. obs_dim, act_dim, max_action and seed are filled from the task and
-  // `seed`; for kDdpg num_critics, policy_noise, noise_clip and policy_delay are overridden (Td3Options::Ddpg).
-  Td3Options td3;
-};
 
 struct TrainerResult {
   EvalResult final_eval;

@@ -9,31 +9,42 @@
 namespace lcerl::learner {
 
 StatusOr<std::unique_ptr<RlTrainer>> RlTrainer::Create(const config::RunConfig& config, const env::TaskSpec& spec) {
+  return Create(TrainerOptionsFromConfig(config), spec, config.lcerl().personal_buffer());
+}
+
+StatusOr<std::unique_ptr<RlTrainer>> RlTrainer::Create(const TrainerOptions& options, const env::TaskSpec& spec,
+                                                     int64_t personal_buffer_capacity) {
+  // The actor's tanh scale is one number (sfujim's max_action = high[0]): insist that the bounds allow it.
   const double max_action = spec.action_high.at(0);
   for (int i = 0; i < spec.action_dim; ++i) {
     if (spec.action_high[i] != max_action || spec.action_low[i] != -max_action) {
       return Status::InvalidArgument(spec.name + ": action bounds are not symmetric and equal in every dimension");
     }
   }
-  const TrainerOptions trainer = TrainerOptionsFromConfig(config);
   std::unique_ptr<RlTrainer> self(new RlTrainer());
   self->spec_ = spec;
-  Td3Options td3 = trainer.td3;  // LCERL trains TD3 (paper IV)
+  Td3Options td3 = options.td3;
   td3.obs_dim = spec.obs_dim;
   td3.act_dim = spec.action_dim;
   td3.max_action = static_cast<float>(max_action);
-  td3.seed = config.seed();
+  td3.seed = options.seed;
+  if (options.algorithm == Algorithm::kDdpg) {
+    const Td3Options ddpg = Td3Options::Ddpg(td3.obs_dim, td3.act_dim, td3.max_action, td3.seed);
+    td3.num_critics = ddpg.num_critics;
+    td3.policy_noise = ddpg.policy_noise;
+    td3.noise_clip = ddpg.noise_clip;
+    td3.policy_delay = ddpg.policy_delay;
+  }
   self->td3_ = std::make_unique<Td3>(td3);
-  const int64_t budget = config.budget().counted_steps();
-  self->replay_ = std::make_unique<ReplayBuffer>(std::min(trainer.replay_capacity, std::max<int64_t>(budget, 1)),
-                                                 spec.obs_dim, spec.action_dim);
-  self->personal_ = std::make_unique<PersonalBuffer>(config.lcerl().personal_buffer(), spec.obs_dim);
-  self->start_steps_ = trainer.start_steps;
-  self->exploration_std_ = trainer.exploration_noise * max_action;
-  const uint64_t seed = config.seed();
-  self->rl_reset_rng_ = Rng::Stream(seed, "rl-episode-reset");
-  self->random_action_rng_ = Rng::Stream(seed, "random-actions");
-  self->exploration_rng_ = Rng::Stream(seed, "exploration");
+  // Never more slots than the budget can fill.
+  self->replay_ = std::make_unique<ReplayBuffer>(
+      std::min(options.replay_capacity, std::max<int64_t>(options.total_steps, 1)), spec.obs_dim, spec.action_dim);
+  self->personal_ = std::make_unique<PersonalBuffer>(personal_buffer_capacity, spec.obs_dim);
+  self->start_steps_ = options.start_steps;
+  self->exploration_std_ = options.exploration_noise * max_action;
+  self->rl_reset_rng_ = Rng::Stream(options.seed, "rl-episode-reset");
+  self->random_action_rng_ = Rng::Stream(options.seed, "random-actions");
+  self->exploration_rng_ = Rng::Stream(options.seed, "exploration");
   return self;
 }
 

@@ -1,9 +1,10 @@
 // RlTrainer: the learner's side of Algorithm 1 for LCERL, shared by the reference runner and the learner service
 // so that both train identically: TD3 (paper IV), the shared replay buffer D, the RL actor's personal buffer P,
 // the RL actor's action rule (lines 4-6: uniform random before start_steps, else clip(pi(s) + N(0, (0.1 max_a)^2)))
-// and the "store, then one update after the warm-up" rule of lines 7 and 31. Every draw comes from the run's
-// named streams ("random-actions", "exploration", "rl-episode-reset"; TD3's own). Counting steps is the caller's:
-// it passes j in. Not thread-safe: one thread drives an RlTrainer.
+// and the "store, then one update after the warm-up" rule of lines 7 and 31. The embedded TD3/DDPG baseline trains
+// through it too, so a baseline and an LCERL run of one seed draw the same numbers until the EA starts. Every draw
+// comes from the run's named streams ("random-actions", "exploration", "rl-episode-reset"; TD3's own). Counting
+// steps is the caller's: it passes j in. Not thread-safe: one thread drives an RlTrainer.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +18,7 @@
 #include "learner/replay_buffer.h"
 #include "learner/sgd_mutation.h"
 #include "learner/td3.h"
+#include "learner/trainer_options.h"
 
 namespace lcerl::learner {
 
@@ -26,6 +28,10 @@ class RlTrainer {
  public:
   // config must be validated; spec is the task's. InvalidArgument for asymmetric or unequal action bounds.
   static StatusOr<std::unique_ptr<RlTrainer>> Create(const config::RunConfig& config, const env::TaskSpec& spec);
+  // The same from options (kDdpg: TD3's networks with DDPG's update, Td3Options::Ddpg) and P's capacity. A
+  // trainer with no EA (the embedded baseline) stores every step with rl_step = false and leaves P empty.
+  static StatusOr<std::unique_ptr<RlTrainer>> Create(const TrainerOptions& options, const env::TaskSpec& spec,
+                                                     int64_t personal_buffer_capacity);
 
   // The RL actor's action for obs when j = counted_steps steps have been counted before this one.
   void RlAction(int64_t counted_steps, const float* obs, float* action);

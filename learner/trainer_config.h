@@ -5,7 +5,7 @@
 #pragma once
 
 #include "common/config/lcerl_config.pb.h"
-#include "learner/embedded_trainer.h"
+#include "learner/trainer_options.h"
 
 namespace lcerl::learner {
 

@@ -151,6 +151,29 @@ TEST(ReferenceRunner, BaselinesDelegateToTheEmbeddedTrainer) {
   }
 }
 
+// The TD3 baseline is LCERL's RL actor alone (one RlTrainer, the same streams): until the EA starts at j = 1,000
+// both runs of a seed take the same steps, so their curves agree there, and only there.
+TEST(ReferenceRunner, Td3BaselineIsLcerlUntilTheEaStarts) {
+  const std::vector<std::string> same_buffer = {"td3.replay_capacity=3000"};
+  const std::vector<std::string> lcerl = Lines(ReadFile(RunConfigFile("lcerl", "shared_lcerl", same_buffer) + "/curve.csv"));
+  const std::vector<std::string> td3 = Lines(ReadFile(RunConfigFile("td3", "shared_td3", same_buffer) + "/curve.csv"));
+  ASSERT_EQ(lcerl.size(), 5u);
+  ASSERT_EQ(td3.size(), 5u);
+  auto without_wall_time = [](const std::string& line) {
+    std::vector<std::string> cells = Split(line);
+    cells.erase(cells.begin() + 2);
+    return cells;
+  };
+  for (int row = 1; row <= 2; ++row) {  // j = 0 and j = 1,000
+    std::vector<std::string> a = without_wall_time(lcerl[row]), b = without_wall_time(td3[row]);
+    ASSERT_GE(a.size(), 4u);
+    a.resize(4);  // the archive columns are LCERL's own
+    b.resize(4);
+    EXPECT_EQ(a, b) << "row " << row;
+  }
+  EXPECT_NE(without_wall_time(lcerl[4])[2], without_wall_time(td3[4])[2]);  // after the EA, not the same run
+}
+
 // Per generation: paper-literal counted steps grow by exactly the elites' steps; every-step mode counts all.
 TEST(ReferenceRunner, GenerationRecordsAccountForSteps) {
   auto field = [](const std::string& g, const std::string& key) {
