@@ -231,22 +231,15 @@ Status CoordinatorService::Impl::Checkpoint() {
   state.set_tasks_reissued(scheduling.tasks_reissued);
   state.set_workers_lost(scheduling.workers_lost);
   state.set_assignments_lost(scheduling.assignments_lost);
-  io::CheckpointHeader header;
-  header.set_role(kRole);
-  header.set_sequence(sequence);
-  header.set_counted_steps(ports_->counted());
-  header.set_config_text(config::DefiningConfigText(config_));
-  const std::string dir = CheckpointDir(), path = io::CheckpointPath(dir, kRole, sequence);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  Status s = ec ? Status::IOError(dir + ": cannot create: " + ec.message()) : ports_->SaveTo(&state);
-  if (s.ok()) s = io::WriteCheckpointFile(path, header, state, {});
+  const io::CheckpointId id{CheckpointDir(), kRole, sequence, ports_->counted(), config::DefiningConfigText(config_)};
+  Status s = ports_->SaveTo(&state);
+  if (s.ok()) s = io::SaveCheckpoint(id, state, {}, /*keep=*/2);
   if (!s.ok()) {
     spdlog::error("checkpoint {} not taken: {}", sequence, s.ToString());
     return Status::OK();
   }
-  io::PruneCheckpoints(dir, kRole, 2);
-  spdlog::info("checkpoint {} at j = {}, generation {}: {}", sequence, ports_->counted(), driver_->generation(), path);
+  spdlog::info("checkpoint {} at j = {}, generation {}: {}", sequence, ports_->counted(), driver_->generation(),
+               io::CheckpointPath(id.dir, kRole, sequence));
   return Status::OK();
 }
 

@@ -69,18 +69,7 @@ Status SaveCheckpoint(const std::string& dir, uint64_t sequence, const std::stri
   state.set_wall_seconds(p.wall_seconds);
   state.set_curve_bytes(p.curve_bytes);
   state.set_next_checkpoint_step(p.next_checkpoint);
-  io::CheckpointHeader header;
-  header.set_role(kRole);
-  header.set_sequence(sequence);
-  header.set_counted_steps(p.counted);
-  header.set_config_text(config_text);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return Status::IOError(dir + ": cannot create: " + ec.message());
-  if (Status s = io::WriteCheckpointFile(io::CheckpointPath(dir, kRole, sequence), header, state, blobs); !s.ok())
-    return s;
-  io::PruneCheckpoints(dir, kRole, 2);
-  return Status::OK();
+  return io::SaveCheckpoint({dir, kRole, sequence, p.counted, config_text}, state, blobs, /*keep=*/2);
 }
 
 // The newest checkpoint in dir that reads and fits; *sequence is its number.

@@ -423,20 +423,13 @@ Status LearnerService::Impl::SaveCheckpoint(uint64_t sequence, uint64_t next_com
     state.set_duplicates_dropped(elites_->duplicates());
     state.set_transitions_rejected(rejected_);
   }
-  io::CheckpointHeader header;
-  header.set_role(kRole);
-  header.set_sequence(sequence);
-  header.set_counted_steps(run_->counted());
-  header.set_config_text(config::DefiningConfigText(config_));
-  const std::string dir = CheckpointDir(), path = io::CheckpointPath(dir, kRole, sequence);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return Status::IOError(dir + ": cannot create: " + ec.message());
+  const io::CheckpointId id{CheckpointDir(), kRole, sequence, run_->counted(), config::DefiningConfigText(config_)};
   const auto start = Clock::now();
-  if (Status s = io::WriteCheckpointFile(path, header, state, blobs); !s.ok()) return s;
-  io::PruneCheckpoints(dir, kRole, 3);
-  spdlog::info("checkpoint {} at j = {}: {} in {:.2f} s", sequence, run_->counted(), path,
-               std::chrono::duration<double>(Clock::now() - start).count());
+  // Three kept: the coordinator writes its own after this one, so if it dies in between, the two it may resume
+  // from are this role's second and third newest.
+  if (Status s = io::SaveCheckpoint(id, state, blobs, /*keep=*/3); !s.ok()) return s;
+  spdlog::info("checkpoint {} at j = {}: {} in {:.2f} s", sequence, run_->counted(),
+               io::CheckpointPath(id.dir, kRole, sequence), std::chrono::duration<double>(Clock::now() - start).count());
   return Status::OK();
 }
 

@@ -154,6 +154,22 @@ void PruneCheckpoints(const std::string& dir, const std::string& role, int keep)
     std::filesystem::remove(CheckpointPath(dir, role, sequences[i]));
 }
 
+Status SaveCheckpoint(const CheckpointId& id, const google::protobuf::MessageLite& state,
+                      const std::vector<CheckpointBlob>& blobs, int keep) {
+  std::error_code ec;
+  std::filesystem::create_directories(id.dir, ec);
+  if (ec) return Status::IOError(id.dir + ": cannot create: " + ec.message());
+  CheckpointHeader header;
+  header.set_role(id.role);
+  header.set_sequence(id.sequence);
+  header.set_counted_steps(id.counted_steps);
+  header.set_config_text(id.config_text);
+  if (Status s = WriteCheckpointFile(CheckpointPath(id.dir, id.role, id.sequence), header, state, blobs); !s.ok())
+    return s;
+  PruneCheckpoints(id.dir, id.role, keep);
+  return Status::OK();
+}
+
 void RngToProto(const Rng& rng, RngStream* proto) {
   const lcerl::RngState st = rng.state();
   proto->clear_s();

@@ -53,6 +53,18 @@ StatusOr<CheckpointContents> ReadCheckpointState(
     google::protobuf::MessageLite* state,
     const std::function<std::string(const std::string&)>& normalize = nullptr);
 
+// What every role does to take a checkpoint: creates dir, writes <dir>/<role>-<sequence>.ckpt with a header of
+// role, sequence, counted_steps and config_text, then deletes all but the role's newest `keep` files. A failed
+// write leaves the older files as they were.
+struct CheckpointId {
+  std::string dir, role;
+  uint64_t sequence = 0;
+  int64_t counted_steps = 0;
+  std::string config_text;
+};
+Status SaveCheckpoint(const CheckpointId& id, const google::protobuf::MessageLite& state,
+                      const std::vector<CheckpointBlob>& blobs, int keep);
+
 // <dir>/<role>-<sequence>.ckpt
 std::string CheckpointPath(const std::string& dir, const std::string& role, uint64_t sequence);
 // The sequences of role's checkpoint files in dir, ascending (temp files and other roles' ignored); empty if none.

@@ -196,20 +196,9 @@ Status ReferenceRun::SaveCheckpoint() {
   state.set_curve_bytes(*curve_bytes);
   state.set_generations_bytes(*generations_bytes);
   state.set_next_checkpoint_step(next_checkpoint_);
-  io::CheckpointHeader header;
-  header.set_role(kRole);
-  header.set_sequence(++checkpoint_sequence_);
-  header.set_counted_steps(steps_.counted_steps());
-  header.set_config_text(config::DefiningConfigText(config_));
-  const std::string dir = out_dir_ + "/checkpoints";
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return Status::IOError(dir + ": cannot create: " + ec.message());
-  if (Status s = io::WriteCheckpointFile(io::CheckpointPath(dir, kRole, checkpoint_sequence_), header, state, blobs);
-      !s.ok())
-    return s;
-  io::PruneCheckpoints(dir, kRole, 2);
-  return Status::OK();
+  return io::SaveCheckpoint({out_dir_ + "/checkpoints", kRole, ++checkpoint_sequence_, steps_.counted_steps(),
+                             config::DefiningConfigText(config_)},
+                            state, blobs, /*keep=*/2);
 }
 
 Status ReferenceRun::RestoreNewestCheckpoint(uint64_t* curve_bytes, uint64_t* generations_bytes) {
