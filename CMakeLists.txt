@@ -27,16 +27,6 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
   add_compile_options(-Wno-restrict)
 endif()
 
-# GCC 12's avx512fintrin.h leaves the pass-through operand of its masked intrinsics undefined on purpose and then
-# warns about it (GCC bug 105593, fixed in GCC 13) wherever Eigen's AVX-512 kernels are inlined under
-# -march=native. lcerl_tolerate_avx512_headers(target) silences exactly that, for the targets whose code inlines
-# Eigen's kernels, and only with GCC < 13.
-function(lcerl_tolerate_avx512_headers target)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
-  endif()
-endfunction()
-
 # LCERL_SANITIZE=address,undefined or thread: every target built with those sanitizers (deploy/sanitize.sh).
 set(LCERL_SANITIZE "" CACHE STRING "Sanitizers for -fsanitize= (empty: none)")
 if(LCERL_SANITIZE)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <utility>
 
 #include "common/nn/actor_file.h"
@@ -58,6 +59,14 @@ Status LcerlDriver::Run() {
   return Finish();
 }
 
+Status LcerlDriver::RequireFinite(double value, const std::string& what) const {
+  if (std::isfinite(value)) return Status::OK();
+  return Status::Diverged("LCERL " + config_.task().name() + " seed " + std::to_string(config_.seed()) +
+                          ", generation " + std::to_string(generation_) + ", counted step " +
+                          std::to_string(ports_->Counts().counted_steps) + ": " + what + " is " +
+                          std::to_string(value) + "; the run stops before it reaches the archive and the clustering");
+}
+
 std::vector<DriverActor> LcerlDriver::EliteActors(const std::vector<int64_t>& ids,
                                                   const std::vector<DriverChild>& children) const {
   std::vector<DriverActor> elites;
@@ -85,6 +94,7 @@ Status LcerlDriver::Generation() {
   if (Status s = ports_->RlActor(&parent); !s.ok()) return s;
   double f_before = 0;
   if (Status s = ports_->Fitness(g, parent.params, &f_before); !s.ok()) return s;
+  if (Status s = RequireFinite(f_before, "the RL actor's fitness f_before"); !s.ok()) return s;
 
   // Step 2: the new population; even i proximal (DOPM or the ablation), odd i SGD (lines 11-18).
   std::vector<DriverChild> children(n);
@@ -93,6 +103,9 @@ Status LcerlDriver::Generation() {
     children[i].record.op = i % 2 == 1 ? "sgd" : lcerl_.mutation() == config::DOPM ? "dopm" : "proximal";
   }
   if (Status s = ports_->MakeChildren(g, parent.params, f_before, &children); !s.ok()) return s;
+  for (const DriverChild& c : children)
+    if (Status s = RequireFinite(c.record.fitness, "the fitness of child " + std::to_string(c.record.id)); !s.ok())
+      return s;
 
   // Steps 3-4: archive insertion, clustering selection E_K, then E = E_K + the top of the population.
   std::vector<float> cluster_states;

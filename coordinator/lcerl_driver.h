@@ -139,6 +139,9 @@ class LcerlDriver {
  private:
   Status Generation();
   Status Finish();
+  // Diverged (naming what, the generation and j) unless value is finite: a NaN fitness would break the archive's
+  // order and the clustering selection.
+  Status RequireFinite(double value, const std::string& what) const;
   // E's actors, from the population or the archive.
   std::vector<DriverActor> EliteActors(const std::vector<int64_t>& ids, const std::vector<DriverChild>& children) const;
 

@@ -96,6 +96,10 @@ Status ServicePorts::Command(std::string_view kind, const std::vector<uint64_t>&
   if (Status s = link_->TakeReport(id, report); !s.ok()) return s;
   counts_.set_counted_steps(static_cast<int64_t>(report->counted_steps()));
   counts_.set_rl_actor_version(report->actor_version());
+  // CHECKPOINT and RESTORE errors are their callers' to handle (a checkpoint not taken, an older one tried).
+  const bool handled_by_caller = kind == dds::learner_command::kCheckpoint || kind == dds::learner_command::kRestore;
+  if (!report->error().empty() && !handled_by_caller)
+    return Status::Internal("the learner failed " + std::string(kind) + ": " + report->error());
   return Status::OK();
 }
 

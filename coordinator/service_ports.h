@@ -28,6 +28,7 @@
 #include "coordinator/curve_rows.h"
 #include "coordinator/elite_ledger.h"
 #include "coordinator/lcerl_driver.h"
+#include "coordinator/step_accounting.h"
 
 namespace lcerl::coordinator {
 
@@ -118,7 +119,9 @@ class ServicePorts : public LcerlPorts, public CurveRows::Ports {
   // RESUME; work already out finishes. Called before each of them; returns at once when not paused.
   Status WaitWhilePaused();
   // Every training env step: EVERY_STEP counts them all in j; PAPER_LITERAL leaves the fitness steps out of it.
-  int64_t TotalEnvSteps() const { return every_step_ ? counted() : counted() + counts_.fitness_steps(); }
+  int64_t TotalEnvSteps() const {
+    return coordinator::TotalEnvSteps(config_.budget().counting(), counted(), counts_.fitness_steps());
+  }
   // EVERY_STEP: the learner advances j by each fitness evaluation's steps, in the reference runner's order, and
   // measures the curve at every multiple passed. PAPER_LITERAL: nothing.
   Status CountFitnessSteps(const std::vector<uint64_t>& steps_per_evaluation);

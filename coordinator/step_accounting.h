@@ -44,4 +44,10 @@ class StepAccounting {
   int64_t total_env_steps_ = 0;
 };
 
+// The total env steps from j and the fitness steps taken, in `mode`: what the service's coordinator knows, since
+// the learner counts j and the workers report their fitness steps. The same rule as StepAccounting::Record's.
+inline int64_t TotalEnvSteps(config::StepCounting mode, int64_t counted_steps, int64_t fitness_steps) {
+  return StepAccounting(mode).Counts(EpisodeKind::kFitness) ? counted_steps : counted_steps + fitness_steps;
+}
+
 }  // namespace lcerl::coordinator

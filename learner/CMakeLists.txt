@@ -4,7 +4,6 @@ lcerl_library(lcerl_learner
   replay_buffer.cc two_lane_executor.cc td3_losses.cc td3.cc embedded_trainer.cc trainer_config.cc
   personal_buffer.cc state_sampling.cc sgd_mutation.cc rl_trainer.cc side_thread.cc cpu_affinity.cc ${LCERL_LEARNER_PROTO})
 target_link_libraries(lcerl_learner PUBLIC lcerl_episode lcerl_nn lcerl_env lcerl_config lcerl_io lcerl_rng lcerl_util Threads::Threads)
-lcerl_tolerate_avx512_headers(lcerl_learner)
 
 # The role process (docs/service.md).
 # elite_inbox.cc: the exactly-once intake of elite transitions; learner_run.cc: what each coordinator command does

@@ -207,11 +207,17 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     if (counted == kill_at) std::raise(SIGKILL);
     if (counted % options.eval_interval == 0 || counted == options.total_steps) evaluate(counted);
     maybe_report_progress();
-    return counted < options.total_steps && write_error.ok();  // the budget may end an episode early
+    // The budget may end an episode early; so may a write error or a divergence.
+    return counted < options.total_steps && write_error.ok() && trainer.health().ok();
   };
   while (counted < options.total_steps) {
     const episode::EpisodeResult episode = episode::RunEpisode(train_env, trainer.rl_reset_rng(), act, on_step);
     if (!write_error.ok()) return write_error;
+    if (!trainer.health().ok()) {
+      (void)curve->Close();  // the rows so far are the run's record up to the divergence
+      return trainer.health().WithContext(std::string(algorithm) + " " + spec.name + " seed " +
+                                          std::to_string(options.seed) + ", step " + std::to_string(counted));
+    }
     if (episode.stopped) break;
     last_episode_return = episode.episode_return;
     ++episodes;

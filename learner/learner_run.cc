@@ -147,14 +147,14 @@ bool LearnerRun::OnStep(const float* obs, const float* action, float reward, con
   }
   if (!async_) {
     trainer_->Train(obs, action, reward, next_obs, terminated, rl, counted_);
-    return counted_ < budget_;
+    return counted_ < budget_ && trainer_->health().ok();  // a divergence ends the episode; the service reports it
   }
   trainer_->Store(obs, action, reward, next_obs, terminated, rl);
   if (counted_ >= trainer_->start_steps()) {
     update_credit_ += update_to_data_;
     for (; update_credit_ >= 1; update_credit_ -= 1) trainer_->Update();
   }
-  return counted_ < budget_;
+  return counted_ < budget_ && trainer_->health().ok();
 }
 
 void LearnerRun::RlEpisode(msg::LearnerReport* report) {
@@ -174,7 +174,7 @@ bool LearnerRun::ApplyElites(const std::vector<uint64_t>& tasks, const EliteSour
                              msg::LearnerReport* report) {
   EliteInbox::Step step;
   for (uint64_t task : tasks) {
-    if (counted_ >= budget_) break;
+    if (counted_ >= budget_ || !trainer_->health().ok()) break;
     int64_t applied = 0;
     for (bool more = true; more; ++applied) {
       const Fetch fetched = source(task, applied, &step);
@@ -207,7 +207,7 @@ void LearnerRun::Finish(msg::LearnerReport* report) {
 void LearnerRun::RunAsync(msg::LearnerReport* report,
                           const std::function<void(msg::LearnerReport*)>& between_steps,
                           const std::function<void(msg::LearnerReport*)>& after_episode) {
-  while (counted_ < budget_ && !hooks_.stopping()) {
+  while (counted_ < budget_ && !hooks_.stopping() && trainer_->health().ok()) {
     episode::RunEpisode(
         *rl_env_, trainer_->rl_reset_rng(),
         [this](const float* obs, float* action) { trainer_->RlAction(counted_, obs, action); },
@@ -216,7 +216,7 @@ void LearnerRun::RunAsync(msg::LearnerReport* report,
           MaybeEvaluate(report);
           between_steps(report);
           if ((counted_ & 255) == 0) hooks_.heartbeat();
-          return counted_ < budget_ && !hooks_.stopping();
+          return counted_ < budget_ && !hooks_.stopping() && trainer_->health().ok();
         });
     after_episode(report);
   }

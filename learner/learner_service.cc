@@ -329,7 +329,14 @@ void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
       run_->Finish(&report);
       PublishStatus(/*now=*/true);  // the state at the budget reaches monitors and the metrics
     }
-    PublishActor();  // a checkpoint changes nothing: the actor's version stays
+    if (const Status& health = run_->trainer().health(); !health.ok()) {
+      // Non-finite weights would be dropped by every reader as malformed: say why instead, and stop here.
+      const Status diverged = health.WithContext("learner, j = " + std::to_string(run_->counted()));
+      spdlog::error("{}", diverged.ToString());
+      report.error(diverged.ToString());
+    } else {
+      PublishActor();  // a checkpoint changes nothing: the actor's version stays
+    }
   }
   run_->TakeSideEvals(&report);
   FillCounters(&report);
@@ -393,7 +400,7 @@ void LearnerService::Impl::PublishStatus(bool now) {
   s.run_id(role_.run_id());
   s.process_id(role_.process_id());
   s.updates(static_cast<uint64_t>(updates));
-  s.env_steps(static_cast<uint64_t>(run_->counted()));
+  s.env_steps(static_cast<uint64_t>(trainer.stored_transitions()));
   s.buffer_size(static_cast<uint64_t>(trainer.replay().size()));
   s.actor_version(run_->published_version());
   s.updates_per_second(dt > 0 ? (updates - rate_updates_) / dt : 0);

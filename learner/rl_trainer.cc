@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "learner/learner_state.pb.h"
 #include "learner/trainer_config.h"
@@ -71,15 +72,25 @@ void RlTrainer::Train(const float* obs, const float* action, float reward, const
 void RlTrainer::Store(const float* obs, const float* action, float reward, const float* next_obs, bool terminated,
                       bool rl_step) {
   replay_->Add(obs, action, reward, next_obs, terminated);
+  ++stored_transitions_;
   if (rl_step) personal_->Add(obs);
 }
 
 void RlTrainer::Update() {
+  if (!health_.ok()) return;
   const auto start = std::chrono::steady_clock::now();
   const Td3UpdateStats stats = td3_->Update(*replay_);
   update_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   last_critic_loss_ = stats.critic_loss;
   if (stats.actor_updated) last_mean_q_ = -stats.actor_loss;
+  // A NaN or infinity in the networks or the data shows in the losses of the same update.
+  const bool finite = std::isfinite(stats.critic_loss) && (!stats.actor_updated || std::isfinite(stats.actor_loss));
+  if (!finite) {
+    health_ = Status::Diverged("TD3 update " + std::to_string(td3_->updates()) + ": critic loss " +
+                               std::to_string(stats.critic_loss) +
+                               (stats.actor_updated ? ", actor loss " + std::to_string(stats.actor_loss) : "") +
+                               " (replay buffer " + std::to_string(replay_->size()) + " transitions)");
+  }
 }
 
 void RlTrainer::SaveTo(TrainerState* state, std::vector<io::CheckpointBlob>* blobs) const {
@@ -92,6 +103,7 @@ void RlTrainer::SaveTo(TrainerState* state, std::vector<io::CheckpointBlob>* blo
   state->set_last_critic_loss(last_critic_loss_);
   state->set_last_mean_q(last_mean_q_);
   state->set_update_seconds(update_seconds_);
+  state->set_stored_transitions(stored_transitions_);
 }
 
 Status RlTrainer::RestoreFrom(const TrainerState& state, const io::CheckpointContents& contents) {
@@ -106,6 +118,7 @@ Status RlTrainer::RestoreFrom(const TrainerState& state, const io::CheckpointCon
   last_critic_loss_ = state.last_critic_loss();
   last_mean_q_ = state.last_mean_q();
   update_seconds_ = state.update_seconds();
+  stored_transitions_ = state.stored_transitions();
   return Status::OK();
 }
 

@@ -51,6 +51,12 @@ class RlTrainer {
   double last_critic_loss() const { return last_critic_loss_; }
   double last_mean_q() const { return last_mean_q_; }
   double update_seconds() const { return update_seconds_; }
+  // OK while every update's losses were finite; else Diverged naming the first non-finite loss, its update and
+  // the replay buffer's size then. Once diverged, Update does nothing more: callers stop the run at their next
+  // check (each step or episode end) instead of training on NaNs.
+  const Status& health() const { return health_; }
+  // Transitions stored in D so far (RL, elite and baseline steps; never fitness steps, which EVERY_STEP counts in j).
+  int64_t stored_transitions() const { return stored_transitions_; }
 
   // Checkpoints: TD3, D (its arrays as blobs pointing into it), P, the RL actor's streams and the figures above.
   // RestoreFrom takes a state saved by a trainer of the same config; InvalidArgument or Corruption otherwise.
@@ -73,6 +79,8 @@ class RlTrainer {
   double exploration_std_ = 0;
   Rng rl_reset_rng_{0}, random_action_rng_{0}, exploration_rng_{0};
   double last_critic_loss_ = 0, last_mean_q_ = 0, update_seconds_ = 0;
+  int64_t stored_transitions_ = 0;
+  Status health_;
 };
 
 // SGD mutation's options from lcerl.sgd_steps / sgd_batch / sgd_lr.

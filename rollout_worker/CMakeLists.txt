@@ -2,7 +2,6 @@
 # DOPM and the plain proximal mutation. Plain data in and out: called by the reference runner and the DDS service.
 lcerl_library(lcerl_rollout_worker dopm.cc generation_tasks.cc)
 target_link_libraries(lcerl_rollout_worker PUBLIC lcerl_episode lcerl_nn lcerl_env lcerl_config lcerl_rng lcerl_util)
-lcerl_tolerate_avx512_headers(lcerl_rollout_worker)
 
 # The role process (docs/service.md).
 lcerl_library(lcerl_worker_service worker_service.cc)

@@ -5,6 +5,7 @@
 #include <google/protobuf/text_format.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -132,6 +133,54 @@ void FillDefaultsOf(Message* msg) {
   }
 }
 
+// A number as the shortest text that reads back as the same value: 1.0000001 stays 1.0000001, not "1".
+template <typename T>
+std::string Text(T value) {
+  char buffer[64];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return error == std::errc() ? std::string(buffer, end) : "?";
+}
+
+// The first floating-point field of msg (set or defaulted, nested messages included) that is NaN or infinite, as
+// "a.b: got inf"; empty if none. No run can use such a value: an infinite learning rate or reward weight only
+// makes the training diverge later, far from its cause.
+std::string FirstNonFiniteField(const Message& msg, const std::string& prefix) {
+  const Reflection* r = msg.GetReflection();
+  const auto* d = msg.GetDescriptor();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* f = d->field(i);
+    const std::string path = prefix + f->name();
+    if (f->is_repeated()) {
+      for (int k = 0; k < r->FieldSize(msg, f); ++k) {
+        double v = 0;
+        if (f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE) v = r->GetRepeatedDouble(msg, f, k);
+        else if (f->cpp_type() == FieldDescriptor::CPPTYPE_FLOAT) v = r->GetRepeatedFloat(msg, f, k);
+        else if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
+          const std::string inner =
+              FirstNonFiniteField(r->GetRepeatedMessage(msg, f, k), path + "[" + std::to_string(k) + "].");
+          if (!inner.empty()) return inner;
+        }
+        if (!std::isfinite(v)) return path + "[" + std::to_string(k) + "]: got " + Text(v);
+      }
+      continue;
+    }
+    double v = 0;
+    switch (f->cpp_type()) {
+      case FieldDescriptor::CPPTYPE_MESSAGE: {
+        if (!r->HasField(msg, f)) continue;  // defaults only: those are finite
+        const std::string inner = FirstNonFiniteField(r->GetMessage(msg, f), path + ".");
+        if (!inner.empty()) return inner;
+        continue;
+      }
+      case FieldDescriptor::CPPTYPE_DOUBLE: v = r->GetDouble(msg, f); break;
+      case FieldDescriptor::CPPTYPE_FLOAT: v = r->GetFloat(msg, f); break;
+      default: continue;
+    }
+    if (!std::isfinite(v)) return path + ": got " + Text(v);
+  }
+  return "";
+}
+
 // Collects the first violated rule as "<source>: <field>: <what>".
 class Checker {
  public:
@@ -141,15 +190,12 @@ class Checker {
   }
   template <typename T>
   void Positive(T value, const std::string& field) {
-    std::ostringstream got;
-    got << value;
-    Require(value > 0, field, "must be > 0, got " + got.str());
+    Require(value > 0, field, "must be > 0, got " + Text(value));
   }
   template <typename T>
   void InRange(T value, T low, T high, const std::string& field) {
-    std::ostringstream msg;
-    msg << "must be in [" << low << ", " << high << "], got " << value;
-    Require(value >= low && value <= high && !std::isnan(static_cast<double>(value)), field, msg.str());
+    Require(value >= low && value <= high && !std::isnan(static_cast<double>(value)), field,
+            "must be in [" + Text(low) + ", " + Text(high) + "], got " + Text(value));
   }
   Status status() const { return first_.empty() ? Status::OK() : Status::InvalidArgument(first_); }
 
@@ -212,6 +258,10 @@ Status ApplyOverride(const std::string& assignment, RunConfig* config) {
 
 Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   Checker check(source);
+  if (const std::string field = FirstNonFiniteField(c, ""); !field.empty()) {
+    const size_t colon = field.find(':');
+    check.Require(false, field.substr(0, colon), "must be a finite number" + field.substr(colon));
+  }
   const std::string& task = c.task().name();
   std::string known;
   for (const std::string& name : env::RegisteredTaskNames()) known += (known.empty() ? "" : ", ") + name;
@@ -229,14 +279,16 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   }
 
   const Td3Config& t = c.td3();
-  check.Positive(t.hidden_width(), "td3.hidden_width");
-  check.Positive(t.hidden_layers(), "td3.hidden_layers");
+  // Upper limits well past any network this CPU learner can train, so that a typo fails here and not as an
+  // allocation failure later.
+  check.InRange(t.hidden_width(), 1, kMaxHiddenWidth, "td3.hidden_width");
+  check.InRange(t.hidden_layers(), 1, kMaxHiddenLayers, "td3.hidden_layers");
+  check.InRange(t.batch_size(), 1, kMaxBatchSize, "td3.batch_size");
   check.Positive(t.actor_lr(), "td3.actor_lr");
   check.Positive(t.critic_lr(), "td3.critic_lr");
   check.InRange(t.gamma(), 0.0, 1.0, "td3.gamma");
   check.InRange(t.tau(), 0.0, 1.0, "td3.tau");
   check.Require(t.tau() > 0, "td3.tau", "must be > 0");
-  check.Positive(t.batch_size(), "td3.batch_size");
   check.Require(t.policy_noise() >= 0, "td3.policy_noise", "must be >= 0");
   check.Require(t.noise_clip() >= 0, "td3.noise_clip", "must be >= 0");
   check.Positive(t.policy_delay(), "td3.policy_delay");
@@ -253,7 +305,7 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   if (l.early_stop_fraction() > 0)
     check.Require(l.early_stop_fraction() > (l.late_start() ? l.delta() : 0.0), "lcerl.early_stop_fraction",
                   "must be after the late-start gate (lcerl.delta)");
-  check.Positive(l.population_size(), "lcerl.population_size");
+  check.InRange(l.population_size(), 1, kMaxPopulation, "lcerl.population_size");
   check.Positive(l.clusters(), "lcerl.clusters");
   check.Require(l.clusters() <= l.population_size(), "lcerl.clusters",
                 "K must be <= lcerl.population_size N (" + std::to_string(l.population_size()) + "), got " +
@@ -274,16 +326,17 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   check.Require(l.sgd_steps() >= 0, "lcerl.sgd_steps", "must be >= 0");
   check.Positive(l.sgd_lr(), "lcerl.sgd_lr");
   check.Positive(l.sgd_batch(), "lcerl.sgd_batch");
-  check.Positive(l.fitness_episodes(), "lcerl.fitness_episodes");
-  check.Positive(l.final_eval_episodes(), "lcerl.final_eval_episodes");
+  check.InRange(l.fitness_episodes(), 1, kMaxEpisodesPerEvaluation, "lcerl.fitness_episodes");
+  check.InRange(l.final_eval_episodes(), 1, kMaxEpisodesPerEvaluation, "lcerl.final_eval_episodes");
   check.Require(std::isfinite(l.elite_exploration_noise()) && l.elite_exploration_noise() >= 0,
                 "lcerl.elite_exploration_noise", "must be >= 0 (0 = noise-free elites)");
   if (l.archive_reevaluation())
     check.Require(l.clustering(), "lcerl.archive_reevaluation", "needs lcerl.clustering (without it there is no archive)");
 
-  check.Positive(c.budget().counted_steps(), "budget.counted_steps");
+  // delta * budget and the step counters stay far from int64's end.
+  check.InRange(c.budget().counted_steps(), int64_t{1}, kMaxBudgetSteps, "budget.counted_steps");
   check.Positive(c.eval().interval_steps(), "eval.interval_steps");
-  check.Positive(c.eval().episodes(), "eval.episodes");
+  check.InRange(c.eval().episodes(), 1, kMaxEpisodesPerEvaluation, "eval.episodes");
 
   check.Positive(c.service().workers(), "service.workers");
   check.Positive(c.service().tasks_per_worker(), "service.tasks_per_worker");

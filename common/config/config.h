@@ -4,6 +4,7 @@
 // Thread-compatible: no shared state.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,17 @@ Status ParseRunConfigText(const std::string& text, const std::string& source, Ru
 // Applies "a.b.c=VALUE" to the config (scalars and enums; enum values by name, bools true|false).
 Status ApplyOverride(const std::string& assignment, RunConfig* config);
 
-// Semantic checks (ranges, K <= N, known task, ...). source is the file name used in the message.
+// Upper limits of the semantic checks: far past any run this learner can do, so that a typo (an extra digit) is an
+// invalid config and not an allocation failure or an overflow hours later.
+inline constexpr int kMaxHiddenWidth = 16384;
+inline constexpr int kMaxHiddenLayers = 64;
+inline constexpr int kMaxBatchSize = 1 << 20;
+inline constexpr int kMaxPopulation = 100000;
+inline constexpr int kMaxEpisodesPerEvaluation = 1000000;
+inline constexpr int64_t kMaxBudgetSteps = int64_t{1} << 50;
+
+// Semantic checks (every floating-point field finite; ranges, K <= N, known task, ...). source is the file name
+// used in the message.
 Status ValidateRunConfig(const RunConfig& config, const std::string& source);
 
 // Reads path (empty: all defaults), applies overrides in order, validates. The full pipeline of --config/--set.

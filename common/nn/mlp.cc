@@ -1,3 +1,6 @@
+// First, before Eigen: see the header (GCC 12 warnings from its own AVX-512 header).
+#include "common/nn/x86_intrinsics.h"
+
 #include "common/nn/mlp.h"
 
 #include <Eigen/Core>

@@ -13,6 +13,7 @@ std::string Status::ToString() const {
     case Code::kUnavailable: name = "Unavailable"; break;
     case Code::kInternal: name = "Internal"; break;
     case Code::kCancelled: name = "Cancelled"; break;
+    case Code::kDiverged: name = "Diverged"; break;
   }
   return std::string(name) + ": " + message_;
 }

@@ -12,8 +12,10 @@ namespace lcerl {
 
 class [[nodiscard]] Status {
  public:
+  // kCancelled: stopped on request (a signal), state saved to continue. kDiverged: training went non-finite (the
+  // message says what and when); the run stopped rather than go on with NaNs.
   enum class Code { kOk = 0, kInvalidArgument, kNotFound, kCorruption, kIOError, kUnavailable, kInternal,
-                    kCancelled };  // kCancelled: stopped on request (a signal), state saved to continue
+                    kCancelled, kDiverged };
 
   Status() = default;
   static Status OK() { return Status(); }
@@ -24,6 +26,7 @@ class [[nodiscard]] Status {
   static Status Unavailable(std::string msg) { return Status(Code::kUnavailable, std::move(msg)); }
   static Status Internal(std::string msg) { return Status(Code::kInternal, std::move(msg)); }
   static Status Cancelled(std::string msg) { return Status(Code::kCancelled, std::move(msg)); }
+  static Status Diverged(std::string msg) { return Status(Code::kDiverged, std::move(msg)); }
 
   bool ok() const { return code_ == Code::kOk; }
   Code code() const { return code_; }

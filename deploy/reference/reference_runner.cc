@@ -102,6 +102,8 @@ class ReferenceRun : public coordinator::LcerlPorts {
   void WriteCurveRow(int64_t counted_label);
   void MaybeProgress(const char* phase);
   // One stored, counted (RL or elite) step; returns whether the budget allows another.
+  // OK, or the trainer's divergence with the run and j.
+  Status TrainingHealth() const;
   bool OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind);
   double FitnessOf(const std::vector<float>& params, uint64_t generation);
   learner::EvalResult Evaluate(const float* actor_params, int episodes);
@@ -316,7 +318,12 @@ bool ReferenceRun::OnTrainingStep(const rollout_worker::StepRecord& step, Episod
   MaybeEvaluate();
   MaybeProgress(kind == EpisodeKind::kRl ? (steps_.counted_steps() < trainer_->start_steps() ? "warm-up" : "rl")
                                          : "elites");
-  return steps_.counted_steps() < budget_;
+  return steps_.counted_steps() < budget_ && trainer_->health().ok();
+}
+
+Status ReferenceRun::TrainingHealth() const {
+  return trainer_->health().WithContext("LCERL " + spec_.name + " seed " + std::to_string(config_.seed()) +
+                                        ", counted step " + std::to_string(steps_.counted_steps()));
 }
 
 Status ReferenceRun::BetweenEpisodes(const coordinator::LcerlDriver&) {
@@ -346,7 +353,7 @@ Status ReferenceRun::RlPhase() {
   rollout_worker::RunEpisode(*rl_env_, trainer_->rl_reset_rng(), act, [this](const rollout_worker::StepRecord& step) {
     return OnTrainingStep(step, EpisodeKind::kRl);
   });
-  return Status::OK();
+  return TrainingHealth();
 }
 
 Status ReferenceRun::RlActor(DriverActor* actor) {
@@ -421,6 +428,7 @@ Status ReferenceRun::RunElites(uint64_t generation, const std::vector<DriverActo
         *rollout_env_, policy.reset_rng(), [&policy](const float* obs, float* action) { policy(obs, action); },
         [this](const rollout_worker::StepRecord& step) { return OnTrainingStep(step, EpisodeKind::kElite); });
     episodes->push_back({episode.episode_return, episode.steps, !episode.stopped});
+    if (Status s = TrainingHealth(); !s.ok()) return s;
   }
   return Status::OK();
 }

@@ -77,6 +77,19 @@ TEST(LauncherTest, FailingChildIsNamedAndTheExitIsNonZero) {
   EXPECT_EQ(train.Wait(), 1);
 }
 
+// A service run whose training diverges fails with the learner's message (what went non-finite, at which j)
+// instead of waiting forever for weights that every reader drops as malformed.
+TEST(LauncherTest, DivergedServiceRunFailsWithTheLearnersMessage) {
+  Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--set",
+                    "task.forward_reward_weight=1e30", "--out", TempDir("diverged"), "--domain", "171", "--workers",
+                    "1"},
+                   /*merge_stderr=*/true);
+  const std::string line = WaitForLine(train, "Diverged", 120s);
+  EXPECT_NE(line.find("critic loss"), std::string::npos) << line;
+  EXPECT_NE(line.find("j = 1000"), std::string::npos) << line;
+  EXPECT_EQ(train.Wait(), 1);
+}
+
 TEST(LauncherTest, SigintStopsEveryChild) {
   const std::string out = TempDir("sigint");
   Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--set",

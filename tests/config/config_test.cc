@@ -128,6 +128,31 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   EXPECT_NE(missing.status().message().find("/nonexistent/run.pbtxt"), std::string::npos);
 }
 
+// No run can use a NaN or infinite number: every floating-point field, nested ones too, is refused by name, so
+// the divergence it would cause later never starts.
+TEST(ConfigTest, NonFiniteNumbersAreRefusedNamingTheField) {
+  ExpectError(LoadRunConfig("", {"td3.actor_lr=inf"}), {"td3.actor_lr", "finite", "inf"});
+  ExpectError(LoadRunConfig("", {"task.healthy_reward=nan"}), {"task.healthy_reward", "finite", "nan"});
+  ExpectError(LoadRunConfig("", {"task.forward_reward_weight=-inf"}), {"task.forward_reward_weight", "-inf"});
+  ExpectError(LoadRunConfig("", {"task.reset_noise_scale=inf"}), {"task.reset_noise_scale", "finite"});
+  ExpectError(LoadRunConfig("", {"lcerl.mutation_sigma=inf"}), {"lcerl.mutation_sigma", "finite"});
+  ExpectError(LoadRunConfig("", {"lcerl.sgd_lr=nan"}), {"lcerl.sgd_lr", "finite"});
+  ExpectError(LoadRunConfig("", {"task.name=MEMG-v0", "task.memg.reset_soc_high=nan"}),
+              {"task.memg.reset_soc_high", "finite"});
+  EXPECT_TRUE(LoadRunConfig("", {"td3.actor_lr=1e-3", "task.healthy_reward=2.5"}).ok());
+}
+
+// Sizes past any run this learner can do are typos: refused with the limit, not an allocation failure later.
+TEST(ConfigTest, SizesPastTheLimitsAreRefusedWithTheLimit) {
+  ExpectError(LoadRunConfig("", {"td3.hidden_width=2000000000"}), {"td3.hidden_width", "16384", "2000000000"});
+  ExpectError(LoadRunConfig("", {"td3.hidden_layers=100000"}), {"td3.hidden_layers", "[1, 64]"});
+  ExpectError(LoadRunConfig("", {"eval.episodes=2147483647"}), {"eval.episodes", "1000000"});
+  ExpectError(LoadRunConfig("", {"budget.counted_steps=9223372036854775807"}), {"budget.counted_steps"});
+  ExpectError(LoadRunConfig("", {"td3.batch_size=0"}), {"td3.batch_size"});
+  // A value just outside a range is shown as given, not rounded into it.
+  ExpectError(LoadRunConfig("", {"lcerl.delta=1.0000001"}), {"lcerl.delta", "got 1.0000001"});
+}
+
 TEST(ConfigTest, RunIdIsSharedByProcessesOfOneRunAndDiffersBetweenRuns) {
   auto a = LoadRunConfig("", {"service.workers=4", "dds.domain=7"});
   auto b = LoadRunConfig("", {"service.workers=1"});

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -90,12 +91,13 @@ class FakePorts : public LcerlPorts {
     for (DriverChild& c : *children) {
       // Fitness grows with the id: the newest child is the best.
       c.params.assign(parent.size(), static_cast<float>(c.record.id));
-      c.record.fitness = static_cast<double>(c.record.id);
+      c.record.fitness = c.record.id == nan_fitness_child ? std::nan("") : static_cast<double>(c.record.id);
       Count(10, /*counted=*/false);
     }
     children_seen.push_back(*children);
     return Status::OK();
   }
+  int64_t nan_fitness_child = -1;  // the child whose fitness comes back NaN (a diverged actor), if any
   Status ClusterStates(uint64_t, std::vector<float>* states) override {
     calls.push_back("cluster_states");
     states->clear();
@@ -291,6 +293,22 @@ TEST(LcerlDriver, PortErrorEndsTheRunWithItAndWritesNoOutput) {
   EXPECT_NE(s.message().find("worker pool gone"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir + "/output.json"));
   EXPECT_EQ(ports.calls.back(), "elites");
+}
+
+// A NaN fitness must never reach the archive or the clustering (it crashed SelectByClustering once): the run stops
+// as diverged, naming the child, the generation and j.
+TEST(LcerlDriver, ANonFiniteFitnessStopsTheRunAsDivergedBeforeSelection) {
+  const config::RunConfig config = Config();
+  FakePorts ports(config);
+  ports.nan_fitness_child = 3;
+  const std::string dir = TempDir("diverged");
+  LcerlDriver driver(config, dir, &ports);
+  const Status s = driver.Run();
+  EXPECT_EQ(s.code(), Status::Code::kDiverged) << s.ToString();
+  EXPECT_NE(s.message().find("child 3 is nan"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("generation 0"), std::string::npos) << s.message();
+  EXPECT_EQ(ports.calls.back(), "children");  // no cluster states asked, no elites run
+  EXPECT_FALSE(std::filesystem::exists(dir + "/output.json"));
 }
 
 TEST(LcerlDriver, StateRoundTripsAndAWrongSizedActorIsCorruption) {

@@ -5,7 +5,6 @@ lcerl_add_test(learner_test
     sgd_mutation_test.cc side_thread_test.cc learner_run_test.cc
   LIBS lcerl_learner_service
   TIMEOUT 180)
-lcerl_tolerate_avx512_headers(learner_test)
 # learner_run_test steps real Hopper episodes.
 target_compile_definitions(learner_test PRIVATE LCERL_TEST_MODEL_DIR="${CMAKE_BINARY_DIR}/share/lcerl/models")
 add_dependencies(learner_test lcerl_env_models)

@@ -81,6 +81,7 @@ TEST(LearnerRun, ElitesAreAppliedInOrderStepByStepAndCutAtTheBudget) {
   ASSERT_TRUE(run->ApplyElites({5, 3, 9}, ScriptedElites({{5, 4}, {3, 20}, {9, 6}}, obs, act, &asked), &report));
   EXPECT_EQ(report.elite_steps(), (std::vector<uint64_t>{4, 8}));
   EXPECT_EQ(run->counted(), 12);
+  EXPECT_EQ(run->trainer().stored_transitions(), 12);  // every elite step is stored
   std::vector<std::pair<uint64_t, int64_t>> expected;
   for (int64_t k = 0; k <= 4; ++k) expected.push_back({5, k});  // k = 4: "ended" closes task 5
   for (int64_t k = 0; k < 8; ++k) expected.push_back({3, k});
@@ -112,6 +113,7 @@ TEST(LearnerRun, FitnessStepsAdvanceJAndMeasureEachMultiplePassedAtTheCurrentJ) 
   run->MaybeEvaluate(&report);
   run->CountFitness({250, 30, 400}, &report);
   EXPECT_EQ(run->counted(), 680);
+  EXPECT_EQ(run->trainer().stored_transitions(), 0);  // fitness steps advance j, but nothing enters D
   // Labels are the multiples; the j at the measurement is the evaluation's end that passed them.
   EXPECT_EQ(Labels(report), (std::vector<uint64_t>{0, 100, 200, 300, 400, 500, 600}));
   EXPECT_EQ(report.eval_counted_steps(), (std::vector<uint64_t>{0, 250, 250, 680, 680, 680, 680}));
@@ -158,6 +160,7 @@ TEST(LearnerRun, RestoredFromACheckpointContinuesBitForBit) {
   }
   EXPECT_EQ(resumed->counted(), uninterrupted->counted());
   EXPECT_EQ(resumed->trainer().td3().actor(), uninterrupted->trainer().td3().actor());
+  EXPECT_EQ(resumed->trainer().stored_transitions(), uninterrupted->trainer().stored_transitions());
   EXPECT_EQ(d.eval_steps(), c.eval_steps());
   EXPECT_EQ(d.eval_return_mean(), c.eval_return_mean());
 }

@@ -174,6 +174,30 @@ TEST(ReferenceRunner, Td3BaselineIsLcerlUntilTheEaStarts) {
   EXPECT_NE(without_wall_time(lcerl[4])[2], without_wall_time(td3[4])[2]);  // after the EA, not the same run
 }
 
+// A run whose training goes non-finite stops with Diverged saying what and when; it does not crash or go on with
+// NaNs. A reward weight of 1e30 makes the first TD3 update's critic loss overflow (j = 500, after the warm-up).
+TEST(ReferenceRunner, DivergedTrainingStopsSayingWhatAndWhen) {
+  for (const char* name : {"lcerl", "td3"}) {
+    SCOPED_TRACE(name);
+    std::vector<std::string> overrides = TinyOverrides();
+    overrides.push_back("task.forward_reward_weight=1e30");
+    auto config = config::LoadRunConfig(SourceDir() + "/deploy/configs/" + name + ".pbtxt", overrides);
+    ASSERT_TRUE(config.ok()) << config.status().ToString();
+    const std::string out = (std::filesystem::temp_directory_path() / ("lcerl_reference_test_diverged_" +
+                                                                       std::string(name))).string();
+    std::filesystem::remove_all(out);
+    const Status s = RunReference(*config, out);
+    EXPECT_EQ(s.code(), Status::Code::kDiverged) << s.ToString();
+    EXPECT_NE(s.message().find("critic loss"), std::string::npos) << s.message();
+    EXPECT_NE(s.message().find("TD3 update 1:"), std::string::npos) << s.message();
+    EXPECT_NE(s.message().find("step 500"), std::string::npos) << s.message();
+    EXPECT_FALSE(std::filesystem::exists(out + "/final_actor.pb"));
+    EXPECT_FALSE(std::filesystem::exists(out + "/output.json"));
+    const std::vector<std::string> curve = Lines(ReadFile(out + "/curve.csv"));
+    ASSERT_EQ(curve.size(), 2u);  // the header and the row at j = 0, before the divergence
+  }
+}
+
 // Per generation: paper-literal counted steps grow by exactly the elites' steps; every-step mode counts all.
 TEST(ReferenceRunner, GenerationRecordsAccountForSteps) {
   auto field = [](const std::string& g, const std::string& key) {
