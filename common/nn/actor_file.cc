@@ -1,6 +1,8 @@
 #include "common/nn/actor_file.h"
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -23,6 +25,11 @@ std::string SerializeActor(const MlpShape& shape, const float* params) {
 StatusOr<ActorSnapshot> ParseActor(const std::string& bytes, const std::string& source_name) {
   proto::ActorFile file;
   if (!file.ParseFromString(bytes)) return Status::Corruption(source_name + ": not a valid actor file");
+  // Every actor file has a layout version and layer sizes; a file with neither (empty, or cut before them) is not one.
+  if (file.layout_version() == 0 && file.layer_sizes().empty()) {
+    return Status::Corruption(source_name + ": truncated or not an actor file (" + std::to_string(bytes.size()) +
+                              " bytes, no layout version or layer sizes)");
+  }
   if (file.layout_version() != kFlatParamsLayoutVersion) {
     return Status::Corruption(source_name + ": parameter layout version " + std::to_string(file.layout_version()) +
                               ", expected " + std::to_string(kFlatParamsLayoutVersion));
@@ -40,6 +47,14 @@ StatusOr<ActorSnapshot> ParseActor(const std::string& bytes, const std::string& 
                               std::to_string(ParamCount(actor.shape)) + " (truncated?)");
   }
   actor.params.assign(file.params().begin(), file.params().end());
+  // An actor with a NaN or infinite parameter (a diverged run's) acts NaN or saturates: refuse it, naming one.
+  for (size_t i = 0; i < actor.params.size(); ++i) {
+    if (!std::isfinite(actor.params[i])) {
+      return Status::Corruption(source_name + ": parameter " + std::to_string(i) + " of " +
+                                std::to_string(actor.params.size()) + " is " + std::to_string(actor.params[i]) +
+                                " (a diverged actor?)");
+    }
+  }
   return actor;
 }
 
@@ -58,6 +73,8 @@ Status SaveActor(const std::string& path, const MlpShape& shape, const float* pa
 }
 
 StatusOr<ActorSnapshot> LoadActor(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return Status::IOError(path + ": a directory, not an actor file");
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::IOError(path + ": cannot open for reading");
   std::ostringstream bytes;

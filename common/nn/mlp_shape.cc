@@ -15,8 +15,8 @@ Status MlpShape::Validate() const {
   for (int width : sizes) {
     if (width <= 0) return Status::InvalidArgument("MLP layer width " + std::to_string(width) + " is not positive");
   }
-  if (output == OutputActivation::kTanhScaled && !(max_action > 0.0f)) {
-    return Status::InvalidArgument("MLP max_action must be positive");
+  if (output == OutputActivation::kTanhScaled && !(max_action > 0.0f && std::isfinite(max_action))) {
+    return Status::InvalidArgument("MLP max_action must be positive and finite, got " + std::to_string(max_action));
   }
   return Status::OK();
 }

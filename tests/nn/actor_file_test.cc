@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "common/nn/flat_params.h"
 #include "common/nn/init.h"
@@ -59,6 +61,38 @@ TEST(ActorFileTest, CorruptAndTruncatedFilesAreCorruption) {
 
   StatusOr<ActorSnapshot> missing = LoadActor(TempPath("does_not_exist.pb"));
   EXPECT_EQ(missing.status().code(), Status::Code::kIOError);
+}
+
+// What a user may hand `lcerl eval` by mistake: each is refused saying what it is, never evaluated.
+TEST(ActorFileTest, EmptyFilesDirectoriesAndNonFiniteActorsAreRefusedSayingWhat) {
+  const MlpShape shape = ActorShape(5, 2, 1.0f, {8});
+  std::vector<float> params(ParamCount(shape), 0.5f);
+  const std::string path = TempPath("odd.pb");
+  auto expect_refused = [&](const std::string& bytes, const std::string& what) {
+    WriteBytes(path, bytes);
+    StatusOr<ActorSnapshot> loaded = LoadActor(path);
+    ASSERT_FALSE(loaded.ok()) << what;
+    EXPECT_EQ(loaded.status().code(), Status::Code::kCorruption);
+    EXPECT_NE(loaded.status().message().find(what), std::string::npos) << loaded.status().message();
+  };
+  expect_refused("", "truncated or not an actor file");
+  expect_refused(std::string("\x18\x01", 2), "truncated or not an actor file");  // output_activation only
+  params[7] = std::nanf("");
+  expect_refused(SerializeActor(shape, params.data()), "parameter 7 of");
+  params[7] = -std::numeric_limits<float>::infinity();
+  expect_refused(SerializeActor(shape, params.data()), "is -inf");
+  params[7] = 0.5f;
+  MlpShape infinite = shape;
+  infinite.max_action = std::numeric_limits<float>::infinity();
+  expect_refused(SerializeActor(infinite, params.data()), "max_action must be positive and finite");
+  std::remove(path.c_str());
+
+  const std::string dir = TempPath("actor_dir");
+  std::filesystem::create_directories(dir);
+  StatusOr<ActorSnapshot> directory = LoadActor(dir);
+  EXPECT_EQ(directory.status().code(), Status::Code::kIOError);
+  EXPECT_NE(directory.status().message().find("a directory"), std::string::npos) << directory.status().message();
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
