@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -226,6 +227,10 @@ Status ParseRunConfigText(const std::string& text, const std::string& source, Ru
     std::istringstream lines(text);
     for (size_t i = 0; i <= line_no && std::getline(lines, line); ++i) {
     }
+    // Quoted printable and short: a binary file given as a config must not write its bytes to the terminal.
+    if (line.size() > 120) line = line.substr(0, 120) + "...";
+    for (char& ch : line)
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
     return Status::InvalidArgument(errors.first() + " (in: " + line + ")");
   }
   return Status::OK();
@@ -361,6 +366,9 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
 StatusOr<RunConfig> LoadRunConfig(const std::string& path, const std::vector<std::string>& overrides) {
   RunConfig config;
   if (!path.empty()) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+      return Status::InvalidArgument(path + ": a directory, not a config file (give the run's config.pbtxt)");
     std::ifstream in(path);
     if (!in) return Status::NotFound(path + ": cannot open config file");
     std::stringstream text;

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include <unistd.h>
 
@@ -28,6 +29,9 @@
 
 namespace lcerl {
 namespace {
+
+// An integer flag the user did not give (no value a user could mean).
+constexpr int64_t kFlagUnset = std::numeric_limits<int64_t>::min();
 
 using config::ConfigFlags;
 
@@ -79,7 +83,7 @@ int Train(int argc, char** argv) {
   ConfigFlags cf;
   CommonFlags common;
   std::string out_dir, mode, runner, resume, bin_dir;
-  int64_t workers = -1;
+  int64_t workers = kFlagUnset;  // any given value, negative too, goes to the config check
   bool overwrite = false;
   ArgParser p("lcerl train",
               "A whole run on this host. Runners: service (LCERL's default): a coordinator, a learner and N\n"
@@ -103,7 +107,7 @@ int Train(int argc, char** argv) {
   if (auto exit_code = ParseCommandLine(p, "lcerl train", argc, argv, 2)) return *exit_code;
   if (Status s = InitLogging("train", common.log_level); !s.ok()) return UsageError("lcerl train", s);
   std::vector<std::string> extra;
-  if (workers >= 0) extra.push_back("service.workers=" + std::to_string(workers));
+  if (workers != kFlagUnset) extra.push_back("service.workers=" + std::to_string(workers));
   if (mode == "lockstep" || mode == "async") extra.push_back(std::string("service.mode=") + (mode == "async" ? "ASYNC" : "LOCKSTEP"));
   else if (!mode.empty()) return UsageError("lcerl train", Status::InvalidArgument("--mode must be lockstep or async"));
   if (!runner.empty() && runner != "reference" && runner != "service")

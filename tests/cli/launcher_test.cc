@@ -90,6 +90,25 @@ TEST(LauncherTest, DivergedServiceRunFailsWithTheLearnersMessage) {
   EXPECT_EQ(train.Wait(), 1);
 }
 
+// Arguments a new user may get wrong are invalid usage (exit 2) naming the problem, before anything starts.
+TEST(LauncherTest, BadTrainArgumentsExit2NamingTheProblem) {
+  const std::string dir = TempDir("config_dir");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--workers", "-3"}, "service.workers"},
+      {{"--config", dir}, "a directory, not a config file"},
+      {{"--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--set", "td3.actor_lr=inf"}, "td3.actor_lr"},
+  };
+  for (const auto& [args, expected] : cases) {
+    std::vector<std::string> command = {BinPath("lcerl"), "train", "--out", TempDir("bad_args")};
+    command.insert(command.end(), args.begin(), args.end());
+    Subprocess train(command, /*merge_stderr=*/true);
+    std::string text;
+    for (auto line = train.ReadLine(30s); line; line = train.ReadLine(30s)) text += *line + "\n";
+    EXPECT_EQ(train.Wait(), 2) << text;
+    EXPECT_NE(text.find(expected), std::string::npos) << text;
+  }
+}
+
 TEST(LauncherTest, SigintStopsEveryChild) {
   const std::string out = TempDir("sigint");
   Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--set",

@@ -123,6 +123,12 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   ExpectError(LoadRunConfig("", {"dds.discovery_server=localhost"}), {"dds.discovery_server", "HOST:PORT"});
   ExpectError(LoadRunConfig("", {"task.use_contact_forces=true"}), {"task.use_contact_forces", "Ant-v4"});
   ExpectError(LoadRunConfig("", {"td3"}), {"a.b.c=VALUE"});
+  ExpectError(LoadRunConfig(std::filesystem::temp_directory_path().string(), {}), {"a directory, not a config file"});
+  // A binary file's bytes are not echoed: the quoted line is printable.
+  const std::string binary = WriteTemp("binary.pbtxt", std::string("\x1b[2J\x01\x02garbage{", 11));
+  auto garbled = LoadRunConfig(binary, {});
+  ASSERT_FALSE(garbled.ok());
+  EXPECT_EQ(garbled.status().message().find('\x1b'), std::string::npos) << garbled.status().message();
   auto missing = LoadRunConfig("/nonexistent/run.pbtxt", {});
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.status().message().find("/nonexistent/run.pbtxt"), std::string::npos);
