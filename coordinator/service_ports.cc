@@ -49,10 +49,15 @@ Status ServicePorts::SaveTo(CoordinatorState* state) {
 }
 
 Status ServicePorts::RestoreFrom(CoordinatorState* state) {
-  shape_.sizes.assign(state->actor_layer_sizes().begin(), state->actor_layer_sizes().end());
-  shape_.output = nn::OutputActivation::kTanhScaled;
-  shape_.max_action = state->actor_max_action();
-  if (Status s = shape_.Validate(); !s.ok()) return Status::Corruption("actor shape: " + s.message());
+  shape_ = nn::MlpShape();
+  // A checkpoint of the late-start phase has no shape yet: as in a fresh run, the first generation learns it from
+  // the RL actor's weights, and nothing restored holds an actor.
+  if (!state->actor_layer_sizes().empty()) {
+    shape_.sizes.assign(state->actor_layer_sizes().begin(), state->actor_layer_sizes().end());
+    shape_.output = nn::OutputActivation::kTanhScaled;
+    shape_.max_action = state->actor_max_action();
+    if (Status s = shape_.Validate(); !s.ok()) return Status::Corruption("actor shape: " + s.message());
+  }
   if (Status s = curve_.Restore(state->curve(), static_cast<size_t>(nn::ParamCount(shape_))); !s.ok()) return s;
   // Rows and generations written after the checkpoint are written again by the resumed run.
   auto curve = io::RecordFile::Reopen(out_dir_ + "/curve.csv", state->curve_bytes());

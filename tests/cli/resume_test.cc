@@ -54,11 +54,13 @@ void ExpectSameAsUninterrupted(const std::string& out) {
   EXPECT_FALSE(ReadFile(out + "/best_archive_actor.pb").empty());
 }
 
-// `lcerl train` of the tiny config with a checkpoint every 1,000 counted steps, the given role killing itself at
-// j = kill_at. Returns the launcher's exit code and its merged output.
-int RunKilled(const std::string& out, const char* hook, int kill_at, int domain, std::string* output) {
+// `lcerl train` of the tiny config with a checkpoint every checkpoint_interval counted steps, the given role killing
+// itself at j = kill_at. Returns the launcher's exit code and its merged output.
+int RunKilled(const std::string& out, const char* hook, int kill_at, int domain, std::string* output,
+              int checkpoint_interval = 1000) {
   setenv(hook, std::to_string(kill_at).c_str(), 1);
-  Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--set", "checkpoint.interval_steps=1000",
+  Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--set",
+                    "checkpoint.interval_steps=" + std::to_string(checkpoint_interval),
                     "--out", out, "--domain", std::to_string(domain), "--log-level", "info"},
                    /*merge_stderr=*/true);
   unsetenv(hook);
@@ -97,6 +99,20 @@ TEST(ResumeTest, KilledCoordinatorResumesToTheUninterruptedRun) {
   ASSERT_NE(RunKilled(out, "LCERL_TEST_COORDINATOR_KILL_AT_STEP", 2500, 191, &first), 0) << first;
   EXPECT_NE(first.find("coordinator (exit 137)"), std::string::npos) << first;
   ASSERT_EQ(Resume(out, 191, &second), 0) << second;
+  ExpectSameAsUninterrupted(out);
+}
+
+// With the paper's shape (delta 0.2, a checkpoint every 50k) the checkpoints before the EA starts are most of a
+// run's first fifth: one taken there (j >= 500, gate at 1,000) resumes too, though no generation has shown the
+// coordinator the actor's shape yet.
+TEST(ResumeTest, KilledBeforeTheGateResumesFromALateStartCheckpoint) {
+  const std::string out = TempDir("late_start");
+  std::string first, second;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 900, 172, &first, /*checkpoint_interval=*/500), 0)
+      << first;
+  ASSERT_NE(first.find("checkpoint 1 at j = "), std::string::npos) << first;
+  ASSERT_EQ(Resume(out, 172, &second), 0) << second;
+  EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
   ExpectSameAsUninterrupted(out);
 }
 
