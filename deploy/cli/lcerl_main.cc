@@ -212,7 +212,17 @@ int Main(int argc, char** argv) {
   if (command == "eval") return RunEvalCommand(argc, argv);
   if (command == "report") return RunReportCommand(argc, argv);
   if (command == "sweep") return RunSweepCommand(argc, argv);
-  if (command == "config" && argc >= 3 && std::string(argv[2]) == "print") return ConfigPrint(argc, argv);
+  if (command == "config") {
+    const std::string sub = argc >= 3 ? argv[2] : "";
+    if (sub == "print") return ConfigPrint(argc, argv);
+    const char* config_usage =
+        "usage: lcerl config print --config FILE [--set a.b=V ...]\n"
+        "Prints the effective run config (every field, defaults filled in) after the config check.\n";
+    if (sub == "--help" || sub == "-h") return std::printf("%s", config_usage), 0;
+    std::fprintf(stderr, "lcerl config: %s\n%s",
+                 sub.empty() ? "a subcommand is needed" : ("unknown subcommand '" + sub + "'").c_str(), config_usage);
+    return 2;
+  }
   std::fprintf(stderr, "lcerl: unknown command '%s'\n%s", command.c_str(), usage);
   return 2;
 }

@@ -109,6 +109,21 @@ TEST(LauncherTest, BadTrainArgumentsExit2NamingTheProblem) {
   }
 }
 
+TEST(LcerlCommand, ConfigHasHelpAndNamesAnUnknownSubcommand) {
+  auto run = [](const std::vector<std::string>& args, std::string* text) {
+    std::vector<std::string> command = {BinPath("lcerl")};
+    command.insert(command.end(), args.begin(), args.end());
+    Subprocess child(command, /*merge_stderr=*/true);
+    for (auto line = child.ReadLine(30s); line; line = child.ReadLine(30s)) *text += *line + "\n";
+    return child.Wait();
+  };
+  std::string help, unknown;
+  EXPECT_EQ(run({"config", "--help"}, &help), 0) << help;
+  EXPECT_NE(help.find("lcerl config print --config FILE"), std::string::npos) << help;
+  EXPECT_EQ(run({"config", "show"}, &unknown), 2) << unknown;
+  EXPECT_NE(unknown.find("unknown subcommand 'show'"), std::string::npos) << unknown;
+}
+
 TEST(LauncherTest, SigintStopsEveryChild) {
   const std::string out = TempDir("sigint");
   Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--set",
