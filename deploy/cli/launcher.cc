@@ -37,6 +37,7 @@ struct Child {
   bool exited = false;
   int exit_code = 0;  // 128 + signal if killed
   bool essential = true;
+  bool stopped_by_us = false;  // still running when StopAll signalled it
   std::FILE* log = nullptr;  // <out_dir>/logs/<name>.log
 };
 
@@ -121,8 +122,11 @@ void ReapExited(std::vector<Child>& children) {
 
 // SIGTERM to every child still running (each stops like on run control STOP), SIGKILL after the grace period.
 void StopAll(std::vector<Child>& children, std::chrono::seconds grace) {
-  for (Child& c : children)
-    if (!c.exited) kill(c.pid, SIGTERM);
+  for (Child& c : children) {
+    if (c.exited) continue;
+    c.stopped_by_us = true;
+    kill(c.pid, SIGTERM);
+  }
   const auto deadline = Clock::now() + grace;
   while (Clock::now() < deadline) {
     PumpOutput(children, 50);
@@ -337,8 +341,16 @@ Outcome Launch(const LaunchOptions& options, std::string* failure) {
   StopAll(children, std::chrono::seconds(5));
   PumpOutput(children, 0);
   std::string names;
-  for (const Child& c : children)
-    if (c.exit_code != 0) names += (names.empty() ? "" : ", ") + c.name + " (exit " + std::to_string(c.exit_code) + ")";
+  for (const Child& c : children) {
+    if (c.exit_code == 0) continue;
+    // A worker that did not end on the coordinator's STOP (frozen, or stuck) and was stopped here after the run
+    // completed has lost nothing: the run's results are whole. Said, but not a failure.
+    if (!c.essential && c.stopped_by_us) {
+      spdlog::warn("{} did not end after the run completed and was stopped (exit {})", c.name, c.exit_code);
+      continue;
+    }
+    names += (names.empty() ? "" : ", ") + c.name + " (exit " + std::to_string(c.exit_code) + ")";
+  }
   if (!names.empty()) return *failure = "the run completed but " + names + " failed", Outcome::kFailed;
   return Outcome::kCompleted;
 }

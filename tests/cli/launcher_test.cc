@@ -124,6 +124,26 @@ TEST(LcerlCommand, ConfigHasHelpAndNamesAnUnknownSubcommand) {
   EXPECT_NE(unknown.find("unknown subcommand 'show'"), std::string::npos) << unknown;
 }
 
+// A worker that does not end when the run is over (here: one that never joined and ignores SIGTERM) is stopped by
+// the launcher; the completed run still exits 0, naming it in a warning.
+TEST(LauncherTest, AWorkerThatOutlivesACompletedRunDoesNotFailIt) {
+  const std::string bin = TempDir("stuck_bin");
+  for (const char* role : {"lcerl-coordinator", "lcerl-learner"})
+    std::filesystem::create_symlink(BinPath(role), bin + "/" + role);
+  // The first worker started is the real one; the second never joins and ignores SIGTERM.
+  {
+    std::ofstream(bin + "/lcerl-worker") << "#!/bin/sh\nif mkdir '" << bin << "/first' 2>/dev/null; then exec '"
+                                         << BinPath("lcerl-worker") << "' \"$@\"; fi\ntrap '' TERM\nexec sleep 600\n";
+  }
+  chmod((bin + "/lcerl-worker").c_str(), 0755);
+  Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--out",
+                    TempDir("stuck"), "--domain", "173", "--bin-dir", bin, "--workers", "2"},
+                   /*merge_stderr=*/true);
+  const std::string warned = WaitForLine(train, "did not end after the run completed", 180s);
+  EXPECT_NE(warned.find("worker-"), std::string::npos) << warned;
+  EXPECT_EQ(train.Wait(), 0);
+}
+
 TEST(LauncherTest, SigintStopsEveryChild) {
   const std::string out = TempDir("sigint");
   Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--set",
