@@ -37,6 +37,15 @@ std::string WaitForLine(Subprocess& child, const std::string& needle, std::chron
   return "";
 }
 
+// `lcerl ARGS...` to its end: its exit code, and its merged output in *text.
+int RunLcerl(const std::vector<std::string>& args, std::string* text) {
+  std::vector<std::string> command = {BinPath("lcerl")};
+  command.insert(command.end(), args.begin(), args.end());
+  Subprocess child(command, /*merge_stderr=*/true);
+  for (auto line = child.ReadLine(30s); line; line = child.ReadLine(30s)) *text += *line + "\n";
+  return child.Wait();
+}
+
 // Processes whose command line mentions text (the launcher passes run_id=<id> to every child).
 int ProcessesMentioning(const std::string& text) {
   int found = 0;
@@ -99,28 +108,19 @@ TEST(LauncherTest, BadTrainArgumentsExit2NamingTheProblem) {
       {{"--config", SourcePath("tests/service/tiny_lockstep.pbtxt"), "--set", "td3.actor_lr=inf"}, "td3.actor_lr"},
   };
   for (const auto& [args, expected] : cases) {
-    std::vector<std::string> command = {BinPath("lcerl"), "train", "--out", TempDir("bad_args")};
+    std::vector<std::string> command = {"train", "--out", TempDir("bad_args")};
     command.insert(command.end(), args.begin(), args.end());
-    Subprocess train(command, /*merge_stderr=*/true);
     std::string text;
-    for (auto line = train.ReadLine(30s); line; line = train.ReadLine(30s)) text += *line + "\n";
-    EXPECT_EQ(train.Wait(), 2) << text;
+    EXPECT_EQ(RunLcerl(command, &text), 2) << text;
     EXPECT_NE(text.find(expected), std::string::npos) << text;
   }
 }
 
 TEST(LcerlCommand, ConfigHasHelpAndNamesAnUnknownSubcommand) {
-  auto run = [](const std::vector<std::string>& args, std::string* text) {
-    std::vector<std::string> command = {BinPath("lcerl")};
-    command.insert(command.end(), args.begin(), args.end());
-    Subprocess child(command, /*merge_stderr=*/true);
-    for (auto line = child.ReadLine(30s); line; line = child.ReadLine(30s)) *text += *line + "\n";
-    return child.Wait();
-  };
   std::string help, unknown;
-  EXPECT_EQ(run({"config", "--help"}, &help), 0) << help;
+  EXPECT_EQ(RunLcerl({"config", "--help"}, &help), 0) << help;
   EXPECT_NE(help.find("lcerl config print --config FILE"), std::string::npos) << help;
-  EXPECT_EQ(run({"config", "show"}, &unknown), 2) << unknown;
+  EXPECT_EQ(RunLcerl({"config", "show"}, &unknown), 2) << unknown;
   EXPECT_NE(unknown.find("unknown subcommand 'show'"), std::string::npos) << unknown;
 }
 
