@@ -64,7 +64,7 @@ Status LcerlDriver::RequireFinite(double value, const std::string& what) const {
   return Status::Diverged("LCERL " + config_.task().name() + " seed " + std::to_string(config_.seed()) +
                           ", generation " + std::to_string(generation_) + ", counted step " +
                           std::to_string(ports_->Counts().counted_steps) + ": " + what + " is " +
-                          std::to_string(value) + "; the run stops before it reaches the archive and the clustering");
+                          NumberText(value) + "; the run stops before it reaches the archive and the clustering");
 }
 
 std::vector<DriverActor> LcerlDriver::EliteActors(const std::vector<int64_t>& ids,

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/util/text.h"
 #include "learner/learner_state.pb.h"
 #include "learner/trainer_config.h"
 
@@ -87,8 +88,8 @@ void RlTrainer::Update() {
   const bool finite = std::isfinite(stats.critic_loss) && (!stats.actor_updated || std::isfinite(stats.actor_loss));
   if (!finite) {
     health_ = Status::Diverged("TD3 update " + std::to_string(td3_->updates()) + ": critic loss " +
-                               std::to_string(stats.critic_loss) +
-                               (stats.actor_updated ? ", actor loss " + std::to_string(stats.actor_loss) : "") +
+                               NumberText(stats.critic_loss) +
+                               (stats.actor_updated ? ", actor loss " + NumberText(stats.actor_loss) : "") +
                                " (replay buffer " + std::to_string(replay_->size()) + " transitions)");
   }
 }

@@ -12,10 +12,13 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 
 #include "common/config/memg_config.h"
 #include "common/env/registry.h"
 #include "common/rng/rng.h"
+#include "common/util/dds_address.h"
+#include "common/util/text.h"
 
 namespace lcerl::config {
 namespace {
@@ -134,12 +137,11 @@ void FillDefaultsOf(Message* msg) {
   }
 }
 
-// A number as the shortest text that reads back as the same value: 1.0000001 stays 1.0000001, not "1".
+// A field's value in a message: floating-point ones as NumberText (1.0000001 stays 1.0000001, not "1").
 template <typename T>
 std::string Text(T value) {
-  char buffer[64];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return error == std::errc() ? std::string(buffer, end) : "?";
+  if constexpr (std::is_floating_point_v<T>) return NumberText(value);
+  else return std::to_string(value);
 }
 
 // The first floating-point field of msg (set or defaulted, nested messages included) that is NaN or infinite, as
@@ -204,14 +206,6 @@ class Checker {
   std::string source_;
   std::string first_;
 };
-
-bool IsHostPort(const std::string& text) {
-  size_t colon = text.rfind(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) return false;
-  char* end = nullptr;
-  long port = std::strtol(text.c_str() + colon + 1, &end, 10);
-  return *end == '\0' && port > 0 && port < 65536;
-}
 
 }  // namespace
 
@@ -347,16 +341,22 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   check.Positive(c.service().tasks_per_worker(), "service.tasks_per_worker");
   check.InRange(c.service().transition_batch(), 1, 4096, "service.transition_batch");
   check.Positive(c.service().worker_lease_seconds(), "service.worker_lease_seconds");
+  check.Require(c.service().update_to_data_ratio() > 0 && c.service().update_to_data_ratio() <= 1000,
+                "service.update_to_data_ratio", "must be in (0, 1000] (TD3 updates per counted step)");
   check.Require(c.service().worker_idle_exit_seconds() >= 0, "service.worker_idle_exit_seconds",
                 "must be >= 0 (0 = wait for a coordinator however long)");
 
-  // Fast DDS maps the domain id into UDP ports: 7400 + 250 * domain must stay below 65536.
-  check.InRange(c.dds().domain(), 0, 232, "dds.domain");
+  check.InRange(c.dds().domain(), 0, kMaxDdsDomain, "dds.domain");
   if (!c.dds().discovery_server().empty())
     check.Require(IsHostPort(c.dds().discovery_server()), "dds.discovery_server",
                   "expected HOST:PORT, got '" + c.dds().discovery_server() + "'");
   check.Require(c.dds().shm_transport() || c.dds().udp_transport(), "dds.udp_transport",
                 "at least one of dds.shm_transport and dds.udp_transport must be on");
+  if (!c.dds().xml_profile().empty()) {
+    std::error_code ec;
+    check.Require(std::filesystem::is_regular_file(c.dds().xml_profile(), ec), "dds.xml_profile",
+                  "'" + c.dds().xml_profile() + "' is not a readable file");
+  }
   check.Require(c.dds().socket_buffer_bytes() >= 65536, "dds.socket_buffer_bytes", "must be >= 65536");
   check.Require(c.checkpoint().interval_steps() >= 0, "checkpoint.interval_steps", "must be >= 0");
   check.Require(!c.output_dir().empty(), "output_dir", "must not be empty");

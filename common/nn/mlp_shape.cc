@@ -5,6 +5,7 @@
 
 #include "common/nn/flat_params.h"
 #include "common/nn/init.h"
+#include "common/util/text.h"
 
 namespace lcerl::nn {
 
@@ -16,7 +17,7 @@ Status MlpShape::Validate() const {
     if (width <= 0) return Status::InvalidArgument("MLP layer width " + std::to_string(width) + " is not positive");
   }
   if (output == OutputActivation::kTanhScaled && !(max_action > 0.0f && std::isfinite(max_action))) {
-    return Status::InvalidArgument("MLP max_action must be positive and finite, got " + std::to_string(max_action));
+    return Status::InvalidArgument("MLP max_action must be positive and finite, got " + NumberText(max_action));
   }
   return Status::OK();
 }

@@ -5,25 +5,33 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "common/util/dds_address.h"
+
 namespace lcerl {
 
 ArgParser::ArgParser(std::string program, std::string summary)
     : program_(std::move(program)), summary_(std::move(summary)) {}
 
-void ArgParser::AddString(const std::string& name, std::string* out, const std::string& help) {
-  flags_.push_back({name, help, true, *out, [out](const std::string& v) {
+void ArgParser::AddString(const std::string& name, std::string* out, const std::string& help,
+                          std::function<Status(const std::string&)> check) {
+  flags_.push_back({name, help, true, *out, [out, check](const std::string& v) {
+                      if (check)
+                        if (Status s = check(v); !s.ok()) return s;
                       *out = v;
                       return Status::OK();
                     }});
 }
 
-void ArgParser::AddInt(const std::string& name, int64_t* out, const std::string& help) {
-  flags_.push_back({name, help, true, std::to_string(*out), [out, name](const std::string& v) {
+void ArgParser::AddInt(const std::string& name, int64_t* out, const std::string& help,
+                       std::function<Status(int64_t)> check) {
+  flags_.push_back({name, help, true, std::to_string(*out), [out, name, check](const std::string& v) {
                       char* end = nullptr;
                       errno = 0;
                       long long parsed = std::strtoll(v.c_str(), &end, 10);
                       if (v.empty() || *end != '\0' || errno != 0)
                         return Status::InvalidArgument("--" + name + ": '" + v + "' is not an integer");
+                      if (check)
+                        if (Status s = check(parsed); !s.ok()) return s;
                       *out = parsed;
                       return Status::OK();
                     }});
@@ -124,9 +132,21 @@ std::string ArgParser::Help() const {
 }
 
 void AddCommonFlags(ArgParser& parser, CommonFlags* flags) {
-  parser.AddInt("domain", &flags->domain, "DDS domain id (default: dds.domain of the config, 42)");
+  parser.AddInt("domain", &flags->domain, "DDS domain id (default: dds.domain of the config, 42)",
+                [](int64_t domain) {
+                  return IsDdsDomain(domain) ? Status::OK()
+                                             : Status::InvalidArgument("--domain: " + std::to_string(domain) +
+                                                                       " is not a DDS domain id (0 to " +
+                                                                       std::to_string(kMaxDdsDomain) + ")");
+                });
   parser.AddString("discovery-server", &flags->discovery_server,
-                   "HOST:PORT of a Fast DDS Discovery Server (default: multicast discovery)");
+                   "HOST:PORT of a Fast DDS Discovery Server (default: multicast discovery)",
+                   [](const std::string& server) {
+                     // Empty is the default (multicast), as a systemd unit's empty ${LCERL_DISCOVERY_SERVER} gives.
+                     return server.empty() || IsHostPort(server) ? Status::OK()
+                                               : Status::InvalidArgument("--discovery-server: expected HOST:PORT, got '" +
+                                                                         server + "'");
+                   });
   parser.AddString("log-level", &flags->log_level, "trace|debug|info|warn|error");
 }
 

@@ -19,8 +19,11 @@ class ArgParser {
  public:
   ArgParser(std::string program, std::string summary);
 
-  void AddString(const std::string& name, std::string* out, const std::string& help);
-  void AddInt(const std::string& name, int64_t* out, const std::string& help);
+  // A check, when given, sees each parsed value; its error is the flag's usage error (exit 2).
+  void AddString(const std::string& name, std::string* out, const std::string& help,
+                 std::function<Status(const std::string&)> check = nullptr);
+  void AddInt(const std::string& name, int64_t* out, const std::string& help,
+              std::function<Status(int64_t)> check = nullptr);
   void AddDouble(const std::string& name, double* out, const std::string& help);
   void AddBool(const std::string& name, bool* out, const std::string& help);  // presence sets true
   void AddRepeated(const std::string& name, std::vector<std::string>* out, const std::string& help);

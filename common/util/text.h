@@ -8,6 +8,10 @@
 
 namespace lcerl {
 
+// A number as the shortest text that reads back as the same value, for messages: 1.0000001 stays 1.0000001
+// (not "1"), 1e30 stays 1e+30 (not 31 digits), and nan and inf read "nan", "inf", "-inf".
+std::string NumberText(double value);
+
 // "1h02m03s" (hours uncapped; negative durations print as 0h00m00s): progress lines' ETAs and run times.
 std::string FormatDuration(double seconds);
 

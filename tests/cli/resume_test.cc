@@ -212,6 +212,17 @@ TEST(ResumeTest, ResumeRefusesADirectoryWithoutARunAndANewRunRefusesToOverwrite)
   for (auto line = again.ReadLine(30s); line; line = again.ReadLine(30s)) text += *line + "\n";
   EXPECT_EQ(again.Wait(), 2);
   EXPECT_NE(text.find("--overwrite"), std::string::npos) << text;
+
+  // An async service run has no checkpoints to continue from: a usage error that says so, not a failed run.
+  const std::string async_run = TempDir("async");
+  {
+    std::ofstream(async_run + "/config.pbtxt") << "algorithm: LCERL\nservice { mode: ASYNC }\n";
+  }
+  Subprocess async_resume({BinPath("lcerl"), "train", "--resume", async_run}, /*merge_stderr=*/true);
+  text.clear();
+  for (auto line = async_resume.ReadLine(30s); line; line = async_resume.ReadLine(30s)) text += *line + "\n";
+  EXPECT_EQ(async_resume.Wait(), 2);
+  EXPECT_NE(text.find("async service run"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -121,6 +121,16 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   ExpectError(LoadRunConfig("", {"lcerl.nope=1"}), {"lcerl.nope", "no field 'nope'"});
   ExpectError(LoadRunConfig("", {"seed=-1"}), {"seed", "negative"});
   ExpectError(LoadRunConfig("", {"dds.discovery_server=localhost"}), {"dds.discovery_server", "HOST:PORT"});
+  ExpectError(LoadRunConfig("", {"dds.domain=999"}), {"dds.domain", "999"});
+  ExpectError(LoadRunConfig("", {"dds.xml_profile=/nonexistent/profile.xml"}),
+              {"dds.xml_profile", "/nonexistent/profile.xml", "not a readable file"});
+  ExpectError(LoadRunConfig("", {"dds.xml_profile=" + std::filesystem::temp_directory_path().string()}),
+              {"dds.xml_profile", "not a readable file"});
+  ExpectError(LoadRunConfig("", {"service.update_to_data_ratio=-1"}), {"service.update_to_data_ratio", "(0, 1000]"});
+  ExpectError(LoadRunConfig("", {"service.update_to_data_ratio=0"}), {"service.update_to_data_ratio"});
+  ExpectError(LoadRunConfig("", {"service.update_to_data_ratio=1001"}), {"service.update_to_data_ratio"});
+  const std::string profile = WriteTemp("profile.xml", "<dds/>\n");
+  EXPECT_TRUE(LoadRunConfig("", {"dds.xml_profile=" + profile, "service.update_to_data_ratio=0.25"}).ok());
   ExpectError(LoadRunConfig("", {"task.use_contact_forces=true"}), {"task.use_contact_forces", "Ant-v4"});
   ExpectError(LoadRunConfig("", {"td3"}), {"a.b.c=VALUE"});
   ExpectError(LoadRunConfig(std::filesystem::temp_directory_path().string(), {}), {"a directory, not a config file"});

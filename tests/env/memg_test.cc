@@ -293,6 +293,10 @@ TEST(MemgData, CsvLoaderAcceptsGoodFiles) {
       "y.csv");
   ASSERT_TRUE(shuffled.ok()) << shuffled.status().ToString();
   EXPECT_DOUBLE_EQ(shuffled->heat_load_kw[3], 700);
+  // A spreadsheet's "CSV UTF-8" export begins with a byte-order mark; the header is still found.
+  StatusOr<MemgSeries> with_bom = ParseMemgCsv("\xEF\xBB\xBF" + CsvText(24), "bom.csv");
+  ASSERT_TRUE(with_bom.ok()) << with_bom.status().ToString();
+  EXPECT_EQ(with_bom->dates, std::vector<std::string>{"2023-03-01"});
   std::filesystem::remove(path);
 }
 
@@ -316,6 +320,14 @@ TEST(MemgData, CsvLoaderRejectsEachKindOfBadFile) {
                  {":7:", "5 fields", "header has 7"});
   ExpectRejected("bad_stamp.csv", ReplaceLine(good, 3, "2023-03-01 01:30,0,1510,800,0.10,0.05,0.5"),
                  {":3:", "column 'timestamp'", "01:30"});
+  ExpectRejected("stamp_junk.csv", ReplaceLine(good, 3, "2023-03-01 01:00junk,0,1510,800,0.10,0.05,0.5"),
+                 {":3:", "column 'timestamp'", "01:00junk"});
+  ExpectRejected("stamp_seconds_junk.csv", ReplaceLine(good, 3, "2023-03-01 01:00:00x,0,1510,800,0.10,0.05,0.5"),
+                 {":3:", "column 'timestamp'"});
+  ExpectRejected("huge_load.csv", ReplaceLine(good, 12, "2023-03-01 10:00,0.5,1e300,800,0.10,0.05,0.5"),
+                 {":12:", "column 'elec_load_kw'", "1e300", "out of range"});
+  ExpectRejected("huge_price.csv", ReplaceLine(good, 12, "2023-03-01 10:00,0.5,1600,800,-2e9,0.05,0.5"),
+                 {":12:", "column 'price_buy'", "out of range"});
   ExpectRejected("late_start.csv", CsvText(48).substr(0, 0) + ReplaceLine(good, 2, ""), {":2:", "00:00"});
   ExpectRejected("row_count.csv", CsvText(47), {"47 data rows", "multiple of 24"});
   ExpectRejected("empty.csv", "", {"header"});
@@ -324,6 +336,10 @@ TEST(MemgData, CsvLoaderRejectsEachKindOfBadFile) {
   StatusOr<MemgSeries> missing = LoadMemgCsv("/nonexistent/memg.csv");
   EXPECT_EQ(missing.status().code(), Status::Code::kIOError);
   EXPECT_NE(missing.status().message().find("/nonexistent/memg.csv"), std::string::npos);
+  // A device is refused before a byte is read (/dev/zero would never end).
+  StatusOr<MemgSeries> device = LoadMemgCsv("/dev/zero");
+  EXPECT_EQ(device.status().code(), Status::Code::kIOError);
+  EXPECT_NE(device.status().message().find("not a regular file"), std::string::npos) << device.status().message();
 }
 
 TEST(MemgData, SyntheticYearIsDeterministicPerSeedAndRealistic) {

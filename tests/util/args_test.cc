@@ -78,5 +78,47 @@ TEST(ParseCommandLineTest, EndsOnHelpAndOnBadUsageGoesOnOtherwise) {
   EXPECT_EQ(run({"--nope"}), 2);
 }
 
+TEST(ArgParserTest, ChecksSeeEveryValueAndTheirErrorsAreUsageErrors) {
+  ArgParser p("prog", "test");
+  int64_t even = 0;
+  std::string word;
+  p.AddInt("even", &even, "an even number",
+           [](int64_t v) { return v % 2 == 0 ? Status::OK() : Status::InvalidArgument("--even: odd"); });
+  p.AddString("word", &word, "no spaces", [](const std::string& v) {
+    return v.find(' ') == std::string::npos ? Status::OK() : Status::InvalidArgument("--word: has a space");
+  });
+  EXPECT_TRUE(ParseVec(p, {"--even", "4", "--word", "ok"}).ok());
+  EXPECT_EQ(even, 4);
+  EXPECT_EQ(word, "ok");
+  EXPECT_EQ(ParseVec(p, {"--even", "3"}).message(), "--even: odd");
+  EXPECT_EQ(even, 4);  // a refused value is not stored
+  EXPECT_EQ(ParseVec(p, {"--word", "a b"}).message(), "--word: has a space");
+}
+
+TEST(CommonFlagsTest, DomainAndDiscoveryServerAreCheckedWhenParsed) {
+  auto parse = [](std::vector<std::string> args, CommonFlags* flags) {
+    ArgParser p("prog", "test");
+    AddCommonFlags(p, flags);
+    return ParseVec(p, std::move(args));
+  };
+  CommonFlags flags;
+  ASSERT_TRUE(parse({"--domain", "232", "--discovery-server", "10.0.0.1:11811"}, &flags).ok());
+  EXPECT_EQ(flags.domain, 232);
+  EXPECT_EQ(flags.discovery_server, "10.0.0.1:11811");
+  EXPECT_TRUE(parse({"--domain", "0", "--discovery-server", ""}, &flags).ok());  // empty: multicast
+  for (const char* domain : {"999", "233", "-1"}) {
+    Status s = parse({"--domain", domain}, &flags);
+    EXPECT_FALSE(s.ok()) << domain;
+    EXPECT_NE(s.message().find("--domain"), std::string::npos) << s.message();
+    EXPECT_NE(s.message().find("0 to 232"), std::string::npos) << s.message();
+  }
+  for (const char* server : {"garbage", "host:", ":11811", "host:0", "host:70000", "host:12x"}) {
+    Status s = parse({"--discovery-server", server}, &flags);
+    EXPECT_FALSE(s.ok()) << server;
+    EXPECT_NE(s.message().find("HOST:PORT"), std::string::npos) << s.message();
+    EXPECT_NE(s.message().find(server), std::string::npos) << s.message();
+  }
+}
+
 }  // namespace
 }  // namespace lcerl

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -48,9 +49,14 @@ bool IsLeap(int y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
 bool ParseTimestamp(std::string_view s, int64_t* hours) {
   int y, mo, d, h, mi, sec = 0;
   char sep;
+  int used = -1, used_with_seconds = -1;
   const std::string text(s);
-  int n = std::sscanf(text.c_str(), "%4d-%2d-%2d%c%2d:%2d:%2d", &y, &mo, &d, &sep, &h, &mi, &sec);
-  if (n < 6 || (sep != ' ' && sep != 'T')) return false;
+  if (std::sscanf(text.c_str(), "%4d-%2d-%2d%c%2d:%2d%n:%2d%n", &y, &mo, &d, &sep, &h, &mi, &used, &sec,
+                  &used_with_seconds) < 6)
+    return false;
+  // Everything must be read: "2023-03-01 05:00junk" is no timestamp.
+  if (used_with_seconds >= 0) used = used_with_seconds;
+  if (used != static_cast<int>(text.size()) || (sep != ' ' && sep != 'T')) return false;
   static const int kMonthDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
   if (mo < 1 || mo > 12 || d < 1 || d > kMonthDays[mo - 1] + (mo == 2 && IsLeap(y)) || h < 0 || h > 23) return false;
   if (mi != 0 || sec != 0) return false;
@@ -83,6 +89,9 @@ bool ParseNumber(std::string_view s, double* value) {
   return *end == '\0' && errno == 0 && std::isfinite(*value);
 }
 
+// Far above any microgrid's kW or price per kWh, far below where the cost sums overflow: 1e300 kW is a typo.
+constexpr double kMaxCsvMagnitude = 1e9;
+
 double Bump(double x, double centre, double width) {
   const double z = (x - centre) / width;
   return std::exp(-0.5 * z * z);
@@ -93,6 +102,9 @@ double Bump(double x, double centre, double width) {
 StatusOr<MemgSeries> ParseMemgCsv(std::string_view text, const std::string& source) {
   MemgSeries out;
   out.source = source;
+  // A spreadsheet's "CSV UTF-8" starts with a byte-order mark; without this its first column is not 'timestamp'.
+  constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+  if (text.starts_with(kUtf8Bom)) text.remove_prefix(kUtf8Bom.size());
   std::vector<std::string_view> lines;
   for (size_t start = 0; start < text.size();) {
     size_t nl = text.find('\n', start);
@@ -149,6 +161,7 @@ StatusOr<MemgSeries> ParseMemgCsv(std::string_view text, const std::string& sour
       const std::string_view field = f[column[c]];
       const std::string name = std::string("column '") + kCsvColumns[c] + "': '" + std::string(field) + "' ";
       if (!ParseNumber(field, &v)) return Status::InvalidArgument(where + name + "is not a number");
+      if (std::abs(v) > kMaxCsvMagnitude) return Status::InvalidArgument(where + name + "is out of range (above 1e9)");
       if (c == 1 && !(v >= 0 && v <= 1)) return Status::InvalidArgument(where + name + "must be in [0, 1]");
       if ((c == 2 || c == 3 || c == 6) && v < 0) return Status::InvalidArgument(where + name + "must be >= 0");
       series[c]->push_back(v);
@@ -168,6 +181,13 @@ StatusOr<MemgSeries> ParseMemgCsv(std::string_view text, const std::string& sour
 StatusOr<MemgSeries> LoadMemgCsv(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::IOError(path + ": cannot open the MEMG data file (task.memg.data_csv)");
+  // A device or a pipe (/dev/zero, /dev/stdin) would be read forever; a year of hourly rows is under 1 MB.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    return Status::IOError(path + ": not a regular file (task.memg.data_csv must name a CSV file)");
+  constexpr uintmax_t kMaxCsvBytes = uintmax_t{1} << 30;
+  if (std::filesystem::file_size(path, ec) > kMaxCsvBytes)
+    return Status::IOError(path + ": larger than 1 GiB, not an hourly MEMG data file (task.memg.data_csv)");
   std::stringstream text;
   text << in.rdbuf();
   return ParseMemgCsv(text.str(), path);
