@@ -34,6 +34,16 @@ if(LCERL_SANITIZE)
   add_link_options(-fsanitize=${LCERL_SANITIZE})
 endif()
 
+# LCERL_FUZZ=ON (clang only; deploy/fuzz.sh): coverage instrumentation for libFuzzer everywhere, and the targets of
+# tests/fuzz built as fuzzers instead of corpus replays.
+option(LCERL_FUZZ "Build tests/fuzz as libFuzzer binaries (clang)" OFF)
+if(LCERL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LCERL_FUZZ needs clang (CXX=clang++ CC=clang), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

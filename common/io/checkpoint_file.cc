@@ -90,27 +90,32 @@ StatusOr<CheckpointContents> ReadCheckpointFile(const std::string& path, const s
   std::ostringstream bytes;
   bytes << in.rdbuf();
   if (in.bad()) return Status::IOError(path + ": read failed");
-  auto records = DecodeRecords(bytes.str(), path);
+  return ParseCheckpoint(bytes.str(), path, expected_role, expected_sequence);
+}
+
+StatusOr<CheckpointContents> ParseCheckpoint(std::string_view bytes, const std::string& source,
+                                             const std::string& expected_role, uint64_t expected_sequence) {
+  auto records = DecodeRecords(bytes, source);
   if (!records.ok()) return records.status();
   if (records->size() < 2)
-    return Status::Corruption(path + ": " + std::to_string(records->size()) + " record(s), a checkpoint has at least 2");
+    return Status::Corruption(source + ": " + std::to_string(records->size()) + " record(s), a checkpoint has at least 2");
   CheckpointContents contents;
-  if (!contents.header.ParseFromString((*records)[0])) return Status::Corruption(path + ": header does not parse");
+  if (!contents.header.ParseFromString((*records)[0])) return Status::Corruption(source + ": header does not parse");
   const CheckpointHeader& h = contents.header;
   if (h.format_version() != kCheckpointFormatVersion)
-    return Status::Corruption(path + ": format version " + std::to_string(h.format_version()) + ", expected " +
+    return Status::Corruption(source + ": format version " + std::to_string(h.format_version()) + ", expected " +
                               std::to_string(kCheckpointFormatVersion));
   if (h.role() != expected_role)
-    return Status::Corruption(path + ": a checkpoint of role '" + h.role() + "', expected '" + expected_role + "'");
+    return Status::Corruption(source + ": a checkpoint of role '" + h.role() + "', expected '" + expected_role + "'");
   if (h.sequence() != expected_sequence)
-    return Status::Corruption(path + ": holds checkpoint " + std::to_string(h.sequence()) + ", its name says " +
+    return Status::Corruption(source + ": holds checkpoint " + std::to_string(h.sequence()) + ", its name says " +
                               std::to_string(expected_sequence));
   if (h.blob_names_size() != h.blob_bytes_size() || records->size() != 2 + static_cast<size_t>(h.blob_names_size()))
-    return Status::Corruption(path + ": header names " + std::to_string(h.blob_names_size()) + " arrays, the file has " +
+    return Status::Corruption(source + ": header names " + std::to_string(h.blob_names_size()) + " arrays, the file has " +
                               std::to_string(records->size() - 2));
   for (int i = 0; i < h.blob_names_size(); ++i)
     if ((*records)[2 + i].size() != h.blob_bytes(i))
-      return Status::Corruption(path + ": array '" + h.blob_names(i) + "' has " +
+      return Status::Corruption(source + ": array '" + h.blob_names(i) + "' has " +
                                 std::to_string((*records)[2 + i].size()) + " bytes, the header says " +
                                 std::to_string(h.blob_bytes(i)));
   contents.state = std::move((*records)[1]);

@@ -44,6 +44,9 @@ struct CheckpointContents {
 // expected_role / expected_sequence are checked against the header (and the file name's sequence).
 StatusOr<CheckpointContents> ReadCheckpointFile(const std::string& path, const std::string& expected_role,
                                                 uint64_t expected_sequence);
+// The same checks on a whole file's bytes already in memory; source names them in errors.
+StatusOr<CheckpointContents> ParseCheckpoint(std::string_view bytes, const std::string& source,
+                                             const std::string& expected_role, uint64_t expected_sequence);
 
 // ReadCheckpointFile, then the header's config against config_text (InvalidArgument: "a checkpoint of another run
 // config") and record 1 parsed into *state (Corruption): what a resume reads. normalize, if given, maps the

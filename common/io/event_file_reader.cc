@@ -14,8 +14,11 @@ StatusOr<EventFileContents> ReadEventFile(const std::string& path) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) return Status::IOError(path + ": read failed");
-  const std::string bytes = buffer.str();
-  auto records = DecodeRecords(bytes, path);
+  return ParseEventFile(buffer.str(), path);
+}
+
+StatusOr<EventFileContents> ParseEventFile(std::string_view bytes, const std::string& source) {
+  auto records = DecodeRecords(bytes, source);
   if (!records.ok()) return records.status();
 
   EventFileContents contents;
@@ -23,7 +26,7 @@ StatusOr<EventFileContents> ReadEventFile(const std::string& path) {
   for (const std::string& record : *records) {
     tfevents::Event event;
     if (!event.ParseFromString(record))
-      return Status::Corruption(path + ": record is not an Event at offset " + std::to_string(offset));
+      return Status::Corruption(source + ": record is not an Event at offset " + std::to_string(offset));
     offset += kRecordOverhead + record.size();
     ++contents.records;
     if (event.has_file_version() && contents.file_version.empty()) contents.file_version = event.file_version();

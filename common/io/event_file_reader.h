@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/util/status.h"
@@ -27,5 +28,7 @@ struct EventFileContents {
 // Corruption "<path>: <what> at offset N" for a bad CRC, a truncated record or an undecodable Event;
 // IOError if the file cannot be read.
 StatusOr<EventFileContents> ReadEventFile(const std::string& path);
+// The same for a whole file's bytes already in memory; source names them in errors.
+StatusOr<EventFileContents> ParseEventFile(std::string_view bytes, const std::string& source);
 
 }  // namespace lcerl::io
