@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Copies a sweep's small files into the work tree for committing (docs/experiments.md): the plan, and for every
-# finished run config.pbtxt, curve.csv, output.json (LCERL) and launches.jsonl; never checkpoints or buffers.
+# finished run config.pbtxt, curve.csv, output.json (LCERL), launches.jsonl and metrics/*.csv; never checkpoints
+# or buffers.
 # Then the report over every finished run in DEST, without the per-run fitness charts.
 #   docs/results/collect_sweep.sh /work/sweeps/hopper300k docs/results/hopper300k [BASELINE]
 # DEST may already hold a larger plan (a study continued in a second sweep directory, say after its first one was
@@ -34,6 +35,10 @@ for run in "$sweep"/*/seed*/; do
   mkdir -p "$dest/$rel"
   for f in config.pbtxt curve.csv output.json launches.jsonl; do
     [[ -f $run/$f ]] && cp "$run/$f" "$dest/$rel/"
+  done
+  # The learner's scalars beside each evaluation (critic loss, mean Q, ...): tens of KB, for reading collapses.
+  for f in "$run"/metrics/*.csv; do
+    [[ -f $f ]] && mkdir -p "$dest/$rel/metrics" && cp "$f" "$dest/$rel/metrics/"
   done
 done
 "$lcerl" report "$dest" --out "$dest/report" ${baseline:+--baseline "$baseline"} > /dev/null
