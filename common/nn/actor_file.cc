@@ -8,6 +8,7 @@
 
 #include "common/nn/actor.pb.h"
 #include "common/nn/flat_params.h"
+#include "common/util/text.h"
 
 namespace lcerl::nn {
 
@@ -51,7 +52,7 @@ StatusOr<ActorSnapshot> ParseActor(const std::string& bytes, const std::string& 
   for (size_t i = 0; i < actor.params.size(); ++i) {
     if (!std::isfinite(actor.params[i])) {
       return Status::Corruption(source_name + ": parameter " + std::to_string(i) + " of " +
-                                std::to_string(actor.params.size()) + " is " + std::to_string(actor.params[i]) +
+                                std::to_string(actor.params.size()) + " is " + NumberText(actor.params[i]) +
                                 " (a diverged actor?)");
     }
   }

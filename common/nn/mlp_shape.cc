@@ -13,8 +13,14 @@ int MlpShape::max_width() const { return *std::max_element(sizes.begin(), sizes.
 
 Status MlpShape::Validate() const {
   if (sizes.size() < 2) return Status::InvalidArgument("MLP needs at least an input and an output width");
+  if (sizes.size() > kMaxMlpLayers + 1)
+    return Status::InvalidArgument("MLP of " + std::to_string(sizes.size() - 1) + " layers: at most " +
+                                   std::to_string(kMaxMlpLayers));
   for (int width : sizes) {
     if (width <= 0) return Status::InvalidArgument("MLP layer width " + std::to_string(width) + " is not positive");
+    if (width > kMaxMlpWidth)
+      return Status::InvalidArgument("MLP layer width " + std::to_string(width) + " is above the limit " +
+                                     std::to_string(kMaxMlpWidth));
   }
   if (output == OutputActivation::kTanhScaled && !(max_action > 0.0f && std::isfinite(max_action))) {
     return Status::InvalidArgument("MLP max_action must be positive and finite, got " + NumberText(max_action));
@@ -43,7 +49,7 @@ MlpShape CriticShape(int obs_dim, int act_dim, const std::vector<int>& hidden) {
 int64_t ParamCount(const MlpShape& shape) {
   int64_t count = 0;
   for (int l = 0; l < shape.num_layers(); ++l) {
-    count += static_cast<int64_t>(shape.sizes[l + 1]) * (shape.sizes[l] + 1);
+    count += static_cast<int64_t>(shape.sizes[l + 1]) * (static_cast<int64_t>(shape.sizes[l]) + 1);
   }
   return count;
 }

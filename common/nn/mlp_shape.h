@@ -13,6 +13,10 @@ namespace lcerl::nn {
 
 enum class OutputActivation { kLinear = 0, kTanhScaled = 1 };
 
+// Far above any network this learner trains (the config allows 16,384 x 64), far below int64's end.
+inline constexpr int kMaxMlpWidth = 1 << 20;
+inline constexpr size_t kMaxMlpLayers = 1024;
+
 struct MlpShape {
   std::vector<int> sizes;  // layer widths, input first; at least two entries
   OutputActivation output = OutputActivation::kLinear;
@@ -22,7 +26,9 @@ struct MlpShape {
   int input_dim() const { return sizes.front(); }
   int output_dim() const { return sizes.back(); }
   int max_width() const;
-  // InvalidArgument unless every width is positive, there is at least one layer, and max_action > 0.
+  // InvalidArgument unless there are 1 to kMaxMlpLayers layers, every width is in [1, kMaxMlpWidth], and
+  // max_action is positive and finite (tanh output). The limits keep ParamCount far inside int64 for any shape
+  // that passes, whatever a file or a sample claims.
   Status Validate() const;
 };
 

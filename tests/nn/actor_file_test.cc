@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 
+#include "common/nn/actor.pb.h"
 #include "common/nn/flat_params.h"
 #include "common/nn/init.h"
 
@@ -93,6 +94,38 @@ TEST(ActorFileTest, EmptyFilesDirectoriesAndNonFiniteActorsAreRefusedSayingWhat)
   EXPECT_EQ(directory.status().code(), Status::Code::kIOError);
   EXPECT_NE(directory.status().message().find("a directory"), std::string::npos) << directory.status().message();
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lcerl::nn
+
+namespace lcerl::nn {
+namespace {
+
+// Found by actor_fuzz: a file claiming a layer of 2^31 - 1 units overflowed ParamCount before the count check.
+TEST(MlpShapeTest, WidthsAndDepthAreBoundedSoThatParamCountCannotOverflow) {
+  MlpShape shape;
+  shape.sizes = {11, std::numeric_limits<int>::max(), 3};
+  Status wide = shape.Validate();
+  EXPECT_FALSE(wide.ok());
+  EXPECT_NE(wide.message().find("above the limit"), std::string::npos) << wide.message();
+  shape.sizes = {11, kMaxMlpWidth, kMaxMlpWidth, 3};
+  EXPECT_TRUE(shape.Validate().ok());
+  EXPECT_EQ(ParamCount(shape), int64_t{kMaxMlpWidth} * 12 + int64_t{kMaxMlpWidth} * (kMaxMlpWidth + 1) +
+                                   3 * (int64_t{kMaxMlpWidth} + 1));
+  shape.sizes.assign(kMaxMlpLayers + 2, 4);
+  Status deep = shape.Validate();
+  EXPECT_FALSE(deep.ok());
+  EXPECT_NE(deep.message().find("layers"), std::string::npos) << deep.message();
+
+  proto::ActorFile file;
+  file.set_layout_version(kFlatParamsLayoutVersion);
+  for (int width : {11, std::numeric_limits<int>::max(), 3}) file.add_layer_sizes(width);
+  file.set_output_activation(proto::ActorFile::TANH_SCALED);
+  file.set_max_action(1.0f);
+  auto parsed = ParseActor(file.SerializeAsString(), "huge.pb");
+  EXPECT_EQ(parsed.status().code(), Status::Code::kCorruption);
+  EXPECT_NE(parsed.status().message().find("huge.pb"), std::string::npos);
 }
 
 }  // namespace
