@@ -19,3 +19,9 @@ target_include_directories(lcerl_idl PUBLIC ${CMAKE_BINARY_DIR} ${gen_dir})
 # Generated code is not ours to warn about.
 target_compile_options(lcerl_idl PRIVATE -w)
 target_link_libraries(lcerl_idl PUBLIC fastrtps fastcdr)
+# Clang in C++20 mode rejects Fast CDR 1.0's own Cdr.h once Fast DDS's TypesBase.h is also included (C++20's
+# reversed operator== candidates make its Endianness comparisons ambiguous; GCC accepts them). The generated code
+# is C++11, so the clang build (deploy/fuzz.sh) compiles it as C++17; the types' layout is the same.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set_target_properties(lcerl_idl PROPERTIES CXX_STANDARD 17)
+endif()

@@ -1,25 +1,43 @@
-// Maps each topic message type to its generated Fast DDS type support (PubSubTypeOf<Msg>::type).
+// Maps each topic message type to its Fast DDS type support (PubSubTypeOf<Msg>::type): the generated one, guarded.
 #pragma once
+
+#include <fastcdr/exceptions/Exception.h>
 
 #include "idl/lcerlPubSubTypes.h"
 
 namespace lcerl::dds {
 
+// The generated type support, except that a payload Fast CDR throws on is refused like one that does not decode.
+// The generated deserialize catches only NotEnoughMemoryException; a payload whose first encapsulation byte is not
+// zero throws BadParamException, which would leave DataReader::take in the role's own thread and end the process
+// (found by tests/fuzz/dds_sample_fuzz). Returning false makes Fast DDS drop the sample.
+template <typename Generated>
+class GuardedPubSubType : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Generated::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
+
 template <typename Msg>
 struct PubSubTypeOf;
 
-template <> struct PubSubTypeOf<msg::ActorWeights> { using type = msg::ActorWeightsPubSubType; };
-template <> struct PubSubTypeOf<msg::TransitionBatch> { using type = msg::TransitionBatchPubSubType; };
-template <> struct PubSubTypeOf<msg::Task> { using type = msg::TaskPubSubType; };
-template <> struct PubSubTypeOf<msg::TaskResult> { using type = msg::TaskResultPubSubType; };
-template <> struct PubSubTypeOf<msg::StateSampleRequest> { using type = msg::StateSampleRequestPubSubType; };
-template <> struct PubSubTypeOf<msg::StateSampleReply> { using type = msg::StateSampleReplyPubSubType; };
-template <> struct PubSubTypeOf<msg::SgdChildRequest> { using type = msg::SgdChildRequestPubSubType; };
-template <> struct PubSubTypeOf<msg::LearnerCommand> { using type = msg::LearnerCommandPubSubType; };
-template <> struct PubSubTypeOf<msg::LearnerReport> { using type = msg::LearnerReportPubSubType; };
-template <> struct PubSubTypeOf<msg::RunControl> { using type = msg::RunControlPubSubType; };
-template <> struct PubSubTypeOf<msg::LearnerStatus> { using type = msg::LearnerStatusPubSubType; };
-template <> struct PubSubTypeOf<msg::WorkerStatus> { using type = msg::WorkerStatusPubSubType; };
-template <> struct PubSubTypeOf<msg::CoordinatorStatus> { using type = msg::CoordinatorStatusPubSubType; };
+template <> struct PubSubTypeOf<msg::ActorWeights> { using type = GuardedPubSubType<msg::ActorWeightsPubSubType>; };
+template <> struct PubSubTypeOf<msg::TransitionBatch> { using type = GuardedPubSubType<msg::TransitionBatchPubSubType>; };
+template <> struct PubSubTypeOf<msg::Task> { using type = GuardedPubSubType<msg::TaskPubSubType>; };
+template <> struct PubSubTypeOf<msg::TaskResult> { using type = GuardedPubSubType<msg::TaskResultPubSubType>; };
+template <> struct PubSubTypeOf<msg::StateSampleRequest> { using type = GuardedPubSubType<msg::StateSampleRequestPubSubType>; };
+template <> struct PubSubTypeOf<msg::StateSampleReply> { using type = GuardedPubSubType<msg::StateSampleReplyPubSubType>; };
+template <> struct PubSubTypeOf<msg::SgdChildRequest> { using type = GuardedPubSubType<msg::SgdChildRequestPubSubType>; };
+template <> struct PubSubTypeOf<msg::LearnerCommand> { using type = GuardedPubSubType<msg::LearnerCommandPubSubType>; };
+template <> struct PubSubTypeOf<msg::LearnerReport> { using type = GuardedPubSubType<msg::LearnerReportPubSubType>; };
+template <> struct PubSubTypeOf<msg::RunControl> { using type = GuardedPubSubType<msg::RunControlPubSubType>; };
+template <> struct PubSubTypeOf<msg::LearnerStatus> { using type = GuardedPubSubType<msg::LearnerStatusPubSubType>; };
+template <> struct PubSubTypeOf<msg::WorkerStatus> { using type = GuardedPubSubType<msg::WorkerStatusPubSubType>; };
+template <> struct PubSubTypeOf<msg::CoordinatorStatus> { using type = GuardedPubSubType<msg::CoordinatorStatusPubSubType>; };
 
 }  // namespace lcerl::dds
