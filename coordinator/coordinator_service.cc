@@ -90,7 +90,8 @@ Status CoordinatorService::Impl::Setup() {
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return Status::IOError(out_dir + ": cannot create directory: " + ec.message());
-  metrics_.Open(out_dir, config_.service().worker_lease_seconds());
+  // Resumed, the metrics open once the checkpoint is chosen (Resume), cut back to its step.
+  if (!options_.resume) metrics_.Open(out_dir, config_.service().worker_lease_seconds());
   {
     std::ofstream text(out_dir + "/config.pbtxt", std::ios::trunc);
     text << config::EffectiveConfigText(config_);
@@ -276,6 +277,7 @@ Status CoordinatorService::Impl::Resume() {
     if (Status r = driver_->RestoreFrom(state.driver(), actor_size); !r.ok()) return r.WithContext(path);
     link_->RestoreCounters({state.tasks_reissued(), state.workers_lost(), state.assignments_lost()});
     checkpoint_sequence_ = *it;
+    metrics_.Open(config_.output_dir(), config_.service().worker_lease_seconds(), state.counts().counted_steps());
     spdlog::info("resumed from checkpoint {}: j = {}, generation {}, archive {}", *it, ports_->counted(),
                  driver_->generation(), driver_->archive().size());
     return Status::OK();

@@ -28,11 +28,14 @@ std::string TagPart(const std::string& id) {
 
 ServiceMetrics::~ServiceMetrics() { Close(); }
 
-void ServiceMetrics::Open(const std::string& run_dir, double worker_lease_seconds) {
+void ServiceMetrics::Open(const std::string& run_dir, double worker_lease_seconds, int64_t resumed_at_step) {
   std::lock_guard<std::mutex> lock(mu_);
   if (open_ || closed_) return;
   lease_seconds_ = worker_lease_seconds;
   for (int r = 0; r < kRoles; ++r) {
+    if (resumed_at_step >= 0)
+      if (Status s = io::CutMetricsAfterStep(run_dir, kRoleNames[r], resumed_at_step); !s.ok())
+        NoteError(static_cast<Role>(r), s.ToString());
     auto w = io::MetricsWriter::Open(run_dir, kRoleNames[r]);
     if (w.ok()) {
       writers_[r] = std::move(*w);

@@ -55,8 +55,9 @@ class ServiceMetrics {
 
   // Opens the three roles under run_dir and starts the writer thread; a role that cannot be opened is logged and
   // its batches dropped. A worker counts as live for `worker_lease_seconds` after its latest heartbeat (the
-  // coordinator's lease). Only the first call does anything.
-  void Open(const std::string& run_dir, double worker_lease_seconds);
+  // coordinator's lease). A resumed run gives the step of its checkpoint: the roles' files are cut back to it first
+  // (io::CutMetricsAfterStep). Only the first call does anything.
+  void Open(const std::string& run_dir, double worker_lease_seconds, int64_t resumed_at_step = -1);
   // Writes the last Workers() call if the once-a-second limit skipped it, then what is queued, and stops the writer
   // thread; the files are complete when it returns. Idempotent.
   void Close();

@@ -144,6 +144,8 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   auto curve = options.resume ? io::RecordFile::Reopen(curve_path, progress.curve_bytes)
                               : io::RecordFile::Create(curve_path, io::CurveHeader());
   if (!curve.ok()) return curve.status();
+  if (options.resume)
+    if (Status s = io::CutMetricsAfterStep(out_dir, "trainer", progress.counted); !s.ok()) return s;
   auto metrics = io::MetricsWriter::Open(out_dir, "trainer");  // curve rows again, for TensorBoard
   if (!metrics.ok()) return metrics.status();
 

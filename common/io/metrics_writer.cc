@@ -1,10 +1,69 @@
 #include "common/io/metrics_writer.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <filesystem>
+#include <optional>
+#include <string_view>
+
+#include "common/io/tf_event.pb.h"
+#include "common/io/tfrecord.h"
+#include "common/util/text.h"
 
 namespace lcerl::io {
+
+namespace {
+
+// The step of a CSV row "wall_time,step,tag,value"; nullopt if the line is not one.
+std::optional<int64_t> RowStep(std::string_view line) {
+  const size_t comma = line.find(',');
+  if (comma == std::string_view::npos) return std::nullopt;
+  int64_t step = 0;
+  const auto [end, error] = std::from_chars(line.data() + comma + 1, line.data() + line.size(), step);
+  if (error != std::errc() || end == line.data() + line.size() || *end != ',') return std::nullopt;
+  return step;
+}
+
+}  // namespace
+
+Status CutMetricsAfterStep(const std::string& run_dir, const std::string& role, int64_t step) {
+  const std::string dir = run_dir + "/metrics";
+  std::error_code ec;
+  const std::string csv_path = dir + "/" + role + ".csv";
+  if (std::filesystem::exists(csv_path, ec)) {
+    auto text = ReadTextFile(csv_path);
+    if (!text.ok()) return text.status();
+    std::string kept;
+    // Line by line; the header and every whole row of a step <= step stay. A row is wall_time,step,tag,value.
+    for (size_t start = 0; start < text->size();) {
+      const size_t nl = text->find('\n', start);
+      if (nl == std::string::npos) break;  // a line the crash cut short
+      const std::string_view line(text->data() + start, nl - start);
+      const std::optional<int64_t> row_step = RowStep(line);
+      if (start == 0 || (row_step && *row_step <= step)) kept.append(line).push_back('\n');
+      start = nl + 1;
+    }
+    if (Status s = WriteTextFileAtomically(csv_path, kept); !s.ok()) return s;
+  }
+  const std::string event_dir = dir + "/" + role;
+  if (!std::filesystem::is_directory(event_dir, ec)) return Status::OK();
+  for (const auto& entry : std::filesystem::directory_iterator(event_dir, ec)) {
+    if (!entry.is_regular_file() || entry.path().filename().string().rfind("events.out.tfevents.", 0) != 0) continue;
+    const std::string path = entry.path().string();
+    auto bytes = ReadTextFile(path);
+    if (!bytes.ok()) return bytes.status();
+    size_t intact = 0;
+    std::string kept;
+    for (const std::string& record : DecodeIntactRecords(*bytes, &intact)) {
+      tfevents::Event event;
+      if (!event.ParseFromString(record)) break;
+      if (!event.has_summary() || event.step() <= step) kept += EncodeRecord(record);
+    }
+    if (Status s = WriteTextFileAtomically(path, kept); !s.ok()) return s;
+  }
+  return Status::OK();
+}
 
 StatusOr<std::unique_ptr<MetricsWriter>> MetricsWriter::Open(const std::string& run_dir, const std::string& role) {
   if (role.empty() || role.find_first_of("/\\") != std::string::npos)

@@ -21,6 +21,12 @@
 
 namespace lcerl::io {
 
+// What a resumed run does before Open: cuts <role>.csv and every event file of the role back to the rows and
+// events of steps <= step (all that the checkpoint it resumes from had seen), so that the steps between that
+// checkpoint and the crash are not there twice. A damaged end (the crash cut a line or a record) goes too. Each
+// file is rewritten atomically; missing files are no error (nothing was written yet).
+Status CutMetricsAfterStep(const std::string& run_dir, const std::string& role, int64_t step);
+
 class MetricsWriter {
  public:
   // role names the files: "learner", "coordinator", "worker-3", "reference", ...

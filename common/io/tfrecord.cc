@@ -27,29 +27,43 @@ std::string EncodeRecord(std::string_view data) {
   return out;
 }
 
-StatusOr<std::vector<std::string>> DecodeRecords(std::string_view bytes, const std::string& source) {
-  std::vector<std::string> records;
-  size_t offset = 0;
-  auto corrupt = [&](const std::string& what) {
-    return Status::Corruption(source + ": " + what + " at offset " + std::to_string(offset));
-  };
-  while (offset < bytes.size()) {
-    const size_t left = bytes.size() - offset;
-    const char* p = bytes.data() + offset;
-    if (left < 12) return corrupt("truncated record header (" + std::to_string(left) + " of 12 bytes)");
+namespace {
+
+// Appends the records of bytes to *records up to the first damaged one; *offset ends where that one starts (or
+// at the end). Returns what is wrong with it, or "" if every record is intact.
+std::string DecodeUntilDamage(std::string_view bytes, std::vector<std::string>* records, size_t* offset) {
+  *offset = 0;
+  while (*offset < bytes.size()) {
+    const size_t left = bytes.size() - *offset;
+    const char* p = bytes.data() + *offset;
+    if (left < 12) return "truncated record header (" + std::to_string(left) + " of 12 bytes)";
     if (UnmaskCrc(static_cast<uint32_t>(GetFixed(p + 8, 4))) != Crc32c(std::string_view(p, 8)))
-      return corrupt("length CRC mismatch");
+      return "length CRC mismatch";
     const uint64_t length = GetFixed(p, 8);
     // Checked before adding so that a huge length cannot wrap around.
     if (length > left - 12 || left - 12 - length < 4)
-      return corrupt("truncated record (length " + std::to_string(length) + ", " + std::to_string(left) +
-                     " bytes left)");
+      return "truncated record (length " + std::to_string(length) + ", " + std::to_string(left) + " bytes left)";
     const std::string_view data(p + 12, length);
-    if (UnmaskCrc(static_cast<uint32_t>(GetFixed(p + 12 + length, 4))) != Crc32c(data))
-      return corrupt("data CRC mismatch");
-    records.emplace_back(data);
-    offset += kRecordOverhead + length;
+    if (UnmaskCrc(static_cast<uint32_t>(GetFixed(p + 12 + length, 4))) != Crc32c(data)) return "data CRC mismatch";
+    records->emplace_back(data);
+    *offset += kRecordOverhead + length;
   }
+  return "";
+}
+
+}  // namespace
+
+StatusOr<std::vector<std::string>> DecodeRecords(std::string_view bytes, const std::string& source) {
+  std::vector<std::string> records;
+  size_t offset = 0;
+  const std::string damage = DecodeUntilDamage(bytes, &records, &offset);
+  if (!damage.empty()) return Status::Corruption(source + ": " + damage + " at offset " + std::to_string(offset));
+  return records;
+}
+
+std::vector<std::string> DecodeIntactRecords(std::string_view bytes, size_t* intact_bytes) {
+  std::vector<std::string> records;
+  (void)DecodeUntilDamage(bytes, &records, intact_bytes);
   return records;
 }
 

@@ -172,6 +172,8 @@ Status ReferenceRun::Setup() {
   curve_.emplace(std::move(*curve));
   generations_.emplace(std::move(*generations));
   kill_at_ = TestHookStep("LCERL_TEST_REFERENCE_KILL_AT_STEP");
+  if (resume_)
+    if (Status s = io::CutMetricsAfterStep(out_dir_, "reference", steps_.counted_steps()); !s.ok()) return s;
   auto metrics = io::MetricsWriter::Open(out_dir_, "reference");
   if (!metrics.ok()) return metrics.status();
   metrics_ = std::move(*metrics);

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "tests/support/paths.h"
@@ -75,6 +76,28 @@ int Resume(const std::string& out, int domain, std::string* output) {
   return train.Wait();
 }
 
+// metrics/<role>.csv without its times (the wall_time column, the wall_seconds rows): the same rows in the same
+// order <=> the same metrics.
+std::string MetricsWithoutWallTime(const std::string& run, const std::string& role) {
+  std::istringstream in(ReadFile(run + "/metrics/" + role + ".csv"));
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("wall_seconds") == std::string::npos) out += line.substr(line.find(',') + 1) + "\n";
+  return out;
+}
+
+// (step, tag) pairs of the eval/* rows that appear more than once in metrics/<role>.csv, as "step tag" lines.
+std::string RepeatedEvalRows(const std::string& run, const std::string& role) {
+  std::istringstream in(MetricsWithoutWallTime(run, role));
+  std::map<std::string, int> seen;
+  std::string repeated;
+  for (std::string line; std::getline(in, line);) {
+    const std::string key = line.substr(0, line.rfind(','));  // step,tag
+    if (key.find(",eval/") != std::string::npos && ++seen[key] == 2) repeated += key + "\n";
+  }
+  return repeated;
+}
+
 int LaunchLines(const std::string& out) {
   const std::string launches = ReadFile(out + "/launches.jsonl");
   return static_cast<int>(std::count(launches.begin(), launches.end(), '\n'));
@@ -89,6 +112,9 @@ TEST(ResumeTest, KilledLearnerResumesToTheUninterruptedRun) {
   ASSERT_EQ(Resume(out, 190, &second), 0) << second;
   EXPECT_NE(second.find("resumed from checkpoint"), std::string::npos) << second;
   ExpectSameAsUninterrupted(out);
+  // The evaluations between the checkpoint and the kill are in the metrics once, as in curve.csv.
+  EXPECT_NE(MetricsWithoutWallTime(out, "coordinator").find(",eval/"), std::string::npos);
+  EXPECT_EQ(RepeatedEvalRows(out, "coordinator"), "");
   EXPECT_EQ(LaunchLines(out), 2);
   EXPECT_TRUE(std::filesystem::exists(out + "/logs/learner.log"));
 }
@@ -168,7 +194,7 @@ TEST(ResumeTest, KilledTd3TrainerResumesToTheUninterruptedRun) {
     std::vector<std::string> args{BinPath("lcerl"), "train", "--config", SourcePath("deploy/configs/td3.pbtxt"),
                                   "--out", out, "--log-level", "info"};
     for (const char* set : {"budget.counted_steps=4000", "td3.start_steps=1000", "td3.hidden_width=64",
-                            "eval.interval_steps=1000", "eval.episodes=2", "checkpoint.interval_steps=1000"})
+                            "eval.interval_steps=500", "eval.episodes=2", "checkpoint.interval_steps=1000"})
       args.insert(args.end(), {"--set", set});
     args.insert(args.end(), extra.begin(), extra.end());
     Subprocess p(args, /*merge_stderr=*/true);
@@ -178,7 +204,8 @@ TEST(ResumeTest, KilledTd3TrainerResumesToTheUninterruptedRun) {
   const std::string whole = TempDir("td3-whole"), killed = TempDir("td3-killed");
   std::string log;
   ASSERT_EQ(train(whole, {}, &log), 0) << log;
-  setenv("LCERL_TEST_TRAINER_KILL_AT_STEP", "3000", 1);
+  // Killed after the evaluation at 2,500 and before the checkpoint at 3,000: that row is written twice.
+  setenv("LCERL_TEST_TRAINER_KILL_AT_STEP", "2900", 1);
   log.clear();
   EXPECT_NE(train(killed, {}, &log), 0) << log;
   unsetenv("LCERL_TEST_TRAINER_KILL_AT_STEP");
@@ -189,6 +216,9 @@ TEST(ResumeTest, KilledTd3TrainerResumesToTheUninterruptedRun) {
   ASSERT_EQ(resume.Wait(), 0) << resumed;
   EXPECT_NE(resumed.find("resumed from checkpoint 2"), std::string::npos) << resumed;
   EXPECT_EQ(CurveWithoutWallTime(killed + "/curve.csv"), CurveWithoutWallTime(whole + "/curve.csv"));
+  // The metrics too: cut back to the checkpoint on resume, so the row at 2,500 is there once.
+  EXPECT_NE(MetricsWithoutWallTime(whole, "trainer").find("2500,eval/"), std::string::npos);
+  EXPECT_EQ(MetricsWithoutWallTime(killed, "trainer"), MetricsWithoutWallTime(whole, "trainer"));
   EXPECT_EQ(ReadFile(killed + "/final_actor.pb"), ReadFile(whole + "/final_actor.pb"));
   EXPECT_FALSE(ReadFile(whole + "/final_actor.pb").empty());
   // The in-process run's log is kept in the run directory, both launches of the killed run in one file.

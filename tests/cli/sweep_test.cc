@@ -89,6 +89,19 @@ void ExpectSameRun(const std::string& a, const std::string& b) {
   if (fs::exists(a + "/output.json")) {
     EXPECT_EQ(OutputWithoutTimes(a + "/output.json"), OutputWithoutTimes(b + "/output.json"));
   }
+  // The runner's metrics (a resume cuts them back to its checkpoint), without the times.
+  auto metrics = [](const std::string& run, const char* role) {
+    std::istringstream in(ReadFile(run + "/metrics/" + role + ".csv"));
+    std::string rows;
+    for (std::string line; std::getline(in, line);)
+      if (line.find("wall_seconds") == std::string::npos) rows += line.substr(line.find(',') + 1) + "\n";
+    return rows;
+  };
+  for (const char* role : {"reference", "trainer"})
+    if (fs::exists(a + "/metrics/" + role + ".csv")) {
+      EXPECT_NE(metrics(a, role).find(",eval/"), std::string::npos) << role;
+      EXPECT_EQ(metrics(a, role), metrics(b, role)) << role;
+    }
 }
 
 bool AnyFile(const std::string& dir, const std::string& part) {

@@ -9,6 +9,7 @@
 
 #include "common/io/eval_scalars.h"
 #include "common/io/event_file_reader.h"
+#include "common/io/tfrecord.h"
 
 namespace lcerl::io {
 namespace {
@@ -52,6 +53,46 @@ TEST(MetricsWriter, WritesCsvAndEventsPerRole) {
   EXPECT_EQ(csv.find("wall_time", 1), std::string::npos);
   EXPECT_NE(csv.find("102,15000,learner/critic_loss,0.25\n"), std::string::npos);
   EXPECT_NE((*again)->event_path(), first_events);
+}
+
+TEST(MetricsWriter, AResumeCutsBothFilesBackToTheCheckpointStep) {
+  const std::string run = testing::TempDir() + "/lcerl_metrics_cut_" + std::to_string(getpid());
+  std::filesystem::remove_all(run);
+  std::string event_path;
+  {
+    auto w = MetricsWriter::Open(run, "trainer");
+    ASSERT_TRUE(w.ok()) << w.status().ToString();
+    for (int64_t step : {1000, 2000, 3000, 4000}) ASSERT_TRUE((*w)->Write(step, 100.0, {{"eval/return", 1.5}}).ok());
+    event_path = (*w)->event_path();
+  }
+  // The crash cut a CSV line and an event record short.
+  std::ofstream(run + "/metrics/trainer.csv", std::ios::app) << "100,5000,eval/ret";
+  std::ofstream(event_path, std::ios::app | std::ios::binary) << EncodeRecord("an event the crash cut").substr(0, 10);
+
+  ASSERT_TRUE(CutMetricsAfterStep(run, "trainer", 2000).ok());
+  EXPECT_EQ(Slurp(run + "/metrics/trainer.csv"),
+            "wall_time,step,tag,value\n"
+            "100,1000,eval/return,1.5\n"
+            "100,2000,eval/return,1.5\n");
+  auto events = ReadEventFile(event_path);
+  ASSERT_TRUE(events.ok()) << events.status().ToString();  // the damaged end is gone too
+  ASSERT_EQ(events->scalars.size(), 2u);
+  EXPECT_EQ(events->scalars[0].step, 1000);
+  EXPECT_EQ(events->scalars[1].step, 2000);
+  EXPECT_EQ(events->file_version, "brain.Event:2");  // records without a step stay
+
+  // The resumed run writes 3000 again: once.
+  auto resumed = MetricsWriter::Open(run, "trainer");
+  ASSERT_TRUE(resumed.ok());
+  ASSERT_TRUE((*resumed)->Write(3000, 200.0, {{"eval/return", 2.5}}).ok());
+  EXPECT_EQ(Slurp(run + "/metrics/trainer.csv"),
+            "wall_time,step,tag,value\n"
+            "100,1000,eval/return,1.5\n"
+            "100,2000,eval/return,1.5\n"
+            "200,3000,eval/return,2.5\n");
+  // A role that never wrote anything has nothing to cut.
+  EXPECT_TRUE(CutMetricsAfterStep(run, "learner", 2000).ok());
+  EXPECT_TRUE(CutMetricsAfterStep(run + "/nonexistent", "trainer", 0).ok());
 }
 
 TEST(MetricsWriter, RejectsTagsThatWouldBreakTheCsv) {
