@@ -1,9 +1,12 @@
 #include "common/dds/validate.h"
 
-#include "common/dds/vocabulary.h"
-
 #include <cmath>
+#include <initializer_list>
 #include <string>
+#include <utility>
+
+#include "common/dds/vocabulary.h"
+#include "common/nn/mlp_shape.h"
 
 namespace lcerl::dds {
 namespace {
@@ -13,6 +16,15 @@ bool AllFinite(const std::vector<T>& v) {
   for (const T& x : v)
     if (!std::isfinite(x)) return false;
   return true;
+}
+
+// Text fields hold no NUL byte: Fast CDR writes a string only up to its first NUL, so a sample carrying one would
+// be another sample once forwarded, and a run id "run-x\0..." would read as "run-x" in every log line.
+Status NoNulBytes(const char* type, std::initializer_list<std::pair<const char*, const std::string&>> fields) {
+  for (const auto& [name, text] : fields)
+    if (text.find('\0') != std::string::npos)
+      return Status::InvalidArgument(std::string(type) + "." + name + " holds a NUL byte");
+  return Status::OK();
 }
 
 Status SizeMismatch(const char* type, const char* field, uint64_t got, uint64_t want, const std::string& why) {
@@ -33,8 +45,16 @@ uint64_t ParameterCount(const std::vector<uint32_t>& layer_sizes) {
 Status ValidateActor(const std::string& where, const std::vector<uint32_t>& sizes, const std::vector<float>& params,
                      float max_action, const std::string& origin) {
   if (sizes.size() < 2) return Status::InvalidArgument(where + "layer_sizes needs at least 2 entries");
-  for (uint32_t s : sizes)
+  // nn::MlpShape's limits, which also keep ParameterCount far from wrapping around.
+  if (sizes.size() > nn::kMaxMlpLayers + 1)
+    return Status::InvalidArgument(where + "layer_sizes has " + std::to_string(sizes.size()) + " entries, at most " +
+                                   std::to_string(nn::kMaxMlpLayers + 1));
+  for (uint32_t s : sizes) {
     if (s == 0) return Status::InvalidArgument(where + "layer_sizes has a zero entry");
+    if (s > static_cast<uint32_t>(nn::kMaxMlpWidth))
+      return Status::InvalidArgument(where + "layer_sizes has an entry of " + std::to_string(s) + ", above " +
+                                     std::to_string(nn::kMaxMlpWidth));
+  }
   const uint64_t want = ParameterCount(sizes);
   if (params.size() != want)
     return Status::InvalidArgument(where + "parameters has " + std::to_string(params.size()) +
@@ -47,10 +67,13 @@ Status ValidateActor(const std::string& where, const std::vector<uint32_t>& size
 }
 
 Status Validate(const msg::ActorWeights& m) {
+  if (Status s = NoNulBytes("ActorWeights", {{"run_id", m.run_id()}}); !s.ok()) return s;
   return ValidateActor("ActorWeights.", m.layer_sizes(), m.parameters(), m.max_action(), m.origin());
 }
 
 Status Validate(const msg::TransitionBatch& m) {
+  if (Status s = NoNulBytes("TransitionBatch", {{"run_id", m.run_id()}, {"worker_id", m.worker_id()}}); !s.ok())
+    return s;
   if (m.obs_dim() == 0 || m.act_dim() == 0) return Status::InvalidArgument("TransitionBatch obs_dim/act_dim is 0");
   const uint64_t n = m.count();
   const std::string dims = "count " + std::to_string(n) + " x obs_dim " + std::to_string(m.obs_dim());
@@ -70,6 +93,7 @@ Status Validate(const msg::TransitionBatch& m) {
 }
 
 Status Validate(const msg::Task& m) {
+  if (Status s = NoNulBytes("Task", {{"run_id", m.run_id()}, {"worker_id", m.worker_id()}}); !s.ok()) return s;
   if (!IsOneOf(m.kind(), task_kind::kAll)) return Status::InvalidArgument("Task.kind '" + m.kind() + "' is unknown");
   if (m.episodes() == 0 && m.kind() != task_kind::kMutate) return Status::InvalidArgument("Task.episodes is 0");
   if (m.kind() == task_kind::kMutate && !IsOneOf(m.mutation(), mutation::kAll))
@@ -88,6 +112,12 @@ Status Validate(const msg::Task& m) {
 }
 
 Status Validate(const msg::TaskResult& m) {
+  if (Status s = NoNulBytes("TaskResult", {{"run_id", m.run_id()},
+                                           {"worker_id", m.worker_id()},
+                                           {"error", m.error()},
+                                           {"mutation_winner", m.mutation_winner()}});
+      !s.ok())
+    return s;
   if (!m.ok()) return Status::OK();  // a failure report carries only the error
   if (!std::isfinite(m.fitness())) return Status::InvalidArgument("TaskResult.fitness is NaN or Inf");
   const uint64_t rounds = m.round_sigma().size();
@@ -100,6 +130,8 @@ Status Validate(const msg::TaskResult& m) {
 }
 
 Status Validate(const msg::StateSampleRequest& m) {
+  if (Status s = NoNulBytes("StateSampleRequest", {{"run_id", m.run_id()}, {"stream", m.stream()}}); !s.ok())
+    return s;
   if (!IsOneOf(m.source(), state_source::kAll))
     return Status::InvalidArgument("StateSampleRequest.source '" + m.source() + "' is unknown");
   if (m.count() == 0) return Status::InvalidArgument("StateSampleRequest.count is 0");
@@ -108,21 +140,24 @@ Status Validate(const msg::StateSampleRequest& m) {
 }
 
 Status Validate(const msg::StateSampleReply& m) {
+  if (Status s = NoNulBytes("StateSampleReply", {{"run_id", m.run_id()}}); !s.ok()) return s;
   const uint64_t want = uint64_t{m.count()} * m.obs_dim();
   if (m.states().size() != want) return SizeMismatch("StateSampleReply", "states", m.states().size(), want, "count x obs_dim");
   if (!AllFinite(m.states())) return Status::InvalidArgument("StateSampleReply.states has NaN or Inf");
   return Status::OK();
 }
 
-Status Validate(const msg::SgdChildRequest&) { return Status::OK(); }
+Status Validate(const msg::SgdChildRequest& m) { return NoNulBytes("SgdChildRequest", {{"run_id", m.run_id()}}); }
 
 Status Validate(const msg::LearnerCommand& m) {
+  if (Status s = NoNulBytes("LearnerCommand", {{"run_id", m.run_id()}}); !s.ok()) return s;
   if (!IsOneOf(m.kind(), learner_command::kAll))
     return Status::InvalidArgument("LearnerCommand.kind '" + m.kind() + "' is unknown");
   return Status::OK();
 }
 
 Status Validate(const msg::LearnerReport& m) {
+  if (Status s = NoNulBytes("LearnerReport", {{"run_id", m.run_id()}, {"error", m.error()}}); !s.ok()) return s;
   const uint64_t n = m.eval_steps().size();
   if (m.eval_return_mean().size() != n)
     return SizeMismatch("LearnerReport", "eval_return_mean", m.eval_return_mean().size(), n, "eval_steps");
@@ -136,12 +171,20 @@ Status Validate(const msg::LearnerReport& m) {
   return Status::OK();
 }
 Status Validate(const msg::RunControl& m) {
+  if (Status s = NoNulBytes("RunControl", {{"run_id", m.run_id()}, {"issuer", m.issuer()}}); !s.ok()) return s;
   if (!IsOneOf(m.command(), control::kAll))
     return Status::InvalidArgument("RunControl.command '" + m.command() + "' is unknown");
   return Status::OK();
 }
-Status Validate(const msg::LearnerStatus&) { return Status::OK(); }
-Status Validate(const msg::WorkerStatus&) { return Status::OK(); }
-Status Validate(const msg::CoordinatorStatus&) { return Status::OK(); }
+Status Validate(const msg::LearnerStatus& m) {
+  return NoNulBytes("LearnerStatus", {{"run_id", m.run_id()}, {"process_id", m.process_id()}});
+}
+Status Validate(const msg::WorkerStatus& m) {
+  return NoNulBytes("WorkerStatus", {{"run_id", m.run_id()}, {"worker_id", m.worker_id()}, {"host", m.host()}});
+}
+Status Validate(const msg::CoordinatorStatus& m) {
+  return NoNulBytes("CoordinatorStatus",
+                    {{"run_id", m.run_id()}, {"process_id", m.process_id()}, {"phase", m.phase()}});
+}
 
 }  // namespace lcerl::dds

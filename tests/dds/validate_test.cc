@@ -79,5 +79,42 @@ TEST(ValidateTest, TaskStatesAndEnumerations) {
   ExpectRejected(Validate(result), "fitness");
 }
 
+// Found by dds_sample_fuzz: a string with a NUL byte passed, and came back as another sample once re-serialized
+// (Fast CDR writes a string up to its first NUL).
+TEST(ValidateTest, TextFieldsWithANulByteAreRefusedNamingTheField) {
+  const std::string with_nul("sensitivity\0states", 18);
+  auto request = DemoStateSampleRequest("r", 0);
+  request.stream(with_nul);
+  ExpectRejected(Validate(request), "StateSampleRequest.stream holds a NUL byte");
+  auto batch = DemoTransitionBatch("r", 0, 4);
+  batch.worker_id(with_nul);
+  ExpectRejected(Validate(batch), "TransitionBatch.worker_id");
+  auto status = DemoWorkerStatus("r", 0);
+  status.host(with_nul);
+  ExpectRejected(Validate(status), "WorkerStatus.host");
+  auto failure = DemoTaskResult("r", 0);
+  failure.ok(false);
+  failure.error(with_nul);
+  ExpectRejected(Validate(failure), "TaskResult.error");  // checked before a failure report's early accept
+  auto control = DemoRunControl(std::string("run\0x", 5), 0);
+  ExpectRejected(Validate(control), "RunControl.run_id");
+  EXPECT_TRUE(Validate(DemoWorkerStatus("r", 0)).ok());
+  EXPECT_TRUE(Validate(DemoLearnerStatus("r", 0)).ok());
+  EXPECT_TRUE(Validate(DemoCoordinatorStatus("r", 0)).ok());
+  EXPECT_TRUE(Validate(DemoLearnerReport("r", 0)).ok());
+  EXPECT_TRUE(Validate(DemoLearnerCommand("r", 0)).ok());
+  EXPECT_TRUE(Validate(DemoSgdChildRequest("r", 0)).ok());
+}
+
+// Layer sizes beyond nn::MlpShape's limits are refused before their parameter count can wrap around.
+TEST(ValidateTest, HugeLayerSizesAreRefused) {
+  auto wide = DemoActorWeights("r", 0, {3, 4, 2});
+  wide.layer_sizes()[1] = 0xFFFFFFFFu;
+  ExpectRejected(Validate(wide), "above");
+  auto deep = DemoActorWeights("r", 0, {3, 4, 2});
+  deep.layer_sizes().assign(2000, 2);
+  ExpectRejected(Validate(deep), "at most");
+}
+
 }  // namespace
 }  // namespace lcerl::dds

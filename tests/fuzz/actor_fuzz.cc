@@ -19,6 +19,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FUZZ_CHECK(again.ok());
   FUZZ_CHECK(again->params == actor->params);
   FUZZ_CHECK(again->shape.sizes == actor->shape.sizes);
-  FUZZ_CHECK(again->shape.max_action == actor->shape.max_action);
+  FUZZ_CHECK(again->shape.output == actor->shape.output);
+  // max_action is used (and checked) only by a tanh output; a linear one may carry anything there, NaN too.
+  if (actor->shape.output == lcerl::nn::OutputActivation::kTanhScaled)
+    FUZZ_CHECK(again->shape.max_action == actor->shape.max_action);
   return 0;
 }

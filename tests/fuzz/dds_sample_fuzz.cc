@@ -4,6 +4,7 @@
 // payload. A refused sample is refused with a message; an accepted one serializes and reads back to a sample that
 // is accepted again.
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <string_view>
 
@@ -36,7 +37,9 @@ void CheckType(std::string_view bytes) {
   FUZZ_CHECK(type.serialize(&sample, &payload));
   Msg again;
   FUZZ_CHECK(type.deserialize(&payload, &again));
-  FUZZ_CHECK(lcerl::dds::Validate(again).ok());
+  const lcerl::Status again_verdict = lcerl::dds::Validate(again);
+  if (!again_verdict.ok()) std::fprintf(stderr, "the sample read back: %s\n", again_verdict.ToString().c_str());
+  FUZZ_CHECK(again_verdict.ok());
 }
 
 }  // namespace
