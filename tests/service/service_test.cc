@@ -411,7 +411,9 @@ TEST(ServiceAsync, PausedAndResumedThroughLcerlTopicsEndsAtTheBudget) {
   ServiceRun run;
   run.domain = 185;
   run.out = TempDir("async_paused");
-  run.sets = {"service.mode=ASYNC"};
+  // Long enough for lcerl-topics to discover the run and pause it: at 3,000 steps an idle 2-core machine ended the
+  // run in 2 s, before `lcerl-topics control` had found a role to tell (it listens at least 2 s).
+  run.sets = {"service.mode=ASYNC", "budget.counted_steps=30000"};
   std::string failure;
   std::thread controller([&] { failure = PauseAndResume(run); });
   const int code = RunService(run);
@@ -419,7 +421,7 @@ TEST(ServiceAsync, PausedAndResumedThroughLcerlTopicsEndsAtTheBudget) {
   ASSERT_TRUE(failure.empty()) << failure;
   ASSERT_EQ(code, 0);
   const std::string output = ReadFile(run.out + "/output.json");
-  EXPECT_EQ(JsonInt(output, "counted_steps"), 3000) << output;
+  EXPECT_EQ(JsonInt(output, "counted_steps"), 30000) << output;
 }
 
 TEST(ServiceLockstep, ThreeWorkersMatchReferenceBitForBit) {
