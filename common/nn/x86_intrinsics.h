@@ -6,8 +6,12 @@
 // that the project's own code keeps every warning.
 #pragma once
 
+#if defined(__GNUC__) && !defined(__clang__)  // clang (deploy/fuzz.sh) has neither the bug nor the warning group
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 #pragma GCC diagnostic pop
+#else
+#include <immintrin.h>
+#endif
