@@ -16,18 +16,7 @@ targets=(config_fuzz actor_fuzz memg_csv_fuzz tfevents_fuzz checkpoint_fuzz dds_
 (($#)) && targets=("$@")
 
 # clang and its libFuzzer runtime (Debian 12: clang-14 and libclang-rt-14-dev), besides setup.sh's packages.
-packages=(clang libclang-rt-14-dev)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "fuzz: installing ${missing[*]}" >&2
-  sudo=""
-  if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
-  $sudo apt-get update -q
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
-fi
+bash "$repo/deploy/install_packages.sh" clang libclang-rt-14-dev
 
 CC=clang CXX=clang++ cmake -S "$repo" -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLCERL_FUZZ=ON \
   -DLCERL_SANITIZE=address,undefined > /dev/null

@@ -15,19 +15,7 @@ packages=(
   cmake g++ make default-jre-headless
 )
 
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "setup: installing ${missing[*]}" >&2
-  sudo=""
-  if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
-  $sudo apt-get update -q
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
-else
-  echo "setup: all Debian packages present" >&2
-fi
+bash "$repo/deploy/install_packages.sh" "${packages[@]}"
 
 portable=OFF
 [[ "${LCERL_PORTABLE:-0}" == 1 ]] && portable=ON
