@@ -1,27 +1,11 @@
-// Maps each topic message type to its Fast DDS type support (PubSubTypeOf<Msg>::type): the generated one, guarded.
+// Maps each topic message type to its Fast DDS type support (PubSubTypeOf<Msg>::type): the generated one, guarded
+// (guarded_type_support.h).
 #pragma once
 
-#include <fastcdr/exceptions/Exception.h>
-
+#include "common/dds/guarded_type_support.h"
 #include "idl/lcerlPubSubTypes.h"
 
 namespace lcerl::dds {
-
-// The generated type support, except that a payload Fast CDR throws on is refused like one that does not decode.
-// The generated deserialize catches only NotEnoughMemoryException; a payload whose first encapsulation byte is not
-// zero throws BadParamException, which would leave DataReader::take in the role's own thread and end the process
-// (found by tests/fuzz/dds_sample_fuzz). Returning false makes Fast DDS drop the sample.
-template <typename Generated>
-class GuardedPubSubType : public Generated {
- public:
-  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
-    try {
-      return Generated::deserialize(payload, data);
-    } catch (const eprosima::fastcdr::exception::Exception&) {
-      return false;
-    }
-  }
-};
 
 template <typename Msg>
 struct PubSubTypeOf;

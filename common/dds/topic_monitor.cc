@@ -15,6 +15,7 @@
 #include <condition_variable>
 #include <sstream>
 
+#include "common/dds/guarded_type_support.h"
 #include "common/dds/topics.h"
 
 namespace lcerl::dds {
@@ -153,7 +154,7 @@ class TopicMonitor::Impl : public fdds::DomainParticipantListener {
                                 std::to_string(timeout.count()) + " ms (is anything publishing it on this domain?)");
       type = discovered_types_[topic];
     }
-    auto* pubsub = new types::DynamicPubSubType(type);
+    auto* pubsub = new GuardedPubSubType<types::DynamicPubSubType>(type);
     // A dynamic reader announcing its own type information failed to match (dds-notes): let the writer's win.
     pubsub->auto_fill_type_information(false);
     pubsub->auto_fill_type_object(false);
