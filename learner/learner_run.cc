@@ -52,9 +52,7 @@ StatusOr<std::unique_ptr<LearnerRun>> LearnerRun::Create(const config::RunConfig
   if (run->async_ && config.budget().counting() == config::EVERY_STEP)
     return Status::InvalidArgument("budget.counting EVERY_STEP needs service.mode LOCKSTEP (async mode counts "
                                    "PAPER_LITERAL only)");
-  run->update_to_data_ = config.service().update_to_data_ratio();
-  if (!(run->update_to_data_ > 0 && run->update_to_data_ <= 1000))
-    return Status::InvalidArgument("service.update_to_data_ratio must be in (0, 1000]");
+  run->update_to_data_ = config.service().update_to_data_ratio();  // in (0, 1000]: the config check's
   const env::TaskOptions options = episode::TaskOptionsFromConfig(config.task());
   for (auto* e : {&run->rl_env_, &run->eval_env_}) {
     auto made = env::MakeEnv(config.task().name(), options);

@@ -53,9 +53,8 @@ Status CutMetricsAfterStep(const std::string& run_dir, const std::string& role, 
     const std::string path = entry.path().string();
     auto bytes = ReadTextFile(path);
     if (!bytes.ok()) return bytes.status();
-    size_t intact = 0;
     std::string kept;
-    for (const std::string& record : DecodeIntactRecords(*bytes, &intact)) {
+    for (const std::string& record : DecodeIntactRecords(*bytes)) {
       tfevents::Event event;
       if (!event.ParseFromString(record)) break;
       if (!event.has_summary() || event.step() <= step) kept += EncodeRecord(record);

@@ -61,9 +61,10 @@ StatusOr<std::vector<std::string>> DecodeRecords(std::string_view bytes, const s
   return records;
 }
 
-std::vector<std::string> DecodeIntactRecords(std::string_view bytes, size_t* intact_bytes) {
+std::vector<std::string> DecodeIntactRecords(std::string_view bytes) {
   std::vector<std::string> records;
-  (void)DecodeUntilDamage(bytes, &records, intact_bytes);
+  size_t damaged_at = 0;
+  (void)DecodeUntilDamage(bytes, &records, &damaged_at);
   return records;
 }
 

@@ -20,8 +20,7 @@ std::string EncodeRecord(std::string_view data);
 // last record cut short, is Corruption "<source>: <what> at offset <byte offset of the record>".
 StatusOr<std::vector<std::string>> DecodeRecords(std::string_view bytes, const std::string& source);
 
-// The records before the first damaged one (a file whose writer crashed mid-record ends in one), and in
-// *intact_bytes the length of the file they fill.
-std::vector<std::string> DecodeIntactRecords(std::string_view bytes, size_t* intact_bytes);
+// The records before the first damaged one (a file whose writer crashed mid-record ends in one).
+std::vector<std::string> DecodeIntactRecords(std::string_view bytes);
 
 }  // namespace lcerl::io
