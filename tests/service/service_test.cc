@@ -396,7 +396,8 @@ TEST(ServiceLockstep, PausedAndResumedThroughLcerlTopicsEqualsUninterrupted) {
   ServiceRun run;
   run.domain = 179;
   run.out = TempDir("paused");
-  run.sets = {"budget.counted_steps=6000"};  // long enough for lcerl-topics to discover the run and pause it
+  // Long enough for lcerl-topics to discover the run and pause it: at 6,000 an idle 2-core machine ended it first.
+  run.sets = {"budget.counted_steps=20000"};
   std::string failure;
   std::thread controller([&] { failure = PauseAndResume(run); });
   const int code = RunService(run);
