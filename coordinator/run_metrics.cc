@@ -196,8 +196,8 @@ void ServiceMetrics::Learner(const msg::LearnerStatus& m) {
                                {"learner/actor_version", static_cast<double>(m.actor_version())}};
   // Before the first update the losses are the trainer's initial zeros, not measurements: left out.
   if (m.updates() > 0) {
-    s.push_back({"learner/critic_loss", m.critic_loss()});
-    s.push_back({"learner/mean_q", m.mean_q()});
+    s.push_back({io::kCriticLossTag, m.critic_loss()});
+    s.push_back({io::kMeanQTag, m.mean_q()});
     s.push_back({"learner/actor_loss", m.actor_loss()});
   }
   Enqueue(kLearner, static_cast<int64_t>(m.env_steps()), std::move(s));

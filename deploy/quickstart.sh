@@ -16,8 +16,18 @@ done
 # --overwrite: the quickstart starts its run afresh each time (lcerl train refuses to overwrite a run otherwise).
 "$build/bin/lcerl" train --config deploy/configs/quickstart.pbtxt --out "$out" --overwrite "$@"
 echo
-echo "Learning curve ($out/curve.csv): counted steps, total env steps, RL actor and best archive actor returns"
-column -s, -t < "$out/curve.csv" 2>/dev/null || cat "$out/curve.csv"
+echo "Learning curve ($out/curve.csv, which keeps every digit): mean ± std return over the evaluation episodes"
+# Rounded for reading; columns found by name, so a curve.csv with more of them still prints.
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i
+                   printf "%13s %15s %9s %22s %22s\n", "counted steps", "total env steps", "wall (s)", "RL actor",
+                          "best archive actor"
+                   next }
+         { archive = "-"
+           if ($col["best_archive_return_mean"] != "")
+             archive = sprintf("%.1f ± %.1f", $col["best_archive_return_mean"], $col["best_archive_return_std"])
+           printf "%13d %15d %9.1f %22s %22s\n", $col["counted_steps"], $col["total_env_steps"],
+                  $col["wall_seconds"], sprintf("%.1f ± %.1f", $col["rl_return_mean"], $col["rl_return_std"]),
+                  archive }' "$out/curve.csv"
 echo
 echo "Per-generation records: $out/generations.jsonl; final actor: $out/final_actor.pb"
 echo

@@ -15,11 +15,17 @@ namespace types = eprosima::fastrtps::types;
 
 namespace {
 
-std::string Number(double v, bool is_float) {
+// %.<digits>g; integers (and the exact forms) with digits = 17.
+std::string Number(double v, int digits) {
   if (!std::isfinite(v)) return std::isnan(v) ? "\"NaN\"" : (v > 0 ? "\"Infinity\"" : "\"-Infinity\"");
   char buf[40];
-  std::snprintf(buf, sizeof(buf), is_float ? "%.9g" : "%.17g", v);
+  std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
   return buf;
+}
+
+// The digits of a floating-point value: enough to read it back exactly, or the options' rounding.
+int FloatDigits(const JsonOptions& o, bool is_float) {
+  return o.significant_digits > 0 ? o.significant_digits : (is_float ? 9 : 17);
 }
 
 bool IsNumericKind(types::TypeKind k) {
@@ -49,7 +55,7 @@ double ReadNumber(types::DynamicData* d, types::TypeKind k, types::MemberId id) 
   }
 }
 
-std::string ScalarJson(types::DynamicData* d, types::TypeKind k, types::MemberId id) {
+std::string ScalarJson(types::DynamicData* d, types::TypeKind k, types::MemberId id, const JsonOptions& o) {
   switch (k) {
     case types::TK_INT64: { int64_t v = 0; d->get_int64_value(v, id); return std::to_string(v); }
     case types::TK_UINT64: { uint64_t v = 0; d->get_uint64_value(v, id); return std::to_string(v); }
@@ -57,10 +63,10 @@ std::string ScalarJson(types::DynamicData* d, types::TypeKind k, types::MemberId
     case types::TK_CHAR8: { char v = 0; d->get_char8_value(v, id); return JsonQuote(std::string(1, v)); }
     case types::TK_STRING8: { std::string v; d->get_string_value(v, id); return JsonQuote(v); }
     case types::TK_ENUM: { std::string v; d->get_enum_value(v, id); return JsonQuote(v); }
-    case types::TK_FLOAT32: return Number(ReadNumber(d, k, id), true);
-    case types::TK_FLOAT64: return Number(ReadNumber(d, k, id), false);
+    case types::TK_FLOAT32: return Number(ReadNumber(d, k, id), FloatDigits(o, true));
+    case types::TK_FLOAT64: return Number(ReadNumber(d, k, id), FloatDigits(o, false));
     default:
-      if (IsNumericKind(k)) return Number(ReadNumber(d, k, id), false);
+      if (IsNumericKind(k)) return Number(ReadNumber(d, k, id), 17);
       return "null";
   }
 }
@@ -86,8 +92,9 @@ void WriteSequence(types::DynamicData* d, types::DynamicType_ptr type, const Jso
       sum += v;
     }
     const bool is_float = k == types::TK_FLOAT32;
-    out += "{\"len\":" + std::to_string(n) + ",\"min\":" + Number(lo, is_float) + ",\"max\":" + Number(hi, is_float) +
-           ",\"mean\":" + Number(sum / n, false) + "}";
+    const int digits = k == types::TK_FLOAT32 || k == types::TK_FLOAT64 ? FloatDigits(o, is_float) : 17;
+    out += "{\"len\":" + std::to_string(n) + ",\"min\":" + Number(lo, digits) + ",\"max\":" + Number(hi, digits) +
+           ",\"mean\":" + Number(sum / n, FloatDigits(o, false)) + "}";
     return;
   }
   if (summarize && k == types::TK_BOOLEAN) {
@@ -108,7 +115,7 @@ void WriteSequence(types::DynamicData* d, types::DynamicType_ptr type, const Jso
       Write(child, elem, o, out);
       d->return_loaned_value(child);
     } else {
-      out += ScalarJson(d, k, i);
+      out += ScalarJson(d, k, i, o);
     }
   }
   out += ']';
@@ -135,7 +142,7 @@ void WriteStruct(types::DynamicData* d, types::DynamicType_ptr type, const JsonO
       Write(child, mtype, o, out);
       d->return_loaned_value(child);
     } else {
-      out += ScalarJson(d, k, id);
+      out += ScalarJson(d, k, id, o);
     }
   }
   out += '}';

@@ -20,8 +20,8 @@ std::vector<Scalar> EvalScalars(const EvalPoint& p) {
 
 void AppendLearnerScalars(int64_t updates, double critic_loss, double mean_q, std::vector<Scalar>* scalars) {
   scalars->push_back({"learner/updates", static_cast<double>(updates)});
-  scalars->push_back({"learner/critic_loss", critic_loss});
-  scalars->push_back({"learner/mean_q", mean_q});
+  scalars->push_back({kCriticLossTag, critic_loss});
+  scalars->push_back({kMeanQTag, mean_q});
 }
 
 }  // namespace lcerl::io

@@ -27,6 +27,9 @@ std::vector<Scalar> EvalScalars(const EvalPoint& point);
 // The learner's state at an evaluation, under the service learner's tags (coordinator/run_metrics.cc), so that a
 // collapse of the curve can be read against the critic: learner/updates, learner/critic_loss (the latest update's,
 // summed over critics), learner/mean_q (the latest actor update's mean Q1(s, pi(s))). Appended to *scalars.
+// The two learner tags `lcerl report` charts (the paper's Fig. 9); the service's learner writes them too.
+inline constexpr const char kCriticLossTag[] = "learner/critic_loss";
+inline constexpr const char kMeanQTag[] = "learner/mean_q";
 void AppendLearnerScalars(int64_t updates, double critic_loss, double mean_q, std::vector<Scalar>* scalars);
 
 }  // namespace lcerl::io

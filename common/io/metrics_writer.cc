@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -25,7 +26,53 @@ std::optional<int64_t> RowStep(std::string_view line) {
   return step;
 }
 
+// A value as %.17g writes it, "nan" and "inf" included; nullopt for anything else.
+std::optional<double> ParseDouble(std::string_view cell) {
+  if (cell.empty()) return std::nullopt;
+  const std::string text(cell);
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size()) return std::nullopt;
+  return v;
+}
+
 }  // namespace
+
+StatusOr<std::vector<MetricRow>> ParseMetricsCsv(const std::string& text, const std::string& path) {
+  std::vector<MetricRow> rows;
+  int line_number = 0;
+  for (size_t start = 0; start < text.size();) {
+    const size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) break;
+    std::string_view line(text.data() + start, nl - start);
+    start = nl + 1;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (++line_number == 1) {
+      if (line != "wall_time,step,tag,value")
+        return Status::InvalidArgument(path + ": line 1: expected the header wall_time,step,tag,value");
+      continue;
+    }
+    const auto bad = [&](const char* what) {
+      return Status::InvalidArgument(path + ": line " + std::to_string(line_number) + ": " + what);
+    };
+    const size_t c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.rfind(',');
+    if (c1 == std::string_view::npos || c2 == std::string_view::npos || c3 <= c2)
+      return bad("expected 4 fields: wall_time,step,tag,value");
+    MetricRow row;
+    const std::optional<double> wall = ParseDouble(line.substr(0, c1));
+    const std::optional<int64_t> step = RowStep(line);
+    const std::optional<double> value = ParseDouble(line.substr(c3 + 1));
+    if (!wall) return bad("wall_time is not a number");
+    if (!step) return bad("step is not an integer");
+    if (!value) return bad("value is not a number");
+    row.wall_time = *wall, row.step = *step, row.value = *value;
+    row.tag = std::string(line.substr(c2 + 1, c3 - c2 - 1));
+    if (row.tag.empty()) return bad("empty tag");
+    rows.push_back(std::move(row));
+  }
+  if (line_number == 0) return Status::InvalidArgument(path + ": empty (no header line)");
+  return rows;
+}
 
 Status CutMetricsAfterStep(const std::string& run_dir, const std::string& role, int64_t step) {
   const std::string dir = run_dir + "/metrics";

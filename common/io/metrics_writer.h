@@ -27,6 +27,18 @@ namespace lcerl::io {
 // file is rewritten atomically; missing files are no error (nothing was written yet).
 Status CutMetricsAfterStep(const std::string& run_dir, const std::string& role, int64_t step);
 
+// One row of <role>.csv, as MetricsWriter writes it.
+struct MetricRow {
+  double wall_time = 0;
+  int64_t step = 0;
+  std::string tag;
+  double value = 0;
+};
+// The rows of a metrics CSV (the header first). InvalidArgument naming path and line for a row that is not
+// wall_time,step,tag,value with numbers where numbers go ("nan" and "inf" are numbers: a diverged update's loss).
+// A last line without its newline (a run still writing it, or cut by a crash) is left out.
+StatusOr<std::vector<MetricRow>> ParseMetricsCsv(const std::string& text, const std::string& path);
+
 class MetricsWriter {
  public:
   // role names the files: "learner", "coordinator", "worker-3", "reference", ...

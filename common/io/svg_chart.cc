@@ -12,6 +12,7 @@ namespace {
 constexpr const char* kColors[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                                    "#E69F00", "#56B4E9", "#000000", "#F0E442"};
 constexpr int kLeft = 78, kRight = 190, kTop = 44, kBottom = 58;  // margins in pixels; the legend is on the right
+constexpr double kLegendCharWidth = 7.0;  // pixels per character of a 12 px sans-serif label, a little generous
 constexpr double kMarkerRadius = 2.6;                              // pixels, of kPoints series
 
 std::string Fmt(const char* format, double v) {
@@ -33,6 +34,11 @@ std::string TickLabel(double v, double step, double largest) {
   if (std::fabs(shown) < scaled_step * 1e-9) return "0";  // not "-0" or "0.0M"
   std::snprintf(buf, sizeof(buf), "%.*f%s", decimals, shown, suffix);
   return buf;
+}
+
+// Characters, not bytes, of UTF-8 text (a legend's "±", "π").
+size_t CharCount(const std::string& text) {
+  return std::count_if(text.begin(), text.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; });
 }
 
 struct Range {
@@ -91,7 +97,7 @@ std::string RenderSvg(const LineChart& chart) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
       xr.Add(s.x[i]);
       const double b = i < s.band.size() && std::isfinite(s.band[i]) ? std::fabs(s.band[i]) : 0;
-      yr.Add(s.y[i] - b);
+      yr.Add(std::max(s.y[i] - b, std::min(s.y[i], chart.band_floor)));
       yr.Add(s.y[i] + b);
     }
   xr.Settle();
@@ -110,7 +116,11 @@ std::string RenderSvg(const LineChart& chart) {
   }
   const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : 1;
 
-  const double pw = chart.width - kLeft - kRight, ph = chart.height - kTop - kBottom;
+  // The legend's margin fits its longest label, up to 45 % of the width (longer labels run off the edge).
+  size_t longest = 0;
+  for (const ChartSeries& s : chart.series) longest = std::max(longest, CharCount(s.label));
+  const double right = std::clamp(16 + 28 + kLegendCharWidth * longest + 8, double(kRight), 0.45 * chart.width);
+  const double pw = chart.width - kLeft - right, ph = chart.height - kTop - kBottom;
   auto px = [&](double x) { return kLeft + (x - xr.lo) / (xr.hi - xr.lo) * pw; };
   auto py = [&](double y) { return kTop + (yr.hi - y) / (yr.hi - yr.lo) * ph; };
   auto point = [&](double x, double y) { return Fmt("%.2f", px(x)) + "," + Fmt("%.2f", py(y)) + " "; };
@@ -167,7 +177,7 @@ std::string RenderSvg(const LineChart& chart) {
       if (i < s.band.size()) {
         const double b = std::isfinite(s.band[i]) ? std::fabs(s.band[i]) : 0;
         upper += point(s.x[i], s.y[i] + b);
-        lower_points.push_back(point(s.x[i], s.y[i] - b));
+        lower_points.push_back(point(s.x[i], std::max(s.y[i] - b, std::min(s.y[i], chart.band_floor))));
       }
     }
     for (auto it = lower_points.rbegin(); it != lower_points.rend(); ++it) lower += *it;

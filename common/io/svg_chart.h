@@ -1,10 +1,11 @@
 // Charts as standalone SVG (viewable in any browser, no Python): one line (or one set of point markers, a scatter)
 // per series, an optional shaded band (y - band, y + band) around each, e.g. mean +- std over seeds; axes with
-// "nice" ticks and labels; a title and a legend. Points with a non-finite x or y are left out (empty CSV cells
+// "nice" ticks and labels; a title and a legend on the right, as wide as its longest label needs. Points with a non-finite x or y are left out (empty CSV cells
 // read as NaN).
 // Output is well-formed XML; every text is escaped. Pure functions; safe to call from any thread.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,6 +33,9 @@ struct LineChart {
   int width = 760;  // pixels, legend included
   int height = 460;
   bool integer_x = false;  // x ticks at whole numbers only (x counts something, e.g. generations)
+  // Bands are cut at this lower edge: 0 for a quantity no value of which is negative (a loss), whose mean - std
+  // can be. Lines and points are not cut.
+  double band_floor = -std::numeric_limits<double>::infinity();
 };
 
 std::string RenderSvg(const LineChart& chart);

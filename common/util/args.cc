@@ -124,7 +124,9 @@ std::string ArgParser::Help() const {
   out << "\nflags:\n";
   for (const Flag& f : flags_) {
     out << "  --" << f.name << (f.takes_value ? " VALUE" : "") << "\n      " << f.help;
-    if (f.takes_value && !f.default_text.empty()) out << " (default: " << f.default_text << ")";
+    // A help text that says its default in its own words ("default: the CPU count") is not told it twice.
+    if (f.takes_value && !f.default_text.empty() && f.help.find("(default") == std::string::npos)
+      out << " (default: " << f.default_text << ")";
     out << "\n";
   }
   out << "  --help\n      show this text\n";

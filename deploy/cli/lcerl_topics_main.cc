@@ -130,14 +130,16 @@ int RunEcho(int argc, char** argv) {
   std::string topic;
   int64_t count = 0;
   double wait = 10;
-  bool full = false;
+  bool full = false, json = false;
   ArgParser p("lcerl-topics echo",
               "Prints each sample of TOPIC as one JSON line, decoded from the type information on the wire.\n"
-              "Arrays longer than 16 are summarized as {len,min,max,mean} unless --full.");
+              "Arrays longer than 16 are summarized as {len,min,max,mean} unless --full. Floating-point numbers\n"
+              "are rounded to 6 significant digits for reading; --json prints them exactly, for scripts.");
   p.AddPositional("TOPIC", &topic, "topic name, e.g. lcerl/status/learner");
   AddCommonFlags(p, &flags);
   p.AddInt("count", &count, "stop after this many samples (0 = until Ctrl-C)");
   p.AddBool("full", &full, "print arrays in full");
+  p.AddBool("json", &json, "exact JSON lines (every float to its last digit)");
   p.AddDouble("wait", &wait, "seconds to wait for a writer of the topic");
   if (auto exit_code = ParseCommandLine(p, "lcerl-topics echo", argc, argv, 2)) return *exit_code;
   if (Status s = InitLogging("topics", flags.log_level); !s.ok()) return UsageError("lcerl-topics echo", s);
@@ -147,6 +149,7 @@ int RunEcho(int argc, char** argv) {
   std::atomic<int64_t> printed{0};
   dds::JsonOptions json_options;
   json_options.full = full;
+  json_options.significant_digits = json ? 0 : 6;
   Status s = (*monitor)->Subscribe(
       topic,
       [&](auto* sample, const auto& type, uint32_t) {

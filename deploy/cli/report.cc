@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -16,6 +17,8 @@
 
 #include "common/util/text.h"
 #include "common/config/config.h"
+#include "common/io/eval_scalars.h"
+#include "common/io/metrics_writer.h"
 #include "common/io/run_records.h"
 #include "common/io/svg_chart.h"
 #include "common/util/args.h"
@@ -55,6 +58,9 @@ struct Run {
   int64_t budget = 0;           // budget.counted_steps
   std::vector<io::CurveRow> curve;  // at least one row
   std::vector<io::GenerationRecord> generations;  // LCERL's generations.jsonl; empty for TD3/DDPG or without it
+  // From metrics/*.csv, by counted step (empty for runs that kept no metrics): the learner's state at each
+  // evaluation, as the paper's Fig. 9 plots it.
+  std::vector<std::pair<int64_t, double>> mean_q, critic_loss;
 };
 
 // The runs of one algorithm on one task: the unit of a table row, a chart line and a test sample.
@@ -77,6 +83,31 @@ std::string AlgorithmLabel(const config::RunConfig& c) {
   return variants.empty() ? label : label + ")";
 }
 
+// The learner's tags from every metrics/<role>.csv of the run (the reference runner's, the embedded trainer's or
+// the service learner's, whichever wrote them), one value per step.
+Status LoadLearnerMetrics(const std::string& dir, Run* run) {
+  std::error_code ec;
+  if (!fs::is_directory(dir + "/metrics", ec)) return Status::OK();
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir + "/metrics", ec))
+    if (entry.is_regular_file() && entry.path().extension() == ".csv") files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  std::map<int64_t, double> mean_q, critic_loss;
+  for (const std::string& file : files) {
+    auto text = ReadTextFile(file);
+    if (!text.ok()) return text.status();
+    auto rows = io::ParseMetricsCsv(*text, file);
+    if (!rows.ok()) return rows.status();
+    for (const io::MetricRow& row : *rows) {
+      if (row.tag == io::kMeanQTag) mean_q[row.step] = row.value;
+      if (row.tag == io::kCriticLossTag) critic_loss[row.step] = row.value;
+    }
+  }
+  run->mean_q.assign(mean_q.begin(), mean_q.end());
+  run->critic_loss.assign(critic_loss.begin(), critic_loss.end());
+  return Status::OK();
+}
+
 StatusOr<Run> LoadRun(const std::string& dir) {
   const std::string config_path = dir + "/config.pbtxt", curve_path = dir + "/curve.csv";
   auto config_text = ReadTextFile(config_path);
@@ -95,6 +126,7 @@ StatusOr<Run> LoadRun(const std::string& dir) {
   run.seed = config.seed();
   run.budget = config.budget().counted_steps();
   run.curve = std::move(*curve);
+  if (Status s = LoadLearnerMetrics(dir, &run); !s.ok()) return s;
   const std::string generations_path = dir + "/generations.jsonl";
   if (fs::exists(generations_path)) {
     auto generations_text = ReadTextFile(generations_path);
@@ -143,24 +175,45 @@ std::vector<double> FinalValues(const Group& g, double (*get)(const io::CurveRow
   return v;
 }
 
-// Mean and std over seeds at the counted steps every seed has a row for (seeds of one config share the grid).
-io::ChartSeries CurveSeries(const Group& g) {
+// One value per counted step of one run.
+using StepSeries = std::vector<std::pair<int64_t, double>>;
+
+// Mean and std over seeds at the counted steps every seed has a value for (seeds of one config share the grid).
+io::ChartSeries MeanOverSeeds(const std::string& algorithm, const std::vector<StepSeries>& seeds) {
   std::map<int64_t, std::vector<double>> at_step;
-  for (const Run* r : g.runs)
-    for (const io::CurveRow& row : r->curve) at_step[row.counted_steps].push_back(BestReturn(row));
+  for (const StepSeries& seed : seeds)
+    for (const auto& [step, value] : seed) at_step[step].push_back(value);
   io::ChartSeries s;
-  s.label = g.algorithm + (g.runs.size() > 1 ? " (" + std::to_string(g.runs.size()) + " seeds)" : " (1 seed)");
+  s.label = algorithm + (seeds.size() > 1 ? " (" + std::to_string(seeds.size()) + " seeds)" : " (1 seed)");
   for (const auto& [step, values] : at_step) {
-    if (values.size() != g.runs.size()) continue;
+    if (values.size() != seeds.size()) continue;
     s.x.push_back(static_cast<double>(step));
     s.y.push_back(Mean(values));
-    if (g.runs.size() > 1) s.band.push_back(SampleStd(values));
+    if (seeds.size() > 1) s.band.push_back(SampleStd(values));
   }
   return s;
 }
 
-std::string ChartFileName(const std::string& task) {
-  std::string name = "curves_";
+io::ChartSeries CurveSeries(const Group& g) {
+  std::vector<StepSeries> seeds;
+  for (const Run* r : g.runs) {
+    seeds.emplace_back();
+    for (const io::CurveRow& row : r->curve) seeds.back().emplace_back(row.counted_steps, BestReturn(row));
+  }
+  return MeanOverSeeds(g.algorithm, seeds);
+}
+
+// A learner metric of the group's seeds that kept it; nullopt when none did.
+std::optional<io::ChartSeries> LearnerSeries(const Group& g, StepSeries Run::*metric) {
+  std::vector<StepSeries> seeds;
+  for (const Run* r : g.runs)
+    if (!(r->*metric).empty()) seeds.push_back(r->*metric);
+  if (seeds.empty()) return std::nullopt;
+  return MeanOverSeeds(g.algorithm, seeds);
+}
+
+std::string ChartFileName(const std::string& task, const std::string& prefix = "curves_") {
+  std::string name = prefix;
   for (char c : task) name += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
   return name + ".svg";
 }
@@ -232,10 +285,21 @@ Status WriteFile(const std::string& path, const std::string& text) {
   return Status::OK();
 }
 
-// A fitness chart of one run: its Markdown caption and file name.
-struct FitnessChartLink {
-  std::string caption, file;
+// A chart the report writes: its caption, its SVG file's name in --out, and the SVG itself (report.html inlines it).
+struct Figure {
+  std::string caption, file, svg;
 };
+struct Figures {
+  std::vector<Figure> curves;    // one per task
+  std::vector<Figure> learner;   // per task: mean Q and critic loss (Fig. 9), when some run kept metrics
+  std::vector<Figure> fitness;   // one per LCERL run with a generations.jsonl
+};
+
+// The SVG without its XML declaration: an element that HTML can hold inline.
+std::string InlineSvg(const std::string& svg) {
+  const size_t start = svg.find("<svg");
+  return start == std::string::npos ? svg : svg.substr(start);
+}
 
 // The statistics of one group (task, arm) over its seeds.
 struct GroupStats {
@@ -376,8 +440,8 @@ std::string HtmlEscape(const std::string& text) {
   return out;
 }
 
-// report.html: the statistics table and the charts, for a browser.
-std::string HtmlReport(const std::vector<GroupStats>& statistics, const std::map<std::string, std::string>& charts) {
+// report.html: the statistics table and every chart inline, one file a browser opens alone.
+std::string HtmlReport(const std::vector<GroupStats>& statistics, const Figures& figures) {
   std::string html =
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>lcerl report</title><style>"
       "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
@@ -400,14 +464,20 @@ std::string HtmlReport(const std::vector<GroupStats>& statistics, const std::map
             Format("%.1f", st.wall_seconds / 60) + "</td></tr>\n";
   }
   html += "</table>\n";
-  for (const auto& [task, file] : charts)
-    html += "<h2>" + HtmlEscape(task) + "</h2>\n<img src=\"" + HtmlEscape(file) + "\" alt=\"" + HtmlEscape(task) + "\">\n";
+  for (const auto& [heading, list] : {std::pair{"Learning curves", &figures.curves},
+                                      std::pair{"Critic over the run (the paper's Fig. 9)", &figures.learner},
+                                      std::pair{"Fitness per generation", &figures.fitness}}) {
+    if (list->empty()) continue;
+    html += std::string("<h2>") + heading + "</h2>\n";
+    for (const Figure& f : *list)
+      html += "<figure>" + InlineSvg(f.svg) + "<figcaption>" + HtmlEscape(f.caption) + " (" + HtmlEscape(f.file) +
+              ")</figcaption></figure>\n";
+  }
   return html + "</body></html>\n";
 }
 
 std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count, const ReportOptions& options,
-                           const std::vector<GroupStats>& statistics, const std::map<std::string, std::string>& charts,
-                           const std::vector<FitnessChartLink>& fitness_charts) {
+                           const std::vector<GroupStats>& statistics, const Figures& figures) {
   std::string md = "# Results\n\n";
   md += std::to_string(run_count) + " runs in " + std::to_string(groups.size()) +
         " groups (task, algorithm, step counting). Final return: the last curve row's (the budget) evaluation "
@@ -457,13 +527,21 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count, c
   if (tests == 0) md += "| (no task with two algorithms) | | | | | | | | |\n";
 
   md += "\n## Learning curves\n\nMean over seeds with a ±1 std band, x: counted steps.\n\n";
-  for (const auto& [task, file] : charts) md += "![" + task + "](" + file + ")\n\n";
-  if (!fitness_charts.empty()) {
+  for (const Figure& f : figures.curves) md += "![" + f.caption + "](" + f.file + ")\n\n";
+  if (!figures.learner.empty()) {
+    md += "## Critic over the run (the paper's Fig. 9)\n\nFrom each run's metrics/*.csv, at each evaluation: the "
+          "mean Q1(s, π(s)) over the minibatch of the latest actor update, and the latest update's critic loss "
+          "(the two critics' mean squared TD errors, summed; one minibatch, so single points are noisy). Mean over "
+          "the seeds that kept metrics (the legend counts them) with a ±1 std band, x: counted steps. Arms whose "
+          "runs kept no metrics are left out.\n\n";
+    for (const Figure& f : figures.learner) md += "![" + f.caption + "](" + f.file + ")\n\n";
+  }
+  if (!figures.fitness.empty()) {
     md += "## Fitness per generation\n\nPer LCERL run, from its generations.jsonl: the RL actor's fitness when the "
           "generation started (f_before), each child's fitness by operator (DOPM or proximal mutation, SGD), and "
           "the best fitness in the archive after insertion. Fitness: mean return of lcerl.fitness_episodes "
           "noise-free episodes.\n\n";
-    for (const FitnessChartLink& link : fitness_charts) md += "![" + link.caption + "](" + link.file + ")\n\n";
+    for (const Figure& f : figures.fitness) md += "![" + f.caption + "](" + f.file + ")\n\n";
   }
   return md;
 }
@@ -484,10 +562,10 @@ int RunReportCommand(int argc, char** argv) {
               "runs left out).");
   p.AddString("out", &options.out_dir, "output directory");
   p.AddString("baseline", &options.baseline, "the arm (or algorithm) every other is tested against");
-  p.AddInt("bootstrap-replicates", &replicates, "resamples for the IQM's confidence interval (default 10000)");
-  p.AddInt("bootstrap-seed", &bootstrap_seed, "seed of the bootstrap's resampling (default 0)");
+  p.AddInt("bootstrap-replicates", &replicates, "resamples for the IQM's confidence interval");
+  p.AddInt("bootstrap-seed", &bootstrap_seed, "seed of the bootstrap's resampling");
   p.AddDouble("collapse-from", &options.collapse_from_fraction,
-              "collapses are counted from this fraction of the budget on (default 0.2, the paper's late start)");
+              "collapses are counted from this fraction of the budget on (0.2: the paper's late start)");
   std::string unused;  // declared for --help only: the directories are taken out of argv below
   p.AddPositional("DIR...", &unused, "run directories, or directories holding them", false);
   // ArgParser's positionals are fixed in number; the run directories are not, so they are taken out first.
@@ -593,9 +671,10 @@ int RunReport(const ReportOptions& options) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) return std::fprintf(stderr, "%s: %s: cannot create: %s\n", kProgram, out_dir.c_str(), ec.message().c_str()), 1;
-  std::map<std::string, std::string> charts;  // task -> file name
-  for (const Group& g : groups) charts[g.task] = ChartFileName(g.task);
-  for (const auto& [task, file] : charts) {
+  std::set<std::string> tasks;
+  for (const Group& g : groups) tasks.insert(g.task);
+  Figures figures;
+  for (const std::string& task : tasks) {
     io::LineChart chart;
     chart.title = task + ": evaluation return";
     chart.x_label = "counted steps";
@@ -605,32 +684,58 @@ int RunReport(const ReportOptions& options) {
       chart.series.push_back(CurveSeries(g));
       if (g.counting != "PAPER_LITERAL") chart.series.back().label += " [" + g.counting + "]";
     }
-    if (Status s = WriteFile(out_dir + "/" + file, io::RenderSvg(chart)); !s.ok())
-      return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;
+    figures.curves.push_back({task, ChartFileName(task), io::RenderSvg(chart)});
+    struct LearnerChart {
+      StepSeries Run::*metric;
+      const char* prefix;
+      const char* title;
+      const char* y_label;
+      double band_floor;  // 0 for the loss, which is never negative
+    };
+    for (const LearnerChart& kind :
+         {LearnerChart{&Run::mean_q, "mean_q_", "mean Q at each evaluation", "mean Q1(s, π(s)) (return units)",
+                       -std::numeric_limits<double>::infinity()},
+          LearnerChart{&Run::critic_loss, "critic_loss_", "critic loss at each evaluation",
+                       "critic loss (sum of two critics' MSE)", 0.0}}) {
+      io::LineChart learner_chart;
+      learner_chart.title = task + ": " + kind.title;
+      learner_chart.x_label = "counted steps";
+      learner_chart.y_label = kind.y_label;
+      learner_chart.band_floor = kind.band_floor;
+      for (const Group& g : groups)
+        if (g.task == task)
+          if (std::optional<io::ChartSeries> series = LearnerSeries(g, kind.metric)) {
+            learner_chart.series.push_back(std::move(*series));
+            if (g.counting != "PAPER_LITERAL") learner_chart.series.back().label += " [" + g.counting + "]";
+          }
+      if (learner_chart.series.empty()) continue;
+      figures.learner.push_back(
+          {learner_chart.title, ChartFileName(task, kind.prefix), io::RenderSvg(learner_chart)});
+    }
   }
-  std::vector<FitnessChartLink> fitness_charts;
   std::set<std::string> taken;
   for (const Group& g : groups)  // in table order: task, then algorithm
-    for (const Run* r : g.runs) {
-      if (r->generations.empty()) continue;
-      fitness_charts.push_back({r->task + ", " + r->algorithm + ", seed " + std::to_string(r->seed) + " (" + r->dir +
-                                    ")",
-                                FitnessChartFileName(*r, &taken)});
-      if (Status s = WriteFile(out_dir + "/" + fitness_charts.back().file, io::RenderSvg(FitnessChart(*r)));
-          !s.ok())
+    for (const Run* r : g.runs)
+      if (!r->generations.empty())
+        figures.fitness.push_back({r->task + ", " + r->algorithm + ", seed " + std::to_string(r->seed) + " (" +
+                                       r->dir + ")",
+                                   FitnessChartFileName(*r, &taken), io::RenderSvg(FitnessChart(*r))});
+  for (const std::vector<Figure>* list : {&figures.curves, &figures.learner, &figures.fitness})
+    for (const Figure& f : *list)
+      if (Status s = WriteFile(out_dir + "/" + f.file, f.svg); !s.ok())
         return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;
-    }
   const std::vector<GroupStats> statistics = ComputeStatistics(groups, options);
-  std::string md = MarkdownReport(groups, runs.size(), options, statistics, charts, fitness_charts);
+  std::string md = MarkdownReport(groups, runs.size(), options, statistics, figures);
   if (unfinished > 0)
     md += "(" + std::to_string(unfinished) + " unfinished run(s) of the sweep left out.)\n";
   for (auto [file, text] : {std::pair{"/report.md", md}, std::pair{"/summary.csv", SummaryCsv(statistics)},
-                            std::pair{"/report.html", HtmlReport(statistics, charts)}})
+                            std::pair{"/report.html", HtmlReport(statistics, figures)}})
     if (Status s = WriteFile(out_dir + file, text); !s.ok())
       return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;
   if (options.print_markdown) std::printf("%s", md.c_str());
-  std::fprintf(stderr, "%s: %zu runs; wrote %s/report.md, %zu learning-curve and %zu fitness chart(s)\n", kProgram,
-               runs.size(), out_dir.c_str(), charts.size(), fitness_charts.size());
+  std::fprintf(stderr, "%s: %zu runs; wrote %s/report.md, %zu learning-curve, %zu critic and %zu fitness chart(s)\n",
+               kProgram, runs.size(), out_dir.c_str(), figures.curves.size(), figures.learner.size(),
+               figures.fitness.size());
   return 0;
 }
 

@@ -5,9 +5,11 @@
 //                with a 95 % stratified bootstrap CI, per-seed finals, Wilcoxon p against the baseline, collapse
 //                count, area under the curve); the two-sided Wilcoxon rank-sum tests; links to the charts
 //   summary.csv  one row per task and group, the statistics in full precision
-//   report.html  the statistics table and the charts
-//   SVGs         one learning-curve chart per task (mean with a +-std band over seeds), and per LCERL run with a
-//                generations.jsonl a fitness-per-generation chart (f_before, children by operator, archive best)
+//   report.html  the statistics table and every chart inline: one self-contained file
+//   SVGs         one learning-curve chart per task (mean with a +-std band over seeds); per task, for the arms whose
+//                runs kept metrics/*.csv, the learner's mean Q and critic loss at each evaluation (the paper's
+//                Fig. 9: mean_q_<task>.svg, critic_loss_<task>.svg); and per LCERL run with a generations.jsonl a
+//                fitness-per-generation chart (f_before, children by operator, archive best)
 // The Markdown also goes to stdout.
 // Exit codes as every lcerl command: 0, 2 for bad usage or unreadable inputs (naming the file), 1 if writing fails.
 #pragma once

@@ -592,7 +592,7 @@ int RunSweepCommand(int argc, char** argv) {
   p.AddString("baseline", &baseline, "the arm the report tests every other against (default: the first)");
   p.AddString("order", &order, "seeds (every arm's seed 0 first; default) or arms (every seed of the first arm first)");
   p.AddBool("verbose", &verbose, "a progress line per running run too");
-  p.AddDouble("progress-seconds", &progress_seconds, "seconds between progress lines (default 10)");
+  p.AddDouble("progress-seconds", &progress_seconds, "seconds between progress lines");
   p.AddString("log-level", &log_level, "trace|debug|info|warn|error");
   if (auto exit_code = ParseCommandLine(p, kProgram, argc, argv, 2)) return *exit_code;
   if (Status s = InitLogging("sweep", log_level); !s.ok()) return UsageError(kProgram, s);

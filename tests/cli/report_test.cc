@@ -168,6 +168,61 @@ TEST_F(ReportTest, AParentDirectoryFindsEveryRunOnce) {
   EXPECT_NE(md.find("5 runs in 3 groups"), std::string::npos) << md;
 }
 
+// metrics/<role>.csv as MetricsWriter writes it: the learner's tags at two evaluations.
+void WriteLearnerMetrics(const std::string& run_dir, const std::string& role, double q5000, double q10000,
+                         double loss5000, double loss10000) {
+  fs::create_directories(run_dir + "/metrics");
+  std::ofstream(run_dir + "/metrics/" + role + ".csv")
+      << "wall_time,step,tag,value\n"
+      << "1,5000,eval/rl_return,100\n1,5000,learner/updates,4000\n"
+      << "1,5000,learner/critic_loss," << loss5000 << "\n1,5000,learner/mean_q," << q5000 << "\n"
+      << "2,10000,learner/critic_loss," << loss10000 << "\n2,10000,learner/mean_q," << q10000 << "\n";
+}
+
+TEST_F(ReportTest, MeanQAndCriticLossChartsFromTheRunsMetrics) {
+  // TD3's two seeds kept metrics (as the embedded trainer names them); of LCERL's, only seed 1 (as the service).
+  WriteLearnerMetrics(base_ + "/runs/td3_s0", "trainer", 10, 30, 2, 4);
+  WriteLearnerMetrics(base_ + "/runs/td3_s1", "trainer", 20, 50, 4, 8);
+  WriteLearnerMetrics(base_ + "/runs/lcerl_s1", "learner", 15, 60, 1, 3);
+  const std::string out = base_ + "/report_critic";
+  ASSERT_EQ(Report({base_ + "/runs", "--out", out}), 0);
+  const std::string md = Slurp(out + "/report.md");
+  EXPECT_NE(md.find("## Critic over the run (the paper's Fig. 9)"), std::string::npos) << md;
+  EXPECT_NE(md.find("](mean_q_Hopper-v4.svg)"), std::string::npos);
+  EXPECT_NE(md.find("](critic_loss_Hopper-v4.svg)"), std::string::npos);
+  EXPECT_EQ(md.find("mean_q_Walker2d-v4.svg"), std::string::npos) << "Walker2d's run kept no metrics";
+  EXPECT_FALSE(fs::exists(out + "/mean_q_Walker2d-v4.svg"));
+
+  const std::string q = Slurp(out + "/mean_q_Hopper-v4.svg");
+  ASSERT_EQ(testing_support::XmlProblem(q), "") << q;
+  EXPECT_NE(q.find("data-label=\"TD3 (2 seeds)\""), std::string::npos);
+  EXPECT_NE(q.find("data-label=\"LCERL (1 seed)\""), std::string::npos) << "counts the seeds that kept metrics";
+  EXPECT_NE(q.find(">mean Q1(s, π(s)) (return units)</text>"), std::string::npos);
+  // TD3's mean over seeds: 15 at 5k and 40 at 10k, with a band (2 seeds); LCERL's single seed: no band.
+  const std::vector<std::string> names = testing_support::XmlElementNames(q);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "polyline"), 2);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "polygon"), 1);
+  const std::string loss = Slurp(out + "/critic_loss_Hopper-v4.svg");
+  ASSERT_EQ(testing_support::XmlProblem(loss), "") << loss;
+  EXPECT_NE(loss.find("Hopper-v4: critic loss at each evaluation"), std::string::npos);
+
+  // report.html holds every chart inline: it opens alone, without the SVG files beside it.
+  const std::string html = Slurp(out + "/report.html");
+  EXPECT_EQ(html.find("<img"), std::string::npos);
+  EXPECT_EQ(html.find("<?xml"), std::string::npos);
+  EXPECT_EQ(Count(html, "<svg "), 2u /* curves */ + 2u /* Hopper's Q and loss */);
+  EXPECT_NE(html.find("data-label=\"LCERL (1 seed)\""), std::string::npos);
+}
+
+TEST_F(ReportTest, AMalformedMetricsFileIsAUsageErrorNamingIt) {
+  fs::create_directories(base_ + "/runs/td3_s0/metrics");
+  std::ofstream(base_ + "/runs/td3_s0/metrics/trainer.csv") << "wall_time,step,tag,value\n1,5000,learner/mean_q,x\n";
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Report({base_ + "/runs/td3_s0", "--out", base_ + "/report_bad_metrics"}), 2);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("metrics/trainer.csv: line 2: value is not a number"), std::string::npos) << err;
+}
+
 TEST_F(ReportTest, BadInputsAreUsageErrors) {
   EXPECT_EQ(Report({}), 2);
   EXPECT_EQ(Report({base_ + "/nonexistent"}), 2);

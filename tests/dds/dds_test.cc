@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -251,6 +252,21 @@ TEST(DdsTest, TopicsEchoDecodesSamplesOfAnotherProcess) {
   EXPECT_NE(weights.find("\"origin\":\"SYNTHETIC\""), std::string::npos) << weights;
   EXPECT_NE(weights.find("\"layer_sizes\":[17,256,256,6]"), std::string::npos) << weights;
   EXPECT_NE(weights.find("\"parameters\":{\"len\":71942,"), std::string::npos) << weights;
+  // For people, floats are rounded to 6 significant digits; --json gives every digit (floats: 9), for scripts.
+  const auto significant_digits_of_min = [](const std::string& line) {
+    const size_t at = line.find("\"min\":") + 6;
+    const std::string number = line.substr(at, line.find_first_of(",}", at) - at);
+    const std::string mantissa = number.substr(0, number.find_first_of("eE"));
+    const size_t first = mantissa.find_first_of("123456789");
+    size_t digits = 0;
+    for (size_t i = first; i < mantissa.size(); ++i) digits += std::isdigit(static_cast<unsigned char>(mantissa[i])) != 0;
+    return digits;
+  };
+  EXPECT_LE(significant_digits_of_min(weights), 6u) << weights;
+  const std::string exact = FirstLine({BinPath("lcerl-topics"), "echo", "lcerl/weights", "--json", "--domain", d,
+                                       "--count", "1", "--log-level", "warn"});
+  EXPECT_GT(significant_digits_of_min(exact), 6u) << exact;
+  EXPECT_NE(exact.find("\"layer_sizes\":[17,256,256,6]"), std::string::npos) << "integers are whole either way";
 
   const std::string control = FirstLine({BinPath("lcerl-topics"), "echo", "lcerl/control", "--domain", d, "--count",
                                          "1", "--full", "--log-level", "warn"});

@@ -11,3 +11,7 @@ lcerl_add_test(memg_test
   SOURCES memg_test.cc
   LIBS lcerl_env lcerl_config
   TIMEOUT 60)
+
+# lcerl-env's commands, run as a user runs them.
+lcerl_add_test(env_cli_test SOURCES env_cli_test.cc TIMEOUT 60)
+add_dependencies(env_cli_test lcerl-env lcerl_env_models)

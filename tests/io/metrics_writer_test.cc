@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -53,6 +54,45 @@ TEST(MetricsWriter, WritesCsvAndEventsPerRole) {
   EXPECT_EQ(csv.find("wall_time", 1), std::string::npos);
   EXPECT_NE(csv.find("102,15000,learner/critic_loss,0.25\n"), std::string::npos);
   EXPECT_NE((*again)->event_path(), first_events);
+}
+
+TEST(MetricsCsv, ReadsBackWhatTheWriterWroteExactly) {
+  const std::string run = testing::TempDir() + "/lcerl_metrics_read_" + std::to_string(getpid());
+  std::filesystem::remove_all(run);
+  auto w = MetricsWriter::Open(run, "reference");
+  ASSERT_TRUE(w.ok());
+  std::vector<Scalar> scalars;
+  AppendLearnerScalars(1200, 0.1, 2.0 / 3, &scalars);
+  ASSERT_TRUE((*w)->Write(5000, 1797601806.5366087, scalars).ok());
+  ASSERT_TRUE((*w)->Write(10000, 1797601807.25, {{kCriticLossTag, INFINITY}, {kMeanQTag, NAN}}).ok());
+  const std::string path = (*w)->csv_path();
+  auto rows = ParseMetricsCsv(Slurp(path) + "1797601808,15000,learner/mean_q,4", path);  // + a line being written
+  ASSERT_TRUE(rows.ok()) << rows.status().ToString();
+  ASSERT_EQ(rows->size(), 5u) << "the unfinished last line is left out";
+  EXPECT_EQ((*rows)[0].wall_time, 1797601806.5366087);
+  EXPECT_EQ((*rows)[0].step, 5000);
+  EXPECT_EQ((*rows)[0].tag, "learner/updates");
+  EXPECT_EQ((*rows)[0].value, 1200);
+  EXPECT_EQ((*rows)[2].tag, kMeanQTag);
+  EXPECT_EQ((*rows)[2].value, 2.0 / 3);
+  EXPECT_EQ((*rows)[3].value, INFINITY) << "a diverged loss reads back as what it was";
+  EXPECT_TRUE(std::isnan((*rows)[4].value));
+}
+
+TEST(MetricsCsv, MalformedRowsAreNamedByLine) {
+  const std::string header = "wall_time,step,tag,value\n";
+  const auto problem = [&](const std::string& text) {
+    auto rows = ParseMetricsCsv(text, "m.csv");
+    return rows.ok() ? std::string("ok") : rows.status().message();
+  };
+  EXPECT_EQ(problem(header), "ok");
+  EXPECT_NE(problem("").find("m.csv: empty"), std::string::npos);
+  EXPECT_NE(problem("step,tag\n").find("m.csv: line 1: expected the header"), std::string::npos);
+  EXPECT_NE(problem(header + "1,5,a,1\n1,x5,a,1\n").find("m.csv: line 3: step is not an integer"), std::string::npos);
+  EXPECT_NE(problem(header + "1,5,a,one\n").find("line 2: value is not a number"), std::string::npos);
+  EXPECT_NE(problem(header + "t,5,a,1\n").find("line 2: wall_time is not a number"), std::string::npos);
+  EXPECT_NE(problem(header + "1,5,1\n").find("line 2: expected 4 fields"), std::string::npos);
+  EXPECT_NE(problem(header + "1,5,,1\n").find("line 2: empty tag"), std::string::npos);
 }
 
 TEST(MetricsWriter, AResumeCutsBothFilesBackToTheCheckpointStep) {

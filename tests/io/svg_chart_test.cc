@@ -81,6 +81,49 @@ TEST(SvgChart, PointSeriesDrawMarkersAndIntegerTicks) {
   EXPECT_EQ(Count(x_ticks, "<text"), 4u) << "x ticks only at whole numbers (and the axis label)";
 }
 
+TEST(SvgChart, BandFloorCutsTheBandButNotTheLine) {
+  LineChart chart;
+  chart.series.push_back({"loss", {0, 1, 2}, {1, 4, 2}, {3, 1, 5}});  // mean - std reaches -3
+  // In pixels (y grows downwards): the band's lowest point, and where the 0 tick is.
+  const auto lowest_band_and_zero = [&] {
+    const std::string svg = RenderSvg(chart);
+    const size_t start = svg.find("points=\"", svg.find("<polygon")) + 8;
+    const std::string points = svg.substr(start, svg.find('"', start) - start);
+    double lowest = -1;
+    for (size_t comma = points.find(','); comma != std::string::npos; comma = points.find(',', comma + 1))
+      lowest = std::max(lowest, std::stod(points.substr(comma + 1)));
+    const size_t zero_label = svg.find(">0</text>", svg.find("<g class=\"y-axis\""));
+    const size_t zero_line = svg.rfind("<line", zero_label);
+    return std::pair{lowest, std::stod(svg.substr(svg.find("y1=\"", zero_line) + 4))};
+  };
+  const auto [unfloored, zero] = lowest_band_and_zero();
+  EXPECT_GT(unfloored, zero + 1) << "without a floor the band goes below 0";
+  chart.band_floor = 0;
+  const auto [floored, zero_again] = lowest_band_and_zero();
+  EXPECT_DOUBLE_EQ(floored, zero_again) << "the band ends on the 0 tick";
+  // A line below the floor is still drawn there, and its band does not jump above it.
+  chart.series[0].y[0] = -1;
+  const auto [below, zero_third] = lowest_band_and_zero();
+  EXPECT_GT(below, zero_third + 1);
+}
+
+TEST(SvgChart, TheLegendIsAsWideAsItsLongestLabel) {
+  const auto plot_width = [](const std::string& label) {
+    LineChart chart;
+    chart.series.push_back({label, {0, 1}, {0, 1}, {}});
+    const std::string svg = RenderSvg(chart);
+    const size_t frame = svg.find("fill=\"none\" stroke=\"#333333\"");  // the plot's frame
+    const size_t width = svg.rfind("width=\"", frame) + 7;
+    return std::stod(svg.substr(width, svg.find('"', width) - width));
+  };
+  const double short_label = plot_width("TD3 (5 seeds)");
+  const double long_label = plot_width("lcerl_elite_noise_and_more (5 seeds)");
+  EXPECT_LT(long_label, short_label) << "the plot gives way to the legend";
+  // 36 characters at 7 px, with the swatch and gaps: the legend's text ends inside the 760 px chart.
+  EXPECT_LE(78 + long_label + 16 + 28 + 7 * 36, 760);
+  EXPECT_EQ(plot_width("TD3 (5 seeds) ±π"), short_label + 0) << "short labels keep the default margin";
+}
+
 TEST(SvgChart, EmptyAndFlatChartsStillRender) {
   LineChart empty;
   EXPECT_EQ(XmlProblem(RenderSvg(empty)), "");

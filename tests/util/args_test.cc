@@ -57,6 +57,16 @@ TEST(ArgParserTest, MissingRequiredPositionalAndHelp) {
   EXPECT_NE(p.Help().find("TOPIC"), std::string::npos);
 }
 
+TEST(ArgParserTest, HelpStatesEachDefaultOnce) {
+  ArgParser p("prog", "test");
+  int64_t jobs = 2, seconds = 10;
+  p.AddInt("jobs", &jobs, "runs at once (default: the CPU count)");
+  p.AddInt("seconds", &seconds, "between lines");
+  const std::string help = p.Help();
+  EXPECT_NE(help.find("runs at once (default: the CPU count)\n"), std::string::npos) << help;
+  EXPECT_NE(help.find("between lines (default: 10)\n"), std::string::npos) << help;
+}
+
 }  // namespace
 }  // namespace lcerl
 

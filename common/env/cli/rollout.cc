@@ -1,6 +1,7 @@
 // lcerl-env rollout: a seeded episode (or N steps across resets) written row by row in full precision, so that
 // the same actions can be replayed in another implementation (e.g. Gymnasium) and compared.
-// Row 0 of each episode is the state after reset (no action, reward 0); rows are JSON lines or CSV.
+// Row 0 of each episode is the state after reset (no action, reward 0); rows are JSON lines or CSV. The reward's
+// terms are the task's own: forward/control/contact/healthy for locomotion, cost/carbon/unmet for MEMG-v0.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -8,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/env/cli/commands.h"
+#include "common/env/memg/memg_env.h"
 #include "common/env/registry.h"
 #include "common/util/args.h"
 #include "common/util/log.h"
@@ -33,6 +35,32 @@ void AppendCsvCells(std::string& out, std::span<const double> v, size_t width) {
   }
 }
 
+// The reward's terms as the task defines them, each in the reward's own units: locomotion tasks pay a forward
+// and a healthy reward and charge control and contact costs; MEMG-v0 charges the hour's energy cost, its carbon
+// at carbon_price_per_kg and the unmet energy at unmet_penalty_per_kwh, all over reward_scale (reward = -sum).
+struct RewardTerm {
+  const char* name;
+  double value;
+};
+std::vector<RewardTerm> TermsOf(const Env& env, const StepResult* s) {
+  if (const auto* memg = dynamic_cast<const memg::MemgEnv*>(&env)) {
+    const memg::MemgStepInfo& h = memg->last_step();
+    const memg::MemgParams& p = memg->params();
+    const bool stepped = s != nullptr;
+    return {{"cost", stepped ? h.cost_usd / p.reward_scale : 0},
+            {"carbon", stepped ? p.carbon_price_per_kg * h.carbon_kg / p.reward_scale : 0},
+            {"unmet", stepped ? p.unmet_penalty_per_kwh * (h.unmet_electricity_kwh() + h.unmet_heat_kwh) /
+                                    p.reward_scale
+                              : 0}};
+  }
+  static const StepResult kNone;
+  const RewardTerms& t = (s ? *s : kNone).terms;
+  return {{"forward", t.forward}, {"control", t.control}, {"contact", t.contact}, {"healthy", t.healthy}};
+}
+
+// Locomotion tasks report where the body went; MEMG-v0 has no body.
+bool HasPosition(const Env& env) { return dynamic_cast<const memg::MemgEnv*>(&env) == nullptr; }
+
 struct Row {
   int64_t step;
   std::span<const double> action;  // empty on a reset row
@@ -40,19 +68,23 @@ struct Row {
   std::span<const double> obs, qpos, qvel;
 };
 
-std::string JsonRow(const Row& r) {
+std::string JsonRow(const Env& env, const Row& r) {
   static const StepResult kNone;
   const StepResult& s = r.result ? *r.result : kNone;
   std::string out = "{\"step\":" + std::to_string(r.step) + ",\"action\":";
   if (r.action.empty()) out += "null"; else AppendJsonArray(out, r.action);
   out += ",\"reward\":" + FormatDouble(s.reward);
-  out += ",\"reward_terms\":{\"forward\":" + FormatDouble(s.terms.forward) +
-         ",\"control\":" + FormatDouble(s.terms.control) + ",\"contact\":" + FormatDouble(s.terms.contact) +
-         ",\"healthy\":" + FormatDouble(s.terms.healthy) + "}";
+  out += ",\"reward_terms\":{";
+  const char* separator = "";
+  for (const RewardTerm& term : TermsOf(env, r.result)) {
+    out += std::string(separator) + "\"" + term.name + "\":" + FormatDouble(term.value);
+    separator = ",";
+  }
+  out += "}";
   out += std::string(",\"terminated\":") + (s.terminated ? "true" : "false");
   out += std::string(",\"truncated\":") + (s.truncated ? "true" : "false");
   // The reset row has no step, hence no position/velocity of a step: null rather than a made-up 0.
-  if (r.result) {
+  if (r.result && HasPosition(env)) {
     out += ",\"x_position\":" + FormatDouble(s.x_position) + ",\"x_velocity\":" + FormatDouble(s.x_velocity);
   } else {
     out += ",\"x_position\":null,\"x_velocity\":null";
@@ -66,9 +98,11 @@ std::string JsonRow(const Row& r) {
   return out + "}\n";
 }
 
-std::string CsvHeader(const TaskSpec& spec) {
-  std::string h = "step,reward,reward_forward,reward_control,reward_contact,reward_healthy,terminated,truncated,"
-                  "x_position,x_velocity";
+std::string CsvHeader(const Env& env) {
+  const TaskSpec& spec = env.spec();
+  std::string h = "step,reward";
+  for (const RewardTerm& term : TermsOf(env, nullptr)) h += std::string(",reward_") + term.name;
+  h += ",terminated,truncated,x_position,x_velocity";
   for (int i = 0; i < spec.action_dim; ++i) h += ",action_" + std::to_string(i);
   for (int i = 0; i < spec.obs_dim; ++i) h += ",obs_" + std::to_string(i);
   for (int i = 0; i < spec.nq; ++i) h += ",qpos_" + std::to_string(i);
@@ -76,14 +110,15 @@ std::string CsvHeader(const TaskSpec& spec) {
   return h + "\n";
 }
 
-std::string CsvRow(const Row& r, const TaskSpec& spec) {
+std::string CsvRow(const Env& env, const Row& r) {
   static const StepResult kNone;
+  const TaskSpec& spec = env.spec();
   const StepResult& s = r.result ? *r.result : kNone;
-  std::string out = std::to_string(r.step) + "," + FormatDouble(s.reward) + "," + FormatDouble(s.terms.forward) + "," +
-                    FormatDouble(s.terms.control) + "," + FormatDouble(s.terms.contact) + "," +
-                    FormatDouble(s.terms.healthy) + "," + (s.terminated ? "1" : "0") + "," +
-                    (s.truncated ? "1" : "0") + "," + (r.result ? FormatDouble(s.x_position) : "") + "," +
-                    (r.result ? FormatDouble(s.x_velocity) : "");
+  const bool position = r.result && HasPosition(env);
+  std::string out = std::to_string(r.step) + "," + FormatDouble(s.reward);
+  for (const RewardTerm& term : TermsOf(env, r.result)) out += "," + FormatDouble(term.value);
+  out += std::string(",") + (s.terminated ? "1" : "0") + "," + (s.truncated ? "1" : "0") + "," +
+         (position ? FormatDouble(s.x_position) : "") + "," + (position ? FormatDouble(s.x_velocity) : "");
   AppendCsvCells(out, r.action, spec.action_dim);
   AppendCsvCells(out, r.obs, spec.obs_dim);
   AppendCsvCells(out, r.qpos, spec.nq);
@@ -134,10 +169,10 @@ int Rollout(int argc, char** argv) {
     env.Reset(reset_rng, obs.data());
   };
   auto emit = [&](const Row& row) {
-    std::string line = format == "jsonl" ? JsonRow(row) : CsvRow(row, spec);
+    std::string line = format == "jsonl" ? JsonRow(env, row) : CsvRow(env, row);
     std::fwrite(line.data(), 1, line.size(), stdout);
   };
-  if (format == "csv") std::fputs(CsvHeader(spec).c_str(), stdout);
+  if (format == "csv") std::fputs(CsvHeader(env).c_str(), stdout);
   reset();
   emit({0, {}, nullptr, obs, env.qpos(), env.qvel()});
   const int64_t total = steps < 0 ? spec.max_episode_steps : steps;
