@@ -67,6 +67,10 @@ find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(GTest REQUIRED)
+# `lcerl render` (docs/render.md): MuJoCo's renderer in a display-less EGL context (Mesa) and FFmpeg's encoders.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 

@@ -2,7 +2,8 @@
 # Set-up (deploy/setup.sh), then the main job: a short LCERL run on Hopper-v4 (deploy/configs/quickstart.pbtxt)
 # through the distributed service on this host (coordinator, learner, 2 workers as processes over DDS), about
 # 5 minutes on a 2-core machine. Prints the learning curve at the end and writes a report (report.md and SVG
-# charts: learning curve, fitness per generation) into runs/quickstart/report/; everything is in runs/quickstart/.
+# charts: learning curve, fitness per generation) into runs/quickstart/report/, and renders the final actor as
+# runs/quickstart/final_actor.mp4; everything is in runs/quickstart/.
 #   deploy/quickstart.sh [extra lcerl train flags, e.g. --set seed=3 --out runs/mine]
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -42,3 +43,8 @@ episodes=$(sed -n 's/^ *final_eval_episodes: //p' "$out/config.pbtxt")
 echo "Evaluate the final actor again (output.json's episodes; --record-states FILE.csv keeps every step):"
 echo "  $build/bin/lcerl eval --actor $out/final_actor.pb --config $out/config.pbtxt --episodes ${episodes:-10}" \
   "--seed $((${seed:-0} + ${offset:-100}))"
+# A video of the final actor's first evaluation episode (offscreen MuJoCo, H.264; docs/render.md).
+echo
+"$build/bin/lcerl" render --actor "$out/final_actor.pb" --config "$out/config.pbtxt" \
+  --seed $((${seed:-0} + ${offset:-100})) --out "$out/final_actor.mp4" > /dev/null
+echo "Video of the final actor's first evaluation episode: $out/final_actor.mp4"

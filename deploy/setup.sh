@@ -7,12 +7,15 @@ set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${LCERL_BUILD_DIR:-$repo/build}"
 
-# The design card's packages, plus what a bare Debian 12 lacks to build: cmake, g++, a Java runtime (fastddsgen).
+# The design card's packages, plus what a bare Debian 12 lacks to build: cmake, g++, a Java runtime (fastddsgen);
+# and for `lcerl render` (docs/render.md says why): Mesa's EGL and software OpenGL, FFmpeg's libraries.
 packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libmujoco-dev libprotobuf-dev protobuf-compiler
   libspdlog-dev libgtest-dev
-  cmake g++ make default-jre-headless
+  cmake g++ make default-jre-headless pkg-config
+  libegl-dev libegl-mesa0 libgl1 libgl1-mesa-dri
+  libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
 )
 
 bash "$repo/deploy/install_packages.sh" "${packages[@]}"

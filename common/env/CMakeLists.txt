@@ -7,6 +7,10 @@ target_link_libraries(lcerl_env PUBLIC mujoco::mujoco lcerl_rng lcerl_util)
 # Rewards must round as Gymnasium's numpy code does: no fused multiply-adds under -march=native.
 target_compile_options(lcerl_env PRIVATE -ffp-contract=off)
 
+# lcerl_env_render: offscreen pictures of a task's state (render/offscreen_renderer.h), for `lcerl render`.
+lcerl_library(lcerl_env_render render/offscreen_renderer.cc)
+target_link_libraries(lcerl_env_render PUBLIC lcerl_env PRIVATE PkgConfig::EGL)
+
 # The shipped models, copied at build time next to the binaries: build/share/lcerl/models/ (see model_store.h).
 set(LCERL_MODELS ant half_cheetah hopper humanoid swimmer walker2d)
 set(LCERL_MODEL_OUT_DIR ${CMAKE_BINARY_DIR}/share/lcerl/models)

@@ -17,6 +17,7 @@
 #include "common/nn/actor_file.h"
 #include "common/util/args.h"
 #include "common/util/log.h"
+#include "deploy/cli/actor_on_task.h"
 #include "deploy/cli/memg_eval_command.h"
 
 namespace lcerl {
@@ -155,21 +156,15 @@ int RunEvalCommand(int argc, char** argv) {
   if (seed < 0) return UsageError(kProgram, Status::InvalidArgument("--seed must be >= 0"));
   if (Status s = InitLogging("eval", log_level); !s.ok()) return UsageError(kProgram, s);
 
-  std::vector<std::string> overrides = memg.overrides;
-  if (!task.empty()) overrides.push_back("task.name=" + task);
-  auto config = config::LoadRunConfig(memg.config_path, overrides);
-  if (!config.ok()) return UsageError(kProgram, config.status());
-  task = config->task().name();
-  auto env = env::MakeEnv(task, episode::TaskOptionsFromConfig(config->task()));
-  if (!env.ok()) return UsageError(kProgram, env.status());
-  auto actor = nn::LoadActor(actor_path);
-  if (!actor.ok()) return spdlog::error("{}", actor.status().ToString()), 1;
-  const env::TaskSpec& spec = (*env)->spec();
-  if (actor->shape.input_dim() != spec.obs_dim || actor->shape.output_dim() != spec.action_dim)
-    return UsageError(kProgram, Status::InvalidArgument(
-                                    actor_path + ": actor is " + std::to_string(actor->shape.input_dim()) + " -> " +
-                                    std::to_string(actor->shape.output_dim()) + ", task " + task + " needs " +
-                                    std::to_string(spec.obs_dim) + " -> " + std::to_string(spec.action_dim)));
+  auto opened = OpenActorOnTask({actor_path, task, memg.config_path, memg.overrides});
+  if (!opened.ok()) {
+    if (IsActorFileError(opened.status())) return spdlog::error("{}", opened.status().ToString()), 1;
+    return UsageError(kProgram, opened.status());
+  }
+  task = opened->config.task().name();
+  env::Env& env = *opened->env;
+  const nn::ActorSnapshot& actor = opened->actor;
+  const env::TaskSpec& spec = env.spec();
 
   std::optional<StateRecorder> recorder;
   if (!record_path.empty()) {
@@ -178,12 +173,12 @@ int RunEvalCommand(int argc, char** argv) {
     recorder.emplace(std::move(*opened));
   }
   // The same actor policy as the runners' archive and elite measurements (and TD3's own Act: one-row forward).
-  episode::ActorPolicy actor_policy(actor->shape, actor->params.data(), spec);
+  episode::ActorPolicy actor_policy(actor.shape, actor.params.data(), spec);
   const episode::Policy policy = [&actor_policy](const float* obs, float* action) { actor_policy(obs, action); };
   episode::EvalObserver observe;
   if (recorder) observe = [&recorder](const episode::EvalStep& step) { recorder->Record(step); };
   const episode::EvalResult r =
-      episode::EvaluatePolicy(**env, policy, static_cast<uint64_t>(seed), static_cast<int>(episodes), observe);
+      episode::EvaluatePolicy(env, policy, static_cast<uint64_t>(seed), static_cast<int>(episodes), observe);
   if (recorder) {
     if (Status s = recorder->Close(); !s.ok()) return spdlog::error("{}", s.ToString()), 1;
   }

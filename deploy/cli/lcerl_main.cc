@@ -20,6 +20,7 @@
 #include "common/util/args.h"
 #include "common/util/log.h"
 #include "deploy/cli/eval_command.h"
+#include "deploy/cli/render_command.h"
 #include "deploy/cli/launcher.h"
 #include "deploy/cli/report.h"
 #include "deploy/cli/sweep.h"
@@ -204,6 +205,8 @@ int Main(int argc, char** argv) {
       "                  [--record-states FILE.csv]\n"
       "       lcerl eval --actor FILE|--baseline rule --task MEMG-v0 --split test [--config RUN/config.pbtxt]\n"
       "                  [--out DIR]\n"
+      "       lcerl render --actor FILE --task T --out FILE.mp4|FILE.gif [--seed S] [--episodes E]\n"
+      "                    [--config RUN/config.pbtxt] [--width W] [--height H] [--fps F] [--max-steps N]\n"
       "       lcerl sweep --config FILE [--set a.b=V ...] [--grid a.b=V1,V2 ...] [--arm NAME:FILE[:a.b=V;...] ...]\n"
       "                   --seeds A-B --out DIR [--jobs N] [--baseline ARM] [--verbose]\n"
       "       lcerl sweep --resume DIR [--jobs N] [--verbose]\n"
@@ -214,6 +217,7 @@ int Main(int argc, char** argv) {
   if (command == "--help" || command == "-h" || command == "help") return std::printf("%s", usage), 0;
   if (command == "train") return Train(argc, argv);
   if (command == "eval") return RunEvalCommand(argc, argv);
+  if (command == "render") return RunRenderCommand(argc, argv);
   if (command == "report") return RunReportCommand(argc, argv);
   if (command == "sweep") return RunSweepCommand(argc, argv);
   if (command == "config") {

@@ -10,3 +10,6 @@ lcerl_add_test(resume_test SOURCES resume_test.cc TIMEOUT 300 MULTI_PROCESS)
 add_dependencies(resume_test lcerl lcerl-coordinator lcerl-learner lcerl-worker)
 lcerl_add_test(sweep_test SOURCES sweep_test.cc TIMEOUT 300 MULTI_PROCESS)
 add_dependencies(sweep_test lcerl)
+# `lcerl render`: its videos decoded again with FFmpeg's libraries.
+lcerl_add_test(render_test SOURCES render_test.cc LIBS lcerl_nn lcerl_rng PkgConfig::LIBAV TIMEOUT 120)
+add_dependencies(render_test lcerl)
