@@ -6,7 +6,7 @@ add_subdirectory(reference)
 
 # lcerl_report: `lcerl report` and its statistics (also linked by the tests), and the sweep plan's message.
 lcerl_protoc(LCERL_SWEEP_PROTO cli/sweep_plan.proto)  # deploy/cli/sweep_plan.pb.h
-lcerl_library(lcerl_report cli/report.cc cli/rank_sum.cc cli/statistics.cc ${LCERL_SWEEP_PROTO})
+lcerl_library(lcerl_report cli/report.cc cli/rank_sum.cc cli/statistics.cc cli/state_density.cc ${LCERL_SWEEP_PROTO})
 target_link_libraries(lcerl_report PUBLIC lcerl_io lcerl_config lcerl_rng lcerl_util)
 
 # lcerl_render: `lcerl render` (offscreen MuJoCo frames into an MP4 or GIF) and the video writer.

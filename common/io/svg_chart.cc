@@ -216,4 +216,107 @@ std::string RenderSvg(const LineChart& chart) {
   return svg;
 }
 
+namespace {
+
+// Five stops of matplotlib's viridis, interpolated linearly: t in [0, 1].
+std::string RampColour(double t) {
+  static const double kStops[5][3] = {
+      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 4;
+  const int k = std::min(3, static_cast<int>(t));
+  const double f = t - k;
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "#%02x%02x%02x", static_cast<int>(std::lround(kStops[k][0] + f * (kStops[k + 1][0] - kStops[k][0]))),
+                static_cast<int>(std::lround(kStops[k][1] + f * (kStops[k + 1][1] - kStops[k][1]))),
+                static_cast<int>(std::lround(kStops[k][2] + f * (kStops[k + 1][2] - kStops[k][2]))));
+  return buf;
+}
+
+}  // namespace
+
+std::string RenderHeatMapSvg(const HeatMap& map) {
+  constexpr double kBarWidth = 16, kBarGap = 18, kBarLabels = 70;
+  const double pw = map.width - kLeft - kBarGap - kBarWidth - kBarLabels, ph = map.height - kTop - kBottom;
+  double highest = 0, lowest = 0;
+  bool any = false;
+  for (double v : map.values)
+    if (std::isfinite(v)) {
+      highest = any ? std::max(highest, v) : v, lowest = any ? std::min(lowest, v) : v;
+      any = true;
+    }
+  const double span = highest > lowest ? highest - lowest : 1;
+  const double xr = map.x_high > map.x_low ? map.x_high - map.x_low : 1;
+  const double yr = map.y_high > map.y_low ? map.y_high - map.y_low : 1;
+  auto px = [&](double x) { return kLeft + (x - map.x_low) / xr * pw; };
+  auto py = [&](double y) { return kTop + (map.y_high - y) / yr * ph; };
+
+  std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(map.width) + "\" height=\"" +
+         std::to_string(map.height) + "\" viewBox=\"0 0 " + std::to_string(map.width) + " " +
+         std::to_string(map.height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  svg += "<text x=\"" + Fmt("%.1f", kLeft + pw / 2) + "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" +
+         EscapeXml(map.title) + "</text>\n";
+  svg += "<rect x=\"" + std::to_string(kLeft) + "\" y=\"" + std::to_string(kTop) + "\" width=\"" + Fmt("%.2f", pw) +
+         "\" height=\"" + Fmt("%.2f", ph) + "\" fill=\"" + RampColour(0) + "\"/>\n";
+  svg += "<g class=\"cells\" shape-rendering=\"crispEdges\">\n";
+  const double cw = pw / std::max(1, map.nx), chh = ph / std::max(1, map.ny);
+  for (int iy = 0; iy < map.ny; ++iy)
+    for (int ix = 0; ix < map.nx; ++ix) {
+      const size_t i = static_cast<size_t>(iy) * map.nx + ix;
+      if (i >= map.values.size() || !std::isfinite(map.values[i])) continue;
+      const double t = (map.values[i] - lowest) / span;
+      if (t < 0.01) continue;
+      // Cells overlap by a hair so no background shows between them.
+      svg += "<rect x=\"" + Fmt("%.2f", kLeft + ix * cw) + "\" y=\"" + Fmt("%.2f", kTop + (map.ny - 1 - iy) * chh) +
+             "\" width=\"" + Fmt("%.2f", cw + 0.3) + "\" height=\"" + Fmt("%.2f", chh + 0.3) + "\" fill=\"" +
+             RampColour(t) + "\"/>\n";
+    }
+  svg += "</g>\n";
+  svg += "<rect x=\"" + std::to_string(kLeft) + "\" y=\"" + std::to_string(kTop) + "\" width=\"" + Fmt("%.2f", pw) +
+         "\" height=\"" + Fmt("%.2f", ph) + "\" fill=\"none\" stroke=\"#333333\"/>\n";
+
+  const std::vector<double> xticks = NiceTicks(map.x_low, map.x_high), yticks = NiceTicks(map.y_low, map.y_high);
+  const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : 1, ystep = yticks.size() > 1 ? yticks[1] - yticks[0] : 1;
+  svg += "<g class=\"x-axis\" text-anchor=\"middle\">\n";
+  for (double t : xticks) {
+    if (t < map.x_low || t > map.x_high) continue;
+    svg += "<line x1=\"" + Fmt("%.2f", px(t)) + "\" y1=\"" + Fmt("%.2f", kTop + ph) + "\" x2=\"" + Fmt("%.2f", px(t)) +
+           "\" y2=\"" + Fmt("%.2f", kTop + ph + 5) + "\" stroke=\"#333333\"/><text x=\"" + Fmt("%.2f", px(t)) + "\" y=\"" +
+           Fmt("%.2f", kTop + ph + 19) + "\">" +
+           EscapeXml(TickLabel(t, xstep, std::max(std::fabs(map.x_low), std::fabs(map.x_high)))) + "</text>\n";
+  }
+  svg += "<text x=\"" + Fmt("%.1f", kLeft + pw / 2) + "\" y=\"" + Fmt("%.1f", map.height - 14.0) + "\">" +
+         EscapeXml(map.x_label) + "</text>\n</g>\n";
+  svg += "<g class=\"y-axis\" text-anchor=\"end\">\n";
+  for (double t : yticks) {
+    if (t < map.y_low || t > map.y_high) continue;
+    svg += "<line x1=\"" + Fmt("%.2f", kLeft - 5.0) + "\" y1=\"" + Fmt("%.2f", py(t)) + "\" x2=\"" +
+           std::to_string(kLeft) + "\" y2=\"" + Fmt("%.2f", py(t)) + "\" stroke=\"#333333\"/><text x=\"" +
+           Fmt("%.2f", kLeft - 8.0) + "\" y=\"" + Fmt("%.2f", py(t) + 4) + "\">" +
+           EscapeXml(TickLabel(t, ystep, std::max(std::fabs(map.y_low), std::fabs(map.y_high)))) + "</text>\n";
+  }
+  const std::string ymid = Fmt("%.1f", kTop + ph / 2);
+  svg += "<text x=\"18\" y=\"" + ymid + "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " + ymid + ")\">" +
+         EscapeXml(map.y_label) + "</text>\n</g>\n";
+
+  // The colour bar: the ramp bottom (lowest) to top (highest), with both values and the name.
+  const double bx = kLeft + pw + kBarGap;
+  svg += "<g class=\"colour-bar\">\n";
+  constexpr int kSteps = 32;
+  for (int k = 0; k < kSteps; ++k)
+    svg += "<rect x=\"" + Fmt("%.2f", bx) + "\" y=\"" + Fmt("%.2f", kTop + ph * (kSteps - 1 - k) / kSteps) +
+           "\" width=\"" + Fmt("%.1f", kBarWidth) + "\" height=\"" + Fmt("%.2f", ph / kSteps + 0.3) + "\" fill=\"" +
+           RampColour((k + 0.5) / kSteps) + "\"/>\n";
+  svg += "<text x=\"" + Fmt("%.2f", bx + kBarWidth + 4) + "\" y=\"" + Fmt("%.2f", kTop + 10.0) + "\">" +
+         EscapeXml(Fmt("%.3g", highest)) + "</text>\n";
+  svg += "<text x=\"" + Fmt("%.2f", bx + kBarWidth + 4) + "\" y=\"" + Fmt("%.2f", kTop + ph) + "\">" +
+         EscapeXml(Fmt("%.3g", lowest)) + "</text>\n";
+  const std::string bmid = Fmt("%.1f", kTop + ph / 2);
+  const std::string bxl = Fmt("%.1f", bx + kBarWidth + 14);
+  svg += "<text x=\"" + bxl + "\" y=\"" + bmid + "\" text-anchor=\"middle\" transform=\"rotate(-90 " + bxl + " " +
+         bmid + ")\">" + EscapeXml(map.value_label) + "</text>\n</g>\n</svg>\n";
+  return svg;
+}
+
 }  // namespace lcerl::io

@@ -40,6 +40,23 @@ struct LineChart {
 
 std::string RenderSvg(const LineChart& chart);
 
+// A heat map of values on a regular grid (e.g. a density of visited states): one cell per value, coloured on a
+// viridis-like ramp from the lowest (dark blue) to the highest value (yellow), with a colour bar naming both.
+// Cells below 1 % of the highest value are left as the background (the ramp's lowest colour), which keeps the
+// file small for a concentrated density.
+struct HeatMap {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::string value_label;  // the colour bar's name, e.g. "density"
+  double x_low = 0, x_high = 1, y_low = 0, y_high = 1;
+  int nx = 0, ny = 0;
+  std::vector<double> values;  // [ny][nx] row-major, row 0 at y_low (drawn at the bottom)
+  int width = 600;
+  int height = 480;
+};
+std::string RenderHeatMapSvg(const HeatMap& map);
+
 // Text with &, <, >, " and ' replaced by entities: safe in XML content and attribute values.
 std::string EscapeXml(std::string_view text);
 

@@ -23,6 +23,7 @@
 #include "common/io/svg_chart.h"
 #include "common/util/args.h"
 #include "deploy/cli/rank_sum.h"
+#include "deploy/cli/state_density.h"
 #include "deploy/cli/statistics.h"
 #include "deploy/cli/sweep_plan.pb.h"
 #include <google/protobuf/text_format.h>
@@ -61,6 +62,8 @@ struct Run {
   // From metrics/*.csv, by counted step (empty for runs that kept no metrics): the learner's state at each
   // evaluation, as the paper's Fig. 9 plots it.
   std::vector<std::pair<int64_t, double>> mean_q, critic_loss;
+  // From states.csv, with --kde-dims: the two observation coordinates of every recorded step.
+  std::vector<double> state_x, state_y;
 };
 
 // The runs of one algorithm on one task: the unit of a table row, a chart line and a test sample.
@@ -105,6 +108,46 @@ Status LoadLearnerMetrics(const std::string& dir, Run* run) {
   }
   run->mean_q.assign(mean_q.begin(), mean_q.end());
   run->critic_loss.assign(critic_loss.begin(), critic_loss.end());
+  return Status::OK();
+}
+
+// The columns obs_<x> and obs_<y> of the run's states.csv (`lcerl eval --record-states`), if it has one.
+Status LoadStates(const std::string& dir, int x, int y, Run* run) {
+  const std::string path = dir + "/states.csv";
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return Status::OK();
+  auto text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  std::istringstream in(*text);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
+  const auto column = [&](int index) {
+    const auto it = std::find(header.begin(), header.end(), "obs_" + std::to_string(index));
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  };
+  const int cx = column(x), cy = column(y);
+  if (cx < 0 || cy < 0)
+    return Status::InvalidArgument(path + ": no column obs_" + std::to_string(cx < 0 ? x : y) +
+                                   " (--kde-dims names observation indices the task has)");
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (in.eof() && !text->empty() && text->back() != '\n') break;  // a line still being written
+    std::vector<std::string> cells;
+    for (std::stringstream row(line); std::getline(row, line, ',');) cells.push_back(line);
+    char* end = nullptr;
+    if (static_cast<int>(cells.size()) <= std::max(cx, cy))
+      return Status::InvalidArgument(path + ":" + std::to_string(line_number) + ": fewer columns than the header");
+    const double vx = std::strtod(cells[cx].c_str(), &end);
+    const bool x_ok = end != cells[cx].c_str() && *end == '\0';
+    const double vy = std::strtod(cells[cy].c_str(), &end);
+    if (!x_ok || end == cells[cy].c_str() || *end != '\0')
+      return Status::InvalidArgument(path + ":" + std::to_string(line_number) + ": not a number in obs_" +
+                                     std::to_string(x_ok ? y : x));
+    run->state_x.push_back(vx), run->state_y.push_back(vy);
+  }
   return Status::OK();
 }
 
@@ -293,12 +336,62 @@ struct Figures {
   std::vector<Figure> curves;    // one per task
   std::vector<Figure> learner;   // per task: mean Q and critic loss (Fig. 9), when some run kept metrics
   std::vector<Figure> fitness;   // one per LCERL run with a generations.jsonl
+  std::vector<Figure> states;    // with --kde-dims: per task and arm with states.csv, visited-state density (Fig. 10)
 };
 
 // The SVG without its XML declaration: an element that HTML can hold inline.
 std::string InlineSvg(const std::string& svg) {
   const size_t start = svg.find("<svg");
   return start == std::string::npos ? svg : svg.substr(start);
+}
+
+// The paper's Fig. 10 for one task: per arm whose runs recorded states, the density of obs_<x> against obs_<y>
+// over every recorded step of all its seeds. One grid range for the task's arms, so their maps compare.
+void AddStateDensityFigures(const std::string& task, const std::vector<Group>& groups, const ReportOptions& options,
+                            std::vector<Figure>* out) {
+  constexpr int kCells = 64;
+  struct Pooled {
+    const Group* group;
+    std::vector<double> x, y;
+    size_t seeds = 0;
+  };
+  std::vector<Pooled> pooled;
+  std::vector<double> all_x, all_y;
+  for (const Group& g : groups) {
+    if (g.task != task) continue;
+    Pooled p{&g, {}, {}, 0};
+    for (const Run* r : g.runs) {
+      if (r->state_x.empty()) continue;
+      ++p.seeds;
+      p.x.insert(p.x.end(), r->state_x.begin(), r->state_x.end());
+      p.y.insert(p.y.end(), r->state_y.begin(), r->state_y.end());
+    }
+    if (p.seeds == 0) continue;
+    all_x.insert(all_x.end(), p.x.begin(), p.x.end());
+    all_y.insert(all_y.end(), p.y.begin(), p.y.end());
+    pooled.push_back(std::move(p));
+  }
+  if (pooled.empty()) return;
+  double x_low, x_high, y_low, y_high;
+  stats::DensityRange(all_x, stats::ScottBandwidth(all_x), &x_low, &x_high);
+  stats::DensityRange(all_y, stats::ScottBandwidth(all_y), &y_low, &y_high);
+  const std::string dims = "obs " + std::to_string(options.kde_x) + " vs obs " + std::to_string(options.kde_y);
+  for (const Pooled& p : pooled) {
+    const stats::DensityGrid grid = stats::Kde2d(p.x, p.y, stats::ScottBandwidth(p.x), stats::ScottBandwidth(p.y),
+                                                 x_low, x_high, y_low, y_high, kCells, kCells);
+    io::HeatMap map;
+    map.title = task + ", " + p.group->algorithm + ": visited states (" + dims + ")";
+    map.x_label = "obs " + std::to_string(options.kde_x);
+    map.y_label = "obs " + std::to_string(options.kde_y);
+    map.value_label = "density";
+    map.x_low = x_low, map.x_high = x_high, map.y_low = y_low, map.y_high = y_high;
+    map.nx = map.ny = kCells;
+    map.values = grid.density;
+    out->push_back({map.title + ", " + std::to_string(p.x.size()) + " states from " + std::to_string(p.seeds) +
+                        (p.seeds == 1 ? " seed" : " seeds"),
+                    "kde_" + FileNamePart(task) + "_" + FileNamePart(p.group->algorithm) + ".svg",
+                    io::RenderHeatMapSvg(map)});
+  }
 }
 
 // The statistics of one group (task, arm) over its seeds.
@@ -466,6 +559,7 @@ std::string HtmlReport(const std::vector<GroupStats>& statistics, const Figures&
   html += "</table>\n";
   for (const auto& [heading, list] : {std::pair{"Learning curves", &figures.curves},
                                       std::pair{"Critic over the run (the paper's Fig. 9)", &figures.learner},
+                                      std::pair{"Visited states (the paper's Fig. 10)", &figures.states},
                                       std::pair{"Fitness per generation", &figures.fitness}}) {
     if (list->empty()) continue;
     html += std::string("<h2>") + heading + "</h2>\n";
@@ -536,6 +630,12 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count, c
           "runs kept no metrics are left out.\n\n";
     for (const Figure& f : figures.learner) md += "![" + f.caption + "](" + f.file + ")\n\n";
   }
+  if (!figures.states.empty()) {
+    md += "## Visited states (the paper's Fig. 10)\n\nPer arm, a Gaussian kernel density estimate (Scott's "
+          "bandwidth per axis) of two observation coordinates over every step each run recorded in its "
+          "states.csv (`lcerl eval --record-states`), all seeds pooled; one grid range per task.\n\n";
+    for (const Figure& f : figures.states) md += "![" + f.caption + "](" + f.file + ")\n\n";
+  }
   if (!figures.fitness.empty()) {
     md += "## Fitness per generation\n\nPer LCERL run, from its generations.jsonl: the RL actor's fitness when the "
           "generation started (f_before), each child's fitness by operator (DOPM or proximal mutation, SGD), and "
@@ -566,11 +666,13 @@ int RunReportCommand(int argc, char** argv) {
   p.AddInt("bootstrap-seed", &bootstrap_seed, "seed of the bootstrap's resampling");
   p.AddDouble("collapse-from", &options.collapse_from_fraction,
               "collapses are counted from this fraction of the budget on (0.2: the paper's late start)");
+  std::string kde_dims;
+  p.AddString("kde-dims", &kde_dims, "I,J: a heat map of visited states (obs_I vs obs_J) per arm, from states.csv");
   std::string unused;  // declared for --help only: the directories are taken out of argv below
   p.AddPositional("DIR...", &unused, "run directories, or directories holding them", false);
   // ArgParser's positionals are fixed in number; the run directories are not, so they are taken out first.
   const std::set<std::string> valued = {"--out", "--baseline", "--bootstrap-replicates", "--bootstrap-seed",
-                                        "--collapse-from"};
+                                        "--collapse-from", "--kde-dims"};
   std::vector<char*> flags = {argv[0], argv[1]};
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -587,6 +689,14 @@ int RunReportCommand(int argc, char** argv) {
   if (bootstrap_seed < 0) return UsageError(kProgram, Status::InvalidArgument("--bootstrap-seed must be >= 0"));
   if (!(options.collapse_from_fraction >= 0 && options.collapse_from_fraction <= 1))
     return UsageError(kProgram, Status::InvalidArgument("--collapse-from must be in [0, 1]"));
+  if (!kde_dims.empty()) {
+    int x = -1, y = -1, consumed = 0;
+    if (std::sscanf(kde_dims.c_str(), "%d,%d%n", &x, &y, &consumed) != 2 || consumed != int(kde_dims.size()) ||
+        x < 0 || y < 0 || x == y)
+      return UsageError(kProgram, Status::InvalidArgument("--kde-dims " + kde_dims +
+                                                          ": must be two different observation indices, I,J"));
+    options.kde_x = x, options.kde_y = y;
+  }
   options.bootstrap_replicates = static_cast<int>(replicates);
   options.bootstrap_seed = static_cast<uint64_t>(bootstrap_seed);
   return RunReport(options);
@@ -622,6 +732,9 @@ int RunReport(const ReportOptions& options) {
         continue;
       }
       if (!run.ok()) return UsageError(kProgram, run.status());
+      if (options.kde_x >= 0)
+        if (Status st = LoadStates(dir, options.kde_x, options.kde_y, &*run); !st.ok())
+          return UsageError(kProgram, st);
       if (!arm_order.empty()) {
         const std::string arm = fs::path(dir).parent_path().filename().string();
         auto it = arm_order.find(arm);
@@ -713,6 +826,8 @@ int RunReport(const ReportOptions& options) {
           {learner_chart.title, ChartFileName(task, kind.prefix), io::RenderSvg(learner_chart)});
     }
   }
+  if (options.kde_x >= 0)
+    for (const std::string& task : tasks) AddStateDensityFigures(task, groups, options, &figures.states);
   std::set<std::string> taken;
   for (const Group& g : groups)  // in table order: task, then algorithm
     for (const Run* r : g.runs)
@@ -720,7 +835,7 @@ int RunReport(const ReportOptions& options) {
         figures.fitness.push_back({r->task + ", " + r->algorithm + ", seed " + std::to_string(r->seed) + " (" +
                                        r->dir + ")",
                                    FitnessChartFileName(*r, &taken), io::RenderSvg(FitnessChart(*r))});
-  for (const std::vector<Figure>* list : {&figures.curves, &figures.learner, &figures.fitness})
+  for (const std::vector<Figure>* list : {&figures.curves, &figures.learner, &figures.fitness, &figures.states})
     for (const Figure& f : *list)
       if (Status s = WriteFile(out_dir + "/" + f.file, f.svg); !s.ok())
         return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;

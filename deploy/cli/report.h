@@ -9,7 +9,8 @@
 //   SVGs         one learning-curve chart per task (mean with a +-std band over seeds); per task, for the arms whose
 //                runs kept metrics/*.csv, the learner's mean Q and critic loss at each evaluation (the paper's
 //                Fig. 9: mean_q_<task>.svg, critic_loss_<task>.svg); and per LCERL run with a generations.jsonl a
-//                fitness-per-generation chart (f_before, children by operator, archive best)
+//                fitness-per-generation chart (f_before, children by operator, archive best); with --kde-dims I,J a
+//                heat map of visited states per task and arm (the paper's Fig. 10: kde_<task>_<arm>.svg)
 // The Markdown also goes to stdout.
 // Exit codes as every lcerl command: 0, 2 for bad usage or unreadable inputs (naming the file), 1 if writing fails.
 #pragma once
@@ -31,6 +32,9 @@ struct ReportOptions {
   uint64_t bootstrap_seed = 0;
   double collapse_from_fraction = 0.2;
   bool print_markdown = true;      // report.md to stdout too
+  // The paper's Fig. 10: with two observation indices, a density heat map of the visited states per task and arm,
+  // from each run directory's states.csv (`lcerl eval ... --record-states RUN/states.csv`); -1: none.
+  int kde_x = -1, kde_y = -1;
 };
 // The command's work, for callers that have the options already (`lcerl sweep` at its end). Same exit codes.
 int RunReport(const ReportOptions& options);

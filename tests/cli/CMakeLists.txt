@@ -1,6 +1,7 @@
 # deploy/cli: `lcerl report` and its statistics (cli_test, single process), and the commands run as a user runs
 # them: `lcerl train` with the one-host launcher, eval, resume after kill -9, sweep.
-lcerl_add_test(cli_test SOURCES report_test.cc rank_sum_test.cc statistics_test.cc LIBS lcerl_report lcerl_test_support)
+lcerl_add_test(cli_test SOURCES report_test.cc rank_sum_test.cc statistics_test.cc state_density_test.cc
+  LIBS lcerl_report lcerl_test_support)
 
 lcerl_add_test(launcher_test SOURCES launcher_test.cc TIMEOUT 240 MULTI_PROCESS)
 add_dependencies(launcher_test lcerl lcerl-coordinator lcerl-learner lcerl-worker lcerl-topics)

@@ -223,6 +223,43 @@ TEST_F(ReportTest, AMalformedMetricsFileIsAUsageErrorNamingIt) {
   EXPECT_NE(err.find("metrics/trainer.csv: line 2: value is not a number"), std::string::npos) << err;
 }
 
+// states.csv as `lcerl eval --record-states` writes it (header and the columns the report reads), n steps
+// around (cx, cy).
+void WriteStates(const std::string& run_dir, int n, double cx, double cy) {
+  std::ofstream out(run_dir + "/states.csv");
+  out << "episode,step,reward,terminated,truncated,x_position,obs_0,obs_1,obs_2,action_0\n";
+  for (int k = 0; k < n; ++k)
+    out << "0," << k << ",1,0,0,0," << cx + 0.01 * (k % 7) << "," << cy - 0.01 * (k % 5) << ",9,0.5\n";
+}
+
+TEST_F(ReportTest, KdeDimsDrawVisitedStatesPerArmFromStatesCsv) {
+  WriteStates(base_ + "/runs/td3_s0", 200, 0, 0);
+  WriteStates(base_ + "/runs/td3_s1", 100, 0.1, 0.1);
+  WriteStates(base_ + "/runs/lcerl_s0", 300, 2, -1);
+  const std::string out = base_ + "/report_kde";
+  ASSERT_EQ(Report({base_ + "/runs", "--out", out, "--kde-dims", "0,1"}), 0);
+  const std::string md = Slurp(out + "/report.md");
+  EXPECT_NE(md.find("## Visited states (the paper's Fig. 10)"), std::string::npos) << md;
+  EXPECT_NE(md.find("Hopper-v4, TD3: visited states (obs 0 vs obs 1), 300 states from 2 seeds](kde_Hopper-v4_TD3.svg)"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("300 states from 1 seed](kde_Hopper-v4_LCERL.svg)"), std::string::npos) << md;
+  EXPECT_FALSE(fs::exists(out + "/kde_Walker2d-v4_LCERL_no_late_start.svg")) << "that run recorded no states";
+  const std::string svg = Slurp(out + "/kde_Hopper-v4_TD3.svg");
+  ASSERT_EQ(testing_support::XmlProblem(svg), "") << svg;
+  EXPECT_NE(Slurp(out + "/report.html").find("Visited states"), std::string::npos);
+
+  // Without --kde-dims no state is read and no map drawn.
+  ASSERT_EQ(Report({base_ + "/runs", "--out", base_ + "/report_no_kde"}), 0);
+  EXPECT_FALSE(fs::exists(base_ + "/report_no_kde/kde_Hopper-v4_TD3.svg"));
+  for (const char* bad : {"0", "0,0", "a,b", "1,-2", "0,1,2"})
+    EXPECT_EQ(Report({base_ + "/runs", "--out", base_ + "/report_bad_kde", "--kde-dims", bad}), 2) << bad;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Report({base_ + "/runs", "--out", base_ + "/report_bad_kde", "--kde-dims", "0,5"}), 2);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("states.csv: no column obs_5"), std::string::npos) << err;
+}
+
 TEST_F(ReportTest, BadInputsAreUsageErrors) {
   EXPECT_EQ(Report({}), 2);
   EXPECT_EQ(Report({base_ + "/nonexistent"}), 2);
