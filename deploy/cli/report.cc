@@ -666,6 +666,8 @@ int RunReportCommand(int argc, char** argv) {
   p.AddInt("bootstrap-seed", &bootstrap_seed, "seed of the bootstrap's resampling");
   p.AddDouble("collapse-from", &options.collapse_from_fraction,
               "collapses are counted from this fraction of the budget on (0.2: the paper's late start)");
+  bool no_fitness_charts = false;
+  p.AddBool("no-fitness-charts", &no_fitness_charts, "leave out the per-run fitness charts (a study of many runs)");
   std::string kde_dims;
   p.AddString("kde-dims", &kde_dims, "I,J: a heat map of visited states (obs_I vs obs_J) per arm, from states.csv");
   std::string unused;  // declared for --help only: the directories are taken out of argv below
@@ -697,6 +699,7 @@ int RunReportCommand(int argc, char** argv) {
                                                           ": must be two different observation indices, I,J"));
     options.kde_x = x, options.kde_y = y;
   }
+  options.fitness_charts = !no_fitness_charts;
   options.bootstrap_replicates = static_cast<int>(replicates);
   options.bootstrap_seed = static_cast<uint64_t>(bootstrap_seed);
   return RunReport(options);
@@ -831,7 +834,7 @@ int RunReport(const ReportOptions& options) {
   std::set<std::string> taken;
   for (const Group& g : groups)  // in table order: task, then algorithm
     for (const Run* r : g.runs)
-      if (!r->generations.empty())
+      if (options.fitness_charts && !r->generations.empty())
         figures.fitness.push_back({r->task + ", " + r->algorithm + ", seed " + std::to_string(r->seed) + " (" +
                                        r->dir + ")",
                                    FitnessChartFileName(*r, &taken), io::RenderSvg(FitnessChart(*r))});

@@ -35,6 +35,7 @@ struct ReportOptions {
   // The paper's Fig. 10: with two observation indices, a density heat map of the visited states per task and arm,
   // from each run directory's states.csv (`lcerl eval ... --record-states RUN/states.csv`); -1: none.
   int kde_x = -1, kde_y = -1;
+  bool fitness_charts = true;  // per-run fitness charts (a study of many runs may leave them out)
 };
 // The command's work, for callers that have the options already (`lcerl sweep` at its end). Same exit codes.
 int RunReport(const ReportOptions& options);

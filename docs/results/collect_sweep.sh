@@ -41,7 +41,6 @@ for run in "$sweep"/*/seed*/; do
     [[ -f $f ]] && mkdir -p "$dest/$rel/metrics" && cp "$f" "$dest/$rel/metrics/"
   done
 done
-"$lcerl" report "$dest" --out "$dest/report" ${baseline:+--baseline "$baseline"} > /dev/null
-rm -f "$dest"/report/fitness_*.svg
-sed -i '/^## Fitness per generation/,$d' "$dest/report/report.md"
+rm -f "$dest"/report/fitness_*.svg  # of reports made before --no-fitness-charts
+"$lcerl" report "$dest" --out "$dest/report" --no-fitness-charts ${baseline:+--baseline "$baseline"} > /dev/null
 echo "collected $(ls -d "$dest"/*/seed* 2>/dev/null | wc -l) finished runs into $dest" >&2

@@ -144,6 +144,11 @@ TEST_F(ReportTest, FitnessPerGenerationChartHasOneSeriesPerOperator) {
   EXPECT_EQ(std::count(names.begin(), names.end(), "polyline"), 2);
   EXPECT_NE(svg.find(">generation</text>"), std::string::npos);
   EXPECT_EQ(svg.find(">0.5</text>"), std::string::npos) << "generation ticks are whole numbers";
+
+  const std::string without = base_ + "/report_no_fitness";
+  ASSERT_EQ(Report({base_ + "/runs", "--out", without, "--no-fitness-charts"}), 0);
+  EXPECT_FALSE(fs::exists(without + "/" + file));
+  EXPECT_EQ(Slurp(without + "/report.md").find("## Fitness per generation"), std::string::npos);
 }
 
 TEST_F(ReportTest, BrokenGenerationsAreUsageErrorsButAnUnfinishedLastLineIsNot) {
