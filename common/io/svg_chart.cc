@@ -99,6 +99,7 @@ std::string RenderSvg(const LineChart& chart) {
       const double b = i < s.band.size() && std::isfinite(s.band[i]) ? std::fabs(s.band[i]) : 0;
       yr.Add(std::max(s.y[i] - b, std::min(s.y[i], chart.band_floor)));
       yr.Add(s.y[i] + b);
+      if (s.style == SeriesStyle::kArea) yr.Add(i < s.base.size() ? s.base[i] : 0.0);
     }
   xr.Settle();
   yr.Settle();
@@ -185,7 +186,19 @@ std::string RenderSvg(const LineChart& chart) {
     if (!upper.empty())
       svg += "<polygon class=\"band\" points=\"" + upper + lower + "\" fill=\"" + color +
              "\" fill-opacity=\"0.18\" stroke=\"none\"/>\n";
-    if (s.style == SeriesStyle::kPoints) {
+    if (s.style == SeriesStyle::kArea) {
+      std::string top, bottom;
+      std::vector<std::string> bottom_points;
+      for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+        top += point(s.x[i], s.y[i]);
+        bottom_points.push_back(point(s.x[i], i < s.base.size() && std::isfinite(s.base[i]) ? s.base[i] : 0.0));
+      }
+      for (auto it = bottom_points.rbegin(); it != bottom_points.rend(); ++it) bottom += *it;
+      if (!top.empty())
+        svg += "<polygon class=\"area\" points=\"" + top + bottom + "\" fill=\"" + color +
+               "\" fill-opacity=\"0.75\" stroke=\"" + color + "\" stroke-width=\"0.8\"/>\n";
+    } else if (s.style == SeriesStyle::kPoints) {
       for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
         if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
         svg += "<circle class=\"point\" cx=\"" + Fmt("%.2f", px(s.x[i])) + "\" cy=\"" + Fmt("%.2f", py(s.y[i])) +
@@ -203,7 +216,10 @@ std::string RenderSvg(const LineChart& chart) {
   for (size_t k = 0; k < chart.series.size(); ++k) {
     const char* color = kColors[k % (sizeof(kColors) / sizeof(kColors[0]))];
     const double ly = kTop + 10 + 20.0 * k;
-    if (chart.series[k].style == SeriesStyle::kPoints)
+    if (chart.series[k].style == SeriesStyle::kArea)
+      svg += "<rect x=\"" + Fmt("%.1f", lx) + "\" y=\"" + Fmt("%.1f", ly - 6) + "\" width=\"22\" height=\"12\" fill=\"" +
+             color + "\" fill-opacity=\"0.75\"/>";
+    else if (chart.series[k].style == SeriesStyle::kPoints)
       svg += "<circle cx=\"" + Fmt("%.1f", lx + 11) + "\" cy=\"" + Fmt("%.1f", ly) + "\" r=\"" +
              Fmt("%.1f", kMarkerRadius + 1) + "\" fill=\"" + color + "\"/>";
     else

@@ -15,6 +15,7 @@ namespace lcerl::io {
 enum class SeriesStyle {
   kLine,    // a polyline through the points in order
   kPoints,  // a marker at each point, unconnected (many values at one x, e.g. the children of a generation)
+  kArea,    // the area between base and y filled (stack areas by giving each the one below's y as its base)
 };
 
 struct ChartSeries {
@@ -23,6 +24,7 @@ struct ChartSeries {
   std::vector<double> y;
   std::vector<double> band;  // half-width around y at each point; empty = no band
   SeriesStyle style = SeriesStyle::kLine;
+  std::vector<double> base = {};  // kArea: the area's lower edge at each point; empty = 0
 };
 
 struct LineChart {

@@ -1,7 +1,9 @@
 // `lcerl eval --split test` for the microgrid MEMG-v0 (docs/memg.md, docs/cli.md): a saved actor, or the rule-based
 // dispatcher (--baseline rule), over the test days in order with storage carried over; prints one JSON line
-// (cost k$, carbon t, unmet energy) and, with --out DIR, writes memg_test.json, memg_test_days.csv and
-// memg_test_cost.svg (cumulative cost, with the rule-based dispatcher drawn for scale). Not thread-safe (main()).
+// (cost k$, carbon t, unmet energy) and, with --out DIR, writes memg_test.json, memg_test_days.csv,
+// memg_test_cost.svg (cumulative cost, with the rule-based dispatcher drawn for scale), and the first test day's
+// memg_dispatch.svg (electric supply stacked by source against the load) and memg_soc.svg (both stores' SOC).
+// Not thread-safe (main()).
 #pragma once
 
 #include <string>

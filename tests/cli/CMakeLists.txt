@@ -5,7 +5,7 @@ lcerl_add_test(cli_test SOURCES report_test.cc rank_sum_test.cc statistics_test.
 
 lcerl_add_test(launcher_test SOURCES launcher_test.cc TIMEOUT 240 MULTI_PROCESS)
 add_dependencies(launcher_test lcerl lcerl-coordinator lcerl-learner lcerl-worker lcerl-topics)
-lcerl_add_test(eval_test SOURCES eval_test.cc LIBS lcerl_config TIMEOUT 240)
+lcerl_add_test(eval_test SOURCES eval_test.cc LIBS lcerl_config lcerl_test_support TIMEOUT 240)
 add_dependencies(eval_test lcerl)
 lcerl_add_test(resume_test SOURCES resume_test.cc TIMEOUT 300 MULTI_PROCESS)
 add_dependencies(resume_test lcerl lcerl-coordinator lcerl-learner lcerl-worker)

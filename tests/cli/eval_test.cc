@@ -16,6 +16,7 @@
 
 #include "common/config/config.h"
 #include "tests/support/paths.h"
+#include "tests/support/xml_check.h"
 #include "tests/support/run_files.h"
 #include "tests/support/subprocess.h"
 
@@ -206,6 +207,32 @@ TEST(EvalTest, RecordStatesWritesEveryStepAndItsRewardsSumToTheReturns) {
   EXPECT_EQ(last_episode, 2);
   EXPECT_EQ(rows, static_cast<int64_t>(Number(JsonField(json, "env_steps"))));
   for (int e = 0; e < 3; ++e) EXPECT_EQ(sums[e], returns[e]) << "episode " << e;
+}
+
+// The microgrid's test split with --out: the JSON line names every file, the per-day CSV has a row a day, and the
+// charts (cumulative cost, the first test day's electric supply stacked by source, storage) are well-formed.
+TEST(EvalTest, MemgTestSplitWritesItsTablesAndCharts) {
+  const std::string out = TempDir("memg_split");
+  const std::string json = Eval({"--baseline", "rule", "--task", "MEMG-v0", "--split", "test", "--out", out});
+  for (const char* key : {"per_day_csv", "cumulative_cost_svg", "dispatch_svg", "soc_svg"})
+    EXPECT_NE(json.find(std::string("\"") + key + "\":\"" + out + "/"), std::string::npos) << key << ": " << json;
+  std::istringstream days(ReadFile(out + "/memg_test_days.csv"));
+  int lines = 0;
+  for (std::string line; std::getline(days, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 125) << "a header and the 125 test days";
+  const std::string dispatch = ReadFile(out + "/memg_dispatch.svg");
+  ASSERT_EQ(testing_support::XmlProblem(dispatch), "") << dispatch;
+  size_t areas = 0;
+  for (size_t at = dispatch.find("class=\"area\""); at != std::string::npos; at = dispatch.find("class=\"area\"", at + 1))
+    ++areas;
+  EXPECT_EQ(areas, 5u) << "PV, CHP, battery discharge, grid import, shortfall";
+  for (const char* label : {"PV", "CHP", "grid import", "electric load", "load + charging + export + spill"})
+    EXPECT_NE(dispatch.find(std::string("data-label=\"") + label + "\""), std::string::npos) << label;
+  EXPECT_NE(dispatch.find("(first test day): electric supply"), std::string::npos);
+  const std::string soc = ReadFile(out + "/memg_soc.svg");
+  ASSERT_EQ(testing_support::XmlProblem(soc), "") << soc;
+  EXPECT_NE(soc.find("data-label=\"thermal store\""), std::string::npos);
+  EXPECT_EQ(testing_support::XmlProblem(ReadFile(out + "/memg_test_cost.svg")), "");
 }
 
 TEST(EvalTest, BadUsageExitsTwoAndAnUnwritableRecordOne) {

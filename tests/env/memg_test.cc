@@ -468,8 +468,20 @@ TEST(MemgEval, TestSplitIsReproducibleAndCarriesStorage) {
   for (const DayTotals& d : ra.days) carried = carried || std::abs(d.thermal_soc_end - 0.5) > 0.05;
   EXPECT_TRUE(carried);
 
-  // The rule-based dispatcher covers all heat and is reproducible too.
-  const SplitTotals rule = EvaluateTestSplit(*a, RuleBasedPolicy(*a));
+  // The rule-based dispatcher covers all heat and is reproducible too. Its hours (the dispatch chart's data)
+  // balance: the supply by source equals load, charging, export and spill, each hour.
+  std::vector<MemgStepInfo> hours;
+  const SplitTotals rule = EvaluateTestSplit(*a, RuleBasedPolicy(*a), &hours);
+  ASSERT_EQ(hours.size(), 24u * 125);
+  EXPECT_EQ(hours[0].hour, 0);
+  EXPECT_EQ(hours[23].hour, 23);
+  EXPECT_EQ(hours[24].day, rule.days[1].data_day);
+  for (const MemgStepInfo& h : hours) {
+    const double supply = h.pv_kw + h.chp_kw + h.battery_discharge_kw + std::max(0.0, h.grid_kw) +
+                          h.electricity_shortfall_kwh;
+    const double uses = h.elec_load_kw + h.battery_charge_kw + std::max(0.0, -h.grid_kw) + h.electricity_spill_kwh;
+    ASSERT_NEAR(supply, uses, 1e-6 * std::max(1.0, uses)) << "day " << h.day << " hour " << h.hour;
+  }
   const SplitTotals rule2 = EvaluateTestSplit(*b, RuleBasedPolicy(*b));
   EXPECT_EQ(rule.cost_kusd, rule2.cost_kusd);
   EXPECT_LT(rule.unmet_heat_kwh, 1.0);

@@ -124,6 +124,25 @@ TEST(SvgChart, TheLegendIsAsWideAsItsLongestLabel) {
   EXPECT_EQ(plot_width("TD3 (5 seeds) ±π"), short_label + 0) << "short labels keep the default margin";
 }
 
+TEST(SvgChart, AreasFillBetweenTheirBaseAndTheirTop) {
+  LineChart chart;
+  chart.series.push_back({"lower", {0, 1, 2}, {1, 2, 1}, {}, SeriesStyle::kArea});
+  chart.series.push_back({"upper", {0, 1, 2}, {3, 3, 3}, {}, SeriesStyle::kArea, {1, 2, 1}});
+  const std::string svg = RenderSvg(chart);
+  ASSERT_EQ(XmlProblem(svg), "") << svg;
+  EXPECT_EQ(Count(svg, "<polygon class=\"area\""), 2u);
+  EXPECT_EQ(Count(svg, "<polyline"), 0u) << "areas are not lines";
+  // Each polygon: its top left to right, then its base right to left (3 + 3 points).
+  const size_t second = svg.find("points=\"", svg.find("data-label=\"upper\"")) + 8;
+  const std::string points = svg.substr(second, svg.find('"', second) - second);
+  EXPECT_EQ(Count(points, ","), 6u);
+  // The y axis reaches the lower area's 0 base.
+  EXPECT_NE(svg.find(">0</text>", svg.find("<g class=\"y-axis\"")), std::string::npos);
+  // The legend shows a filled swatch for each area.
+  const size_t legend = svg.find("<g class=\"legend\"");
+  EXPECT_EQ(Count(svg.substr(legend), "<rect"), 2u);
+}
+
 TEST(SvgChart, EmptyAndFlatChartsStillRender) {
   LineChart empty;
   EXPECT_EQ(XmlProblem(RenderSvg(empty)), "");

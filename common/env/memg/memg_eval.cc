@@ -50,7 +50,8 @@ double NiceStep(double span, int ticks) {
 
 }  // namespace
 
-SplitTotals EvaluateDays(MemgEnv& env, const std::vector<int>& days, const Policy& policy) {
+SplitTotals EvaluateDays(MemgEnv& env, const std::vector<int>& days, const Policy& policy,
+                         std::vector<MemgStepInfo>* hours) {
   const MemgParams& p = env.params();
   SplitTotals totals;
   double obs[kObsDim], action[kActionDim];
@@ -67,6 +68,7 @@ SplitTotals EvaluateDays(MemgEnv& env, const std::vector<int>& days, const Polic
       for (int i = 0; i < kActionDim; ++i) action[i] = action_f[i];
       const StepResult r = env.Step(action, obs);
       const MemgStepInfo& s = env.last_step();
+      if (hours != nullptr) hours->push_back(s);
       d.cost_usd += s.cost_usd;
       d.carbon_kg += s.carbon_kg;
       d.unmet_electricity_kwh += s.unmet_electricity_kwh();
@@ -87,8 +89,8 @@ SplitTotals EvaluateDays(MemgEnv& env, const std::vector<int>& days, const Polic
   return totals;
 }
 
-SplitTotals EvaluateTestSplit(MemgEnv& env, const Policy& policy) {
-  return EvaluateDays(env, env.split().test, policy);
+SplitTotals EvaluateTestSplit(MemgEnv& env, const Policy& policy, std::vector<MemgStepInfo>* hours) {
+  return EvaluateDays(env, env.split().test, policy, hours);
 }
 
 Status WriteDayCsv(const SplitTotals& totals, const std::string& path) {

@@ -35,9 +35,11 @@ struct SplitTotals {
 
 // Runs `days` in order. The first day starts with both SOCs at the middle of the reset range
 // ((reset_soc_low + reset_soc_high) / 2) and no previous CHP output; each later day starts where the last ended.
-SplitTotals EvaluateDays(MemgEnv& env, const std::vector<int>& days, const Policy& policy);
+// With hours set, every hour's outcome is appended to it, in the order run (24 per day).
+SplitTotals EvaluateDays(MemgEnv& env, const std::vector<int>& days, const Policy& policy,
+                         std::vector<MemgStepInfo>* hours = nullptr);
 // EvaluateDays over env.split().test.
-SplitTotals EvaluateTestSplit(MemgEnv& env, const Policy& policy);
+SplitTotals EvaluateTestSplit(MemgEnv& env, const Policy& policy, std::vector<MemgStepInfo>* hours = nullptr);
 
 // One row per day: order, data_day, date, cost_usd, carbon_kg, unmet_electricity_kwh, unmet_heat_kwh, return,
 // cumulative_cost_kusd, battery_soc_end, thermal_soc_end (numbers in shortest round-trip form).
