@@ -14,3 +14,5 @@ add_dependencies(sweep_test lcerl)
 # `lcerl render`: its videos decoded again with FFmpeg's libraries.
 lcerl_add_test(render_test SOURCES render_test.cc LIBS lcerl_nn lcerl_rng PkgConfig::LIBAV TIMEOUT 120)
 add_dependencies(render_test lcerl)
+# report.html rendered by headless Chromium (a test-only dependency that deploy/test.sh installs).
+lcerl_add_test(report_html_test SOURCES report_html_test.cc LIBS lcerl_report PkgConfig::LIBAV TIMEOUT 120)
