@@ -49,6 +49,9 @@ double BestInArchive(const io::GenerationRecord& g) {
   return best;
 }
 
+// One value per counted step (or per test day) of one run.
+using StepSeries = std::vector<std::pair<int64_t, double>>;
+
 struct Run {
   std::string dir;
   std::string task;
@@ -61,7 +64,9 @@ struct Run {
   std::vector<io::GenerationRecord> generations;  // LCERL's generations.jsonl; empty for TD3/DDPG or without it
   // From metrics/*.csv, by counted step (empty for runs that kept no metrics): the learner's state at each
   // evaluation, as the paper's Fig. 9 plots it.
-  std::vector<std::pair<int64_t, double>> mean_q, critic_loss;
+  StepSeries mean_q, critic_loss;
+  // From memg_test_days.csv (`lcerl eval --split test --out RUN`): the cumulative test cost (k$) after each day.
+  StepSeries memg_cumulative_cost;
   // From states.csv, with --kde-dims: the two observation coordinates of every recorded step.
   std::vector<double> state_x, state_y;
 };
@@ -108,6 +113,39 @@ Status LoadLearnerMetrics(const std::string& dir, Run* run) {
   }
   run->mean_q.assign(mean_q.begin(), mean_q.end());
   run->critic_loss.assign(critic_loss.begin(), critic_loss.end());
+  return Status::OK();
+}
+
+// The cumulative cost after each test day from the run's memg_test_days.csv, if it has one (MEMG-v0 runs
+// evaluated with `lcerl eval --split test --out RUN`).
+Status LoadMemgTestCost(const std::string& dir, Run* run) {
+  const std::string path = dir + "/memg_test_days.csv";
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return Status::OK();
+  auto text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  std::istringstream in(*text);
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream cells(line); std::getline(cells, cell, ',');) header.push_back(cell);
+  const auto order = std::find(header.begin(), header.end(), "order") - header.begin();
+  const auto cost = std::find(header.begin(), header.end(), "cumulative_cost_kusd") - header.begin();
+  if (order == static_cast<long>(header.size()) || cost == static_cast<long>(header.size()))
+    return Status::InvalidArgument(path + ": no order or cumulative_cost_kusd column");
+  for (int line_number = 2; std::getline(in, line); ++line_number) {
+    std::vector<std::string> cells;
+    for (std::stringstream row(line); std::getline(row, cell, ',');) cells.push_back(cell);
+    char* end_order = nullptr;
+    char* end_cost = nullptr;
+    if (static_cast<long>(cells.size()) <= std::max(order, cost))
+      return Status::InvalidArgument(path + ":" + std::to_string(line_number) + ": fewer columns than the header");
+    const long long day = std::strtoll(cells[order].c_str(), &end_order, 10);
+    const double value = std::strtod(cells[cost].c_str(), &end_cost);
+    if (*end_order != '\0' || *end_cost != '\0' || cells[cost].empty())
+      return Status::InvalidArgument(path + ":" + std::to_string(line_number) + ": not a number");
+    run->memg_cumulative_cost.emplace_back(day, value);
+  }
   return Status::OK();
 }
 
@@ -170,6 +208,7 @@ StatusOr<Run> LoadRun(const std::string& dir) {
   run.budget = config.budget().counted_steps();
   run.curve = std::move(*curve);
   if (Status s = LoadLearnerMetrics(dir, &run); !s.ok()) return s;
+  if (Status s = LoadMemgTestCost(dir, &run); !s.ok()) return s;
   const std::string generations_path = dir + "/generations.jsonl";
   if (fs::exists(generations_path)) {
     auto generations_text = ReadTextFile(generations_path);
@@ -218,9 +257,6 @@ std::vector<double> FinalValues(const Group& g, double (*get)(const io::CurveRow
   return v;
 }
 
-// One value per counted step of one run.
-using StepSeries = std::vector<std::pair<int64_t, double>>;
-
 // Mean and std over seeds at the counted steps every seed has a value for (seeds of one config share the grid).
 io::ChartSeries MeanOverSeeds(const std::string& algorithm, const std::vector<StepSeries>& seeds) {
   std::map<int64_t, std::vector<double>> at_step;
@@ -246,8 +282,8 @@ io::ChartSeries CurveSeries(const Group& g) {
   return MeanOverSeeds(g.algorithm, seeds);
 }
 
-// A learner metric of the group's seeds that kept it; nullopt when none did.
-std::optional<io::ChartSeries> LearnerSeries(const Group& g, StepSeries Run::*metric) {
+// A per-step series of the group's seeds that have it (a learner metric, the test cost); nullopt when none do.
+std::optional<io::ChartSeries> SeedMeanSeries(const Group& g, StepSeries Run::*metric) {
   std::vector<StepSeries> seeds;
   for (const Run* r : g.runs)
     if (!(r->*metric).empty()) seeds.push_back(r->*metric);
@@ -336,6 +372,7 @@ struct Figures {
   std::vector<Figure> curves;    // one per task
   std::vector<Figure> learner;   // per task: mean Q and critic loss (Fig. 9), when some run kept metrics
   std::vector<Figure> fitness;   // one per LCERL run with a generations.jsonl
+  std::vector<Figure> memg;      // per MEMG-v0 task with test-split results: cumulative test cost per arm (Fig. 12)
   std::vector<Figure> states;    // with --kde-dims: per task and arm with states.csv, visited-state density (Fig. 10)
 };
 
@@ -559,6 +596,7 @@ std::string HtmlReport(const std::vector<GroupStats>& statistics, const Figures&
   html += "</table>\n";
   for (const auto& [heading, list] : {std::pair{"Learning curves", &figures.curves},
                                       std::pair{"Critic over the run (the paper's Fig. 9)", &figures.learner},
+                                      std::pair{"Cumulative test cost (the paper's Fig. 12)", &figures.memg},
                                       std::pair{"Visited states (the paper's Fig. 10)", &figures.states},
                                       std::pair{"Fitness per generation", &figures.fitness}}) {
     if (list->empty()) continue;
@@ -629,6 +667,12 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count, c
           "the seeds that kept metrics (the legend counts them) with a ±1 std band, x: counted steps. Arms whose "
           "runs kept no metrics are left out.\n\n";
     for (const Figure& f : figures.learner) md += "![" + f.caption + "](" + f.file + ")\n\n";
+  }
+  if (!figures.memg.empty()) {
+    md += "## Cumulative test cost (the paper's Fig. 12)\n\nPer arm whose runs hold a memg_test_days.csv "
+          "(`lcerl eval --actor RUN/final_actor.pb --config RUN/config.pbtxt --split test --out RUN`): the cost "
+          "summed over the test days in order, mean over those seeds with a ±1 std band.\n\n";
+    for (const Figure& f : figures.memg) md += "![" + f.caption + "](" + f.file + ")\n\n";
   }
   if (!figures.states.empty()) {
     md += "## Visited states (the paper's Fig. 10)\n\nPer arm, a Gaussian kernel density estimate (Scott's "
@@ -820,7 +864,7 @@ int RunReport(const ReportOptions& options) {
       learner_chart.band_floor = kind.band_floor;
       for (const Group& g : groups)
         if (g.task == task)
-          if (std::optional<io::ChartSeries> series = LearnerSeries(g, kind.metric)) {
+          if (std::optional<io::ChartSeries> series = SeedMeanSeries(g, kind.metric)) {
             learner_chart.series.push_back(std::move(*series));
             if (g.counting != "PAPER_LITERAL") learner_chart.series.back().label += " [" + g.counting + "]";
           }
@@ -828,6 +872,19 @@ int RunReport(const ReportOptions& options) {
       figures.learner.push_back(
           {learner_chart.title, ChartFileName(task, kind.prefix), io::RenderSvg(learner_chart)});
     }
+  }
+  for (const std::string& task : tasks) {
+    io::LineChart chart;
+    chart.title = task + ": cumulative cost over the test days";
+    chart.x_label = "test day";
+    chart.y_label = "cumulative cost (k$)";
+    chart.integer_x = true;
+    for (const Group& g : groups)
+      if (g.task == task)
+        if (std::optional<io::ChartSeries> series = SeedMeanSeries(g, &Run::memg_cumulative_cost))
+          chart.series.push_back(std::move(*series));
+    if (!chart.series.empty())
+      figures.memg.push_back({chart.title, ChartFileName(task, "test_cost_"), io::RenderSvg(chart)});
   }
   if (options.kde_x >= 0)
     for (const std::string& task : tasks) AddStateDensityFigures(task, groups, options, &figures.states);
@@ -838,7 +895,8 @@ int RunReport(const ReportOptions& options) {
         figures.fitness.push_back({r->task + ", " + r->algorithm + ", seed " + std::to_string(r->seed) + " (" +
                                        r->dir + ")",
                                    FitnessChartFileName(*r, &taken), io::RenderSvg(FitnessChart(*r))});
-  for (const std::vector<Figure>* list : {&figures.curves, &figures.learner, &figures.fitness, &figures.states})
+  for (const std::vector<Figure>* list :
+       {&figures.curves, &figures.learner, &figures.memg, &figures.fitness, &figures.states})
     for (const Figure& f : *list)
       if (Status s = WriteFile(out_dir + "/" + f.file, f.svg); !s.ok())
         return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;

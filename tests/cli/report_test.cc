@@ -265,6 +265,31 @@ TEST_F(ReportTest, KdeDimsDrawVisitedStatesPerArmFromStatesCsv) {
   EXPECT_NE(err.find("states.csv: no column obs_5"), std::string::npos) << err;
 }
 
+TEST_F(ReportTest, MemgRunsTestCostIsDrawnPerArm) {
+  const std::string td3 = "algorithm: TD3\ntask { name: \"MEMG-v0\" }\n";
+  for (int seed = 0; seed < 2; ++seed) {
+    const std::string run = base_ + "/memg/td3_s" + std::to_string(seed);
+    WriteRun(run, "seed: " + std::to_string(seed) + "\n" + td3, "0,0,0.1,-900,1,,\n1000,1000,1,-500,5,,\n");
+    std::ofstream days(run + "/memg_test_days.csv");
+    days << "order,data_day,date,cost_usd,carbon_kg,unmet_electricity_kwh,unmet_heat_kwh,return,cumulative_cost_kusd,"
+            "battery_soc_end,thermal_soc_end\n";
+    for (int d = 1; d <= 3; ++d) days << d << "," << d << ",2023-01-0" << d << ",1000,1,0,0,-1," << d * (1 + seed) << ",0.5,0.5\n";
+  }
+  const std::string out = base_ + "/report_memg";
+  ASSERT_EQ(Report({base_ + "/memg", "--out", out}), 0);
+  const std::string md = Slurp(out + "/report.md");
+  EXPECT_NE(md.find("## Cumulative test cost (the paper's Fig. 12)"), std::string::npos) << md;
+  const std::string svg = Slurp(out + "/test_cost_MEMG-v0.svg");
+  ASSERT_EQ(testing_support::XmlProblem(svg), "") << svg;
+  EXPECT_NE(svg.find("data-label=\"TD3 (2 seeds)\""), std::string::npos);
+  EXPECT_NE(svg.find(">cumulative cost (k$)</text>"), std::string::npos);
+  // Means 1.5, 3, 4.5 with a band: one line, one band.
+  const std::vector<std::string> names = testing_support::XmlElementNames(svg);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "polyline"), 1);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "polygon"), 1);
+  EXPECT_FALSE(fs::exists(base_ + "/report/test_cost_Hopper-v4.svg"));
+}
+
 TEST_F(ReportTest, BadInputsAreUsageErrors) {
   EXPECT_EQ(Report({}), 2);
   EXPECT_EQ(Report({base_ + "/nonexistent"}), 2);
