@@ -120,7 +120,8 @@ std::string RenderSvg(const LineChart& chart) {
   // The legend's margin fits its longest label, up to 45 % of the width (longer labels run off the edge).
   size_t longest = 0;
   for (const ChartSeries& s : chart.series) longest = std::max(longest, CharCount(s.label));
-  const double right = std::clamp(16 + 28 + kLegendCharWidth * longest + 8, double(kRight), 0.45 * chart.width);
+  const double right = std::min(std::max(16 + 28 + kLegendCharWidth * longest + 8, double(kRight)),
+                                std::max(double(kRight), 0.45 * chart.width));
   const double pw = chart.width - kLeft - right, ph = chart.height - kTop - kBottom;
   auto px = [&](double x) { return kLeft + (x - xr.lo) / (xr.hi - xr.lo) * pw; };
   auto py = [&](double y) { return kTop + (yr.hi - y) / (yr.hi - yr.lo) * ph; };

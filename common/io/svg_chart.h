@@ -44,8 +44,8 @@ std::string RenderSvg(const LineChart& chart);
 
 // A heat map of values on a regular grid (e.g. a density of visited states): one cell per value, coloured on a
 // viridis-like ramp from the lowest (dark blue) to the highest value (yellow), with a colour bar naming both.
-// Cells below 1 % of the highest value are left as the background (the ramp's lowest colour), which keeps the
-// file small for a concentrated density.
+// Cells in the lowest 1 % of the range are left as the background (the ramp's lowest colour), which keeps the
+// file small for a concentrated density. Each map has its own colour scale (its bar names both ends).
 struct HeatMap {
   std::string title;
   std::string x_label;

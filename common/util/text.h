@@ -12,6 +12,10 @@ namespace lcerl {
 // (not "1"), 1e30 stays 1e+30 (not 31 digits), and nan and inf read "nan", "inf", "-inf".
 std::string NumberText(double value);
 
+// text as a JSON string literal, quotes included: '"' and '\\' escaped, control characters left out (for file
+// names and labels in the JSON lines commands print).
+std::string JsonString(const std::string& text);
+
 // "1h02m03s" (hours uncapped; negative durations print as 0h00m00s): progress lines' ETAs and run times.
 std::string FormatDuration(double seconds);
 

@@ -17,6 +17,7 @@
 #include "common/nn/actor_file.h"
 #include "common/util/args.h"
 #include "common/util/log.h"
+#include "common/util/text.h"
 #include "deploy/cli/actor_on_task.h"
 #include "deploy/cli/memg_eval_command.h"
 
@@ -100,15 +101,7 @@ std::string ResultJson(const std::string& task, int64_t episodes, int64_t seed, 
   }
   json += "]";
   // The path as given; escaping covers what a file name may hold that JSON does not allow raw.
-  if (!record_path.empty()) {
-    json += ",\"record_states\":\"";
-    for (char c : record_path) {
-      if (c == '"' || c == '\\') json += '\\';
-      if (static_cast<unsigned char>(c) < 0x20) continue;
-      json += c;
-    }
-    json += "\"";
-  }
+  if (!record_path.empty()) json += ",\"record_states\":" + JsonString(record_path);
   return json + "}";
 }
 

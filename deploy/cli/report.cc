@@ -142,7 +142,7 @@ Status LoadMemgTestCost(const std::string& dir, Run* run) {
       return Status::InvalidArgument(path + ":" + std::to_string(line_number) + ": fewer columns than the header");
     const long long day = std::strtoll(cells[order].c_str(), &end_order, 10);
     const double value = std::strtod(cells[cost].c_str(), &end_cost);
-    if (*end_order != '\0' || *end_cost != '\0' || cells[cost].empty())
+    if (*end_order != '\0' || *end_cost != '\0' || cells[order].empty() || cells[cost].empty())
       return Status::InvalidArgument(path + ":" + std::to_string(line_number) + ": not a number");
     run->memg_cumulative_cost.emplace_back(day, value);
   }
@@ -347,13 +347,18 @@ std::string FileNamePart(const std::string& text) {
   return part;
 }
 
-// fitness_<task>_<algorithm>_seed<seed>.svg, numbered if two runs would share it (the same seed twice).
-std::string FitnessChartFileName(const Run& run, std::set<std::string>* taken) {
-  const std::string stem =
-      "fitness_" + FileNamePart(run.task) + "_" + FileNamePart(run.algorithm) + "_seed" + std::to_string(run.seed);
+// stem.svg, numbered (stem_2.svg, ...) if another chart of the report has that name already.
+std::string UniqueFileName(const std::string& stem, std::set<std::string>* taken) {
   std::string name = stem + ".svg";
   for (int n = 2; !taken->insert(name).second; ++n) name = stem + "_" + std::to_string(n) + ".svg";
   return name;
+}
+
+// fitness_<task>_<algorithm>_seed<seed>.svg (numbered if two runs would share it: the same seed twice).
+std::string FitnessChartFileName(const Run& run, std::set<std::string>* taken) {
+  return UniqueFileName(
+      "fitness_" + FileNamePart(run.task) + "_" + FileNamePart(run.algorithm) + "_seed" + std::to_string(run.seed),
+      taken);
 }
 
 Status WriteFile(const std::string& path, const std::string& text) {
@@ -383,9 +388,10 @@ std::string InlineSvg(const std::string& svg) {
 }
 
 // The paper's Fig. 10 for one task: per arm whose runs recorded states, the density of obs_<x> against obs_<y>
-// over every recorded step of all its seeds. One grid range for the task's arms, so their maps compare.
+// over every recorded step of all its seeds. One grid range for the task's arms, so that where each arm goes
+// compares across maps (each map has its own colour scale).
 void AddStateDensityFigures(const std::string& task, const std::vector<Group>& groups, const ReportOptions& options,
-                            std::vector<Figure>* out) {
+                            std::set<std::string>* taken, std::vector<Figure>* out) {
   constexpr int kCells = 64;
   struct Pooled {
     const Group* group;
@@ -417,7 +423,9 @@ void AddStateDensityFigures(const std::string& task, const std::vector<Group>& g
     const stats::DensityGrid grid = stats::Kde2d(p.x, p.y, stats::ScottBandwidth(p.x), stats::ScottBandwidth(p.y),
                                                  x_low, x_high, y_low, y_high, kCells, kCells);
     io::HeatMap map;
-    map.title = task + ", " + p.group->algorithm + ": visited states (" + dims + ")";
+    const std::string label =
+        p.group->algorithm + (p.group->counting != "PAPER_LITERAL" ? " [" + p.group->counting + "]" : "");
+    map.title = task + ", " + label + ": visited states (" + dims + ")";
     map.x_label = "obs " + std::to_string(options.kde_x);
     map.y_label = "obs " + std::to_string(options.kde_y);
     map.value_label = "density";
@@ -426,7 +434,7 @@ void AddStateDensityFigures(const std::string& task, const std::vector<Group>& g
     map.values = grid.density;
     out->push_back({map.title + ", " + std::to_string(p.x.size()) + " states from " + std::to_string(p.seeds) +
                         (p.seeds == 1 ? " seed" : " seeds"),
-                    "kde_" + FileNamePart(task) + "_" + FileNamePart(p.group->algorithm) + ".svg",
+                    UniqueFileName("kde_" + FileNamePart(task) + "_" + FileNamePart(label), taken),
                     io::RenderHeatMapSvg(map)});
   }
 }
@@ -779,9 +787,6 @@ int RunReport(const ReportOptions& options) {
         continue;
       }
       if (!run.ok()) return UsageError(kProgram, run.status());
-      if (options.kde_x >= 0)
-        if (Status st = LoadStates(dir, options.kde_x, options.kde_y, &*run); !st.ok())
-          return UsageError(kProgram, st);
       if (!arm_order.empty()) {
         const std::string arm = fs::path(dir).parent_path().filename().string();
         auto it = arm_order.find(arm);
@@ -793,6 +798,10 @@ int RunReport(const ReportOptions& options) {
         run->algorithm = arm;
         run->order = it->second;
       }
+      // States only of runs the report keeps: a skipped run's file cannot fail it.
+      if (options.kde_x >= 0)
+        if (Status st = LoadStates(dir, options.kde_x, options.kde_y, &*run); !st.ok())
+          return UsageError(kProgram, st);
       runs.push_back(std::move(*run));
     }
   }
@@ -881,14 +890,16 @@ int RunReport(const ReportOptions& options) {
     chart.integer_x = true;
     for (const Group& g : groups)
       if (g.task == task)
-        if (std::optional<io::ChartSeries> series = SeedMeanSeries(g, &Run::memg_cumulative_cost))
+        if (std::optional<io::ChartSeries> series = SeedMeanSeries(g, &Run::memg_cumulative_cost)) {
           chart.series.push_back(std::move(*series));
+          if (g.counting != "PAPER_LITERAL") chart.series.back().label += " [" + g.counting + "]";
+        }
     if (!chart.series.empty())
       figures.memg.push_back({chart.title, ChartFileName(task, "test_cost_"), io::RenderSvg(chart)});
   }
-  if (options.kde_x >= 0)
-    for (const std::string& task : tasks) AddStateDensityFigures(task, groups, options, &figures.states);
   std::set<std::string> taken;
+  if (options.kde_x >= 0)
+    for (const std::string& task : tasks) AddStateDensityFigures(task, groups, options, &taken, &figures.states);
   for (const Group& g : groups)  // in table order: task, then algorithm
     for (const Run* r : g.runs)
       if (options.fitness_charts && !r->generations.empty())
@@ -909,9 +920,11 @@ int RunReport(const ReportOptions& options) {
     if (Status s = WriteFile(out_dir + file, text); !s.ok())
       return std::fprintf(stderr, "%s: %s\n", kProgram, s.ToString().c_str()), 1;
   if (options.print_markdown) std::printf("%s", md.c_str());
-  std::fprintf(stderr, "%s: %zu runs; wrote %s/report.md, %zu learning-curve, %zu critic and %zu fitness chart(s)\n",
+  std::fprintf(stderr,
+               "%s: %zu runs; wrote %s/report.md, %zu learning-curve, %zu critic, %zu test-cost, %zu visited-state "
+               "and %zu fitness chart(s)\n",
                kProgram, runs.size(), out_dir.c_str(), figures.curves.size(), figures.learner.size(),
-               figures.fitness.size());
+               figures.memg.size(), figures.states.size(), figures.fitness.size());
   return 0;
 }
 

@@ -9,8 +9,9 @@
 //   SVGs         one learning-curve chart per task (mean with a +-std band over seeds); per task, for the arms whose
 //                runs kept metrics/*.csv, the learner's mean Q and critic loss at each evaluation (the paper's
 //                Fig. 9: mean_q_<task>.svg, critic_loss_<task>.svg); and per LCERL run with a generations.jsonl a
-//                fitness-per-generation chart (f_before, children by operator, archive best); with --kde-dims I,J a
-//                heat map of visited states per task and arm (the paper's Fig. 10: kde_<task>_<arm>.svg)
+//                fitness-per-generation chart (f_before, children by operator, archive best); for MEMG-v0 runs with
+//                test-split results, the cumulative test cost per arm (Fig. 12: test_cost_<task>.svg); with
+//                --kde-dims I,J a heat map of visited states per task and arm (Fig. 10: kde_<task>_<arm>.svg)
 // The Markdown also goes to stdout.
 // Exit codes as every lcerl command: 0, 2 for bad usage or unreadable inputs (naming the file), 1 if writing fails.
 #pragma once

@@ -15,11 +15,15 @@ std::vector<double> Finite(const std::vector<double>& values) {
   return out;
 }
 
-// The Gaussian kernel's weights at whole-cell offsets -r..r, for a bandwidth of `cells` cells.
+// The Gaussian kernel's weights at whole-cell offsets -r..r, for a bandwidth of `cells` cells, summing to 1: so a
+// point's mass is one whatever the bandwidth, also when it is narrower than a cell (the continuous kernel's
+// 1 / (sqrt(2 pi) h) would then overstate a cell's share).
 std::vector<double> KernelWeights(double cells) {
   const int radius = static_cast<int>(std::ceil(4 * cells));
   std::vector<double> w(2 * radius + 1);
-  for (int d = -radius; d <= radius; ++d) w[d + radius] = std::exp(-0.5 * (d / cells) * (d / cells));
+  double sum = 0;
+  for (int d = -radius; d <= radius; ++d) sum += w[d + radius] = std::exp(-0.5 * (d / cells) * (d / cells));
+  for (double& v : w) v /= sum;
   return w;
 }
 
@@ -57,7 +61,8 @@ DensityGrid Kde2d(const std::vector<double>& xs, const std::vector<double>& ys, 
     if (ix >= 0 && ix < nx && iy >= 0 && iy < ny) bins[static_cast<size_t>(iy) * nx + ix] += 1;
   }
   if (n == 0) return g;
-  // Separable smoothing: along x, then along y.
+  // Separable smoothing, along x and then along y: the same sum of kernels as over the points, in O(cells x width)
+  // instead of O(points x cells).
   const std::vector<double> kx = KernelWeights(bandwidth_x / cw), ky = KernelWeights(bandwidth_y / ch);
   const int rx = static_cast<int>(kx.size() / 2), ry = static_cast<int>(ky.size() / 2);
   std::vector<double> along_x(bins.size(), 0.0);
@@ -75,8 +80,8 @@ DensityGrid Kde2d(const std::vector<double>& xs, const std::vector<double>& ys, 
       for (int d = -ry; d <= ry; ++d)
         if (iy + d >= 0 && iy + d < ny) g.density[static_cast<size_t>(iy + d) * nx + ix] += b * ky[d + ry];
     }
-  // Each point's kernel integrates to 1: 2 pi h_x h_y per unit weight.
-  const double norm = 1.0 / (static_cast<double>(n) * 2 * M_PI * bandwidth_x * bandwidth_y);
+  // Each point spread a mass of one over the cells: a density is mass over the cell's area.
+  const double norm = 1.0 / (static_cast<double>(n) * cw * ch);
   for (double& d : g.density) d *= norm;
   return g;
 }

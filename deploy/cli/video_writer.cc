@@ -65,14 +65,21 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 
 }  // namespace
 
-StatusOr<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::string& path, int width, int height, int fps) {
+Status VideoWriter::CheckSettings(const std::string& path, int width, int height, int fps) {
   const bool mp4 = EndsWith(path, ".mp4"), gif = EndsWith(path, ".gif"), png = EndsWith(path, ".png");
   if (!mp4 && !gif && !png) return Status::InvalidArgument(path + ": the video file must end in .mp4, .gif or .png");
-  av_log_set_level(AV_LOG_ERROR);  // not x264's statistics on every close
   if (fps < 1 || fps > 240) return Status::InvalidArgument("fps " + std::to_string(fps) + ": must be in 1..240");
+  if (width < 1 || height < 1) return Status::InvalidArgument("a video of " + std::to_string(width) + "x" + std::to_string(height) + " pixels");
   if (mp4 && (width % 2 != 0 || height % 2 != 0))
     return Status::InvalidArgument("MP4 (H.264) needs an even width and height, not " + std::to_string(width) +
                                    "x" + std::to_string(height));
+  return Status::OK();
+}
+
+StatusOr<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::string& path, int width, int height, int fps) {
+  if (Status s = CheckSettings(path, width, height, fps); !s.ok()) return s;
+  const bool mp4 = EndsWith(path, ".mp4"), gif = EndsWith(path, ".gif"), png = EndsWith(path, ".png");
+  av_log_set_level(AV_LOG_ERROR);  // not x264's statistics on every close
   auto impl = std::make_unique<Impl>();
   impl->path = path, impl->width = width, impl->height = height;
   const char* muxer = mp4 ? "mp4" : gif ? "gif" : "image2";
@@ -81,9 +88,12 @@ StatusOr<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::string& path
   impl->format->flags |= AVFMT_FLAG_BITEXACT;
   // A .png is one picture: each frame overwrites it, so the file holds the last.
   if (png) av_opt_set_int(impl->format->priv_data, "update", 1, 0);
-  const AVCodec* encoder = avcodec_find_encoder(mp4 ? AV_CODEC_ID_H264 : gif ? AV_CODEC_ID_GIF : AV_CODEC_ID_PNG);
+  // libx264 by name: another H.264 encoder (a hardware one, say) would ignore the settings below and not be
+  // bit-exact.
+  const AVCodec* encoder = mp4 ? avcodec_find_encoder_by_name("libx264")
+                               : avcodec_find_encoder(gif ? AV_CODEC_ID_GIF : AV_CODEC_ID_PNG);
   if (encoder == nullptr)
-    return Status::Unavailable(std::string("FFmpeg has no ") + (mp4 ? "H.264" : gif ? "GIF" : "PNG") +
+    return Status::Unavailable(std::string("FFmpeg has no ") + (mp4 ? "libx264" : gif ? "GIF" : "PNG") +
                                " encoder (libavcodec)");
   impl->stream = avformat_new_stream(impl->format, nullptr);
   impl->codec = avcodec_alloc_context3(encoder);
@@ -99,8 +109,8 @@ StatusOr<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::string& path
     c->gop_size = 2 * fps;
     // No B-frames: they make MP4 start with an edit list, and players that honour it drop the first frames.
     c->max_b_frames = 0;
-    av_opt_set(c->priv_data, "preset", "medium", 0);
-    av_opt_set(c->priv_data, "crf", "20", 0);
+    if (av_opt_set(c->priv_data, "preset", "medium", 0) < 0 || av_opt_set(c->priv_data, "crf", "20", 0) < 0)
+      return Status::Unavailable("libx264 does not take preset medium and crf 20");
   }
   if (impl->format->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   if (int rc = avcodec_open2(c, encoder, nullptr); rc < 0) return impl->Error("opening the encoder", rc);

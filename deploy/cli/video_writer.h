@@ -18,6 +18,8 @@ class VideoWriter {
   // InvalidArgument for another extension, an odd size for MP4 (H.264's 4:2:0 needs even sides) or fps outside
   // 1..240; IOError naming the path when it cannot be written; Unavailable when FFmpeg lacks the encoder.
   static StatusOr<std::unique_ptr<VideoWriter>> Open(const std::string& path, int width, int height, int fps);
+  // Open's argument checks alone (the InvalidArgument cases), for a command to check its flags before any work.
+  static Status CheckSettings(const std::string& path, int width, int height, int fps);
   ~VideoWriter();  // an unclosed writer closes its file without checking
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;

@@ -42,7 +42,7 @@ Decoded Decode(const std::string& path) {
   avformat_find_stream_info(format, nullptr);
   const AVCodec* decoder = nullptr;
   const int stream = av_find_best_stream(format, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
-  EXPECT_GE(stream, 0) << path;
+  if (stream < 0) return avformat_close_input(&format), ADD_FAILURE() << path << ": no video stream", out;
   AVCodecContext* codec = avcodec_alloc_context3(decoder);
   avcodec_parameters_to_context(codec, format->streams[stream]->codecpar);
   codec->thread_count = 1;
@@ -185,6 +185,7 @@ TEST_F(RenderTest, TasksWithoutASceneAndUnknownFileTypesAreUsageErrors) {
   EXPECT_EQ(Render({"--task", "Hopper-v4", "--width", "161", "--out", dir_ + "/odd.mp4"}, &out), 2);
   EXPECT_NE(out.find("even width and height"), std::string::npos) << out;
   EXPECT_EQ(Render({"--task", "Hopper-v4", "--out", dir_ + "/x.mp4", "--fps", "0"}, &out), 2);
+  EXPECT_NE(out.find("--fps must be in 1..240"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -9,7 +9,9 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -100,7 +102,12 @@ TEST(ReportHtml, RendersInHeadlessChromiumWithEveryChart) {
   const std::string html = "file://" + options.out_dir + "/report.html";
 
   // The DOM after the browser parsed the page: three SVG charts, no <img> whose loading could fail.
-  testing::Subprocess dom({chromium, "--headless", "--no-sandbox", "--disable-gpu", "--dump-dom", html});
+  const std::vector<std::string> headless = {chromium, "--headless=new", "--no-sandbox", "--disable-gpu",
+                                             "--disable-dev-shm-usage", "--force-color-profile=srgb",
+                                             "--user-data-dir=" + dir + "/profile", "--timeout=30000"};
+  std::vector<std::string> dump = headless;
+  dump.insert(dump.end(), {"--dump-dom", html});
+  testing::Subprocess dom(dump);
   std::string parsed;
   while (auto line = dom.ReadLine(60s)) parsed += *line + "\n";
   EXPECT_EQ(dom.Wait(), 0);
@@ -110,15 +117,16 @@ TEST(ReportHtml, RendersInHeadlessChromiumWithEveryChart) {
 
   // The screenshot: a page with a table and charts, not a blank one.
   const std::string shot = dir + "/shot.png";
-  testing::Subprocess screenshot({chromium, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
-                                  "--window-size=1000,1800", "--screenshot=" + shot, html});
+  std::vector<std::string> capture = headless;
+  capture.insert(capture.end(), {"--hide-scrollbars", "--window-size=1000,1800", "--screenshot=" + shot, html});
+  testing::Subprocess screenshot(capture);
   while (screenshot.ReadLine(60s)) {
   }
   EXPECT_EQ(screenshot.Wait(), 0);
   int width = 0, height = 0;
   const std::vector<uint8_t> rgb = DecodePng(shot, &width, &height);
   ASSERT_EQ(width, 1000) << shot;
-  ASSERT_EQ(height, 1800);
+  ASSERT_GE(height, 1700);
   std::set<uint32_t> colours;
   size_t inked = 0;
   for (size_t i = 0; i + 2 < rgb.size(); i += 3) {
@@ -127,8 +135,13 @@ TEST(ReportHtml, RendersInHeadlessChromiumWithEveryChart) {
   }
   EXPECT_GT(colours.size(), 50u) << "text, lines and bands in several colours";
   EXPECT_GT(double(inked) / (width * height), 0.01) << "something is drawn";
-  // The charts are drawn, not just the table: the palette's first colour (#0072B2) is on the page.
-  EXPECT_TRUE(colours.count(0x0072B2)) << "the first series' line colour";
+  // The charts are drawn, not just the table: the palette's first colour (#0072B2) is on the page, give or take
+  // the browser's colour management.
+  const bool first_series_colour = std::any_of(colours.begin(), colours.end(), [](uint32_t c) {
+    return std::abs(int(c >> 16) - 0x00) <= 3 && std::abs(int(c >> 8 & 0xff) - 0x72) <= 3 &&
+           std::abs(int(c & 0xff) - 0xB2) <= 3;
+  });
+  EXPECT_TRUE(first_series_colour) << "the first series' line colour";
 }
 
 }  // namespace

@@ -249,7 +249,9 @@ TEST_F(ReportTest, KdeDimsDrawVisitedStatesPerArmFromStatesCsv) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find("300 states from 1 seed](kde_Hopper-v4_LCERL.svg)"), std::string::npos) << md;
-  EXPECT_FALSE(fs::exists(out + "/kde_Walker2d-v4_LCERL_no_late_start.svg")) << "that run recorded no states";
+  size_t maps = 0;
+  for (const auto& entry : fs::directory_iterator(out)) maps += entry.path().filename().string().rfind("kde_", 0) == 0;
+  EXPECT_EQ(maps, 2u) << "TD3 and LCERL on Hopper; the Walker2d run recorded no states";
   const std::string svg = Slurp(out + "/kde_Hopper-v4_TD3.svg");
   ASSERT_EQ(testing_support::XmlProblem(svg), "") << svg;
   EXPECT_NE(Slurp(out + "/report.html").find("Visited states"), std::string::npos);
@@ -275,6 +277,8 @@ TEST_F(ReportTest, MemgRunsTestCostIsDrawnPerArm) {
             "battery_soc_end,thermal_soc_end\n";
     for (int d = 1; d <= 3; ++d) days << d << "," << d << ",2023-01-0" << d << ",1000,1,0,0,-1," << d * (1 + seed) << ",0.5,0.5\n";
   }
+  // A Hopper run beside them: no test cost of its own, so no chart for its task.
+  WriteRun(base_ + "/memg/hopper", "algorithm: TD3\ntask { name: \"Hopper-v4\" }\n", "0,0,0.1,10,1,,\n");
   const std::string out = base_ + "/report_memg";
   ASSERT_EQ(Report({base_ + "/memg", "--out", out}), 0);
   const std::string md = Slurp(out + "/report.md");
@@ -287,7 +291,8 @@ TEST_F(ReportTest, MemgRunsTestCostIsDrawnPerArm) {
   const std::vector<std::string> names = testing_support::XmlElementNames(svg);
   EXPECT_EQ(std::count(names.begin(), names.end(), "polyline"), 1);
   EXPECT_EQ(std::count(names.begin(), names.end(), "polygon"), 1);
-  EXPECT_FALSE(fs::exists(base_ + "/report/test_cost_Hopper-v4.svg"));
+  EXPECT_TRUE(fs::exists(out + "/curves_Hopper-v4.svg"));
+  EXPECT_FALSE(fs::exists(out + "/test_cost_Hopper-v4.svg"));
 }
 
 TEST_F(ReportTest, BadInputsAreUsageErrors) {

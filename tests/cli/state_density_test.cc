@@ -43,6 +43,16 @@ TEST(StateDensity, PeaksWhereThePointsAreAndIntegratesToOne) {
   EXPECT_NEAR(g.density[best], 0.9 / (2 * M_PI * s2), 0.15 * 0.9 / (2 * M_PI * s2));
 }
 
+TEST(StateDensity, ABandwidthNarrowerThanACellStillIntegratesToOne) {
+  Rng rng(3);
+  std::vector<double> xs, ys;
+  for (int k = 0; k < 500; ++k) xs.push_back(rng.Uniform(0.2, 0.8)), ys.push_back(rng.Uniform(0.2, 0.8));
+  const DensityGrid g = Kde2d(xs, ys, 0.001, 0.001, 0, 1, 0, 1, 20, 20);  // cells 0.05 wide, 50 bandwidths
+  double integral = 0;
+  for (double d : g.density) integral += d * 0.05 * 0.05;
+  EXPECT_NEAR(integral, 1.0, 1e-9);
+}
+
 TEST(StateDensity, ScottsRuleAndRange) {
   std::vector<double> v;
   for (int k = 0; k < 64; ++k) v.push_back(k % 2 == 0 ? 1.0 : -1.0);  // std ~ 1.008, n = 64: n^(-1/6) = 0.5

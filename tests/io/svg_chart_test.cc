@@ -121,7 +121,12 @@ TEST(SvgChart, TheLegendIsAsWideAsItsLongestLabel) {
   EXPECT_LT(long_label, short_label) << "the plot gives way to the legend";
   // 36 characters at 7 px, with the swatch and gaps: the legend's text ends inside the 760 px chart.
   EXPECT_LE(78 + long_label + 16 + 28 + 7 * 36, 760);
-  EXPECT_EQ(plot_width("TD3 (5 seeds) ±π"), short_label + 0) << "short labels keep the default margin";
+  EXPECT_EQ(plot_width("TD3 (5 seeds)"), short_label) << "short labels keep the default margin";
+  // Characters, not bytes: 18 "±" are 36 bytes (wider than the default margin if counted as bytes) but 18
+  // characters (narrower).
+  std::string pluses;
+  for (int k = 0; k < 18; ++k) pluses += "±";
+  EXPECT_EQ(plot_width(pluses), short_label);
 }
 
 TEST(SvgChart, AreasFillBetweenTheirBaseAndTheirTop) {

@@ -44,14 +44,8 @@ struct RewardTerm {
 };
 std::vector<RewardTerm> TermsOf(const Env& env, const StepResult* s) {
   if (const auto* memg = dynamic_cast<const memg::MemgEnv*>(&env)) {
-    const memg::MemgStepInfo& h = memg->last_step();
-    const memg::MemgParams& p = memg->params();
-    const bool stepped = s != nullptr;
-    return {{"cost", stepped ? h.cost_usd / p.reward_scale : 0},
-            {"carbon", stepped ? p.carbon_price_per_kg * h.carbon_kg / p.reward_scale : 0},
-            {"unmet", stepped ? p.unmet_penalty_per_kwh * (h.unmet_electricity_kwh() + h.unmet_heat_kwh) /
-                                    p.reward_scale
-                              : 0}};
+    const memg::MemgRewardTerms t = s ? memg::RewardTermsOf(memg->params(), memg->last_step()) : memg::MemgRewardTerms{};
+    return {{"cost", t.cost}, {"carbon", t.carbon}, {"unmet", t.unmet}};
   }
   static const StepResult kNone;
   const RewardTerms& t = (s ? *s : kNone).terms;

@@ -19,6 +19,17 @@ double MaxOf(const std::vector<double>& v) {
 
 }  // namespace
 
+MemgRewardTerms RewardTermsOf(const MemgParams& p, const MemgStepInfo& hour) {
+  const double carbon_usd = p.carbon_price_per_kg * hour.carbon_kg;
+  const double unmet_usd = p.unmet_penalty_per_kwh * (hour.unmet_electricity_kwh() + hour.unmet_heat_kwh);
+  MemgRewardTerms t;
+  t.cost = hour.cost_usd / p.reward_scale;
+  t.carbon = carbon_usd / p.reward_scale;
+  t.unmet = unmet_usd / p.reward_scale;
+  t.reward = -(hour.cost_usd + carbon_usd + unmet_usd) / p.reward_scale;
+  return t;
+}
+
 double ProjectStoragePower(const StorageParams& s, double soc, double requested_kw) {
   const double kept = soc * (1.0 - s.loss_per_hour);
   // Energy (kWh) that may enter (+) the store this hour without crossing each bound, as terminal power: charging
@@ -154,9 +165,7 @@ StepResult MemgEnv::Step(const double* action, double* obs) {
   previous_chp_kw_ = s.chp_kw;
 
   StepResult result;
-  result.reward = -(s.cost_usd + p.carbon_price_per_kg * s.carbon_kg +
-                    p.unmet_penalty_per_kwh * (s.unmet_electricity_kwh() + s.unmet_heat_kwh)) /
-                  p.reward_scale;
+  result.reward = RewardTermsOf(p, s).reward;
   ++hour_;
   result.truncated = hour_ >= kHoursPerDay;  // one episode is one day; storage state is not terminal
   WriteObservation(obs);

@@ -40,6 +40,15 @@ struct MemgStepInfo {
   double unmet_electricity_kwh() const { return electricity_shortfall_kwh + electricity_spill_kwh; }
 };
 
+// The hour's reward and its three terms, each in the reward's units and positive as a cost: the energy cost, the
+// carbon at carbon_price_per_kg and the unmet energy at unmet_penalty_per_kwh, all over reward_scale. reward is
+// -(cost + carbon + unmet), summed before the one division by reward_scale (so it rounds as the spec's formula).
+struct MemgRewardTerms {
+  double cost = 0, carbon = 0, unmet = 0;
+  double reward = 0;
+};
+MemgRewardTerms RewardTermsOf(const MemgParams& p, const MemgStepInfo& hour);
+
 // The charge (+) / discharge (-) power nearest to requested_kw that the store can take this hour: within
 // +-power_kw and keeping SOC in [soc_min, soc_max] after the hour's loss. If the loss alone would take SOC below
 // soc_min the result is the small charge that holds it there. (ValidateMemgParams ensures power_kw can do that.)

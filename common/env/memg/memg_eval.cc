@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "common/util/text.h"
+
 namespace lcerl::env::memg {
 namespace {
 
@@ -12,16 +14,6 @@ std::string Num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
-}
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
 }
 
 std::string XmlEscape(const std::string& s) {

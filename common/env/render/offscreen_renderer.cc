@@ -23,9 +23,11 @@ struct OffscreenRenderer::Impl {
   int width = 0, height = 0;
   std::vector<uint8_t> bottom_up;  // what glReadPixels gives
 
+  // The display is not terminated: EGL shares one per process, and another renderer may still use it.
   ~Impl() {
+    if (context != EGL_NO_CONTEXT) eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context);
     if (model != nullptr) {
-      mjr_freeContext(&gl);
+      mjr_freeContext(&gl);  // this renderer's GL objects, in its own context
       mjv_freeScene(&scene);
       mj_deleteModel(model);
     }
@@ -33,7 +35,6 @@ struct OffscreenRenderer::Impl {
       eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       eglDestroyContext(display, context);
     }
-    if (display != EGL_NO_DISPLAY) eglTerminate(display);
   }
 };
 
@@ -102,8 +103,7 @@ StatusOr<std::unique_ptr<OffscreenRenderer>> OffscreenRenderer::Create(const Env
   mjv_defaultOption(&impl->option);
   mjr_defaultContext(&impl->gl);
   mjv_makeScene(impl->model, &impl->scene, 2000);
-  mjr_makeContext(impl->model, &impl->gl, mjFONTSCALE_150);
-  if (impl->gl.offFBO == 0) return Status::Unavailable("MuJoCo could not make its offscreen framebuffer");
+  mjr_makeContext(impl->model, &impl->gl, mjFONTSCALE_150);  // a GL failure here is mju_error: the process ends
   mjr_setBuffer(mjFB_OFFSCREEN, &impl->gl);
   // From the side (looking along +y at the x-z plane the planar tasks move in), a little above, following the
   // torso; far enough that the whole body is in view.
@@ -125,6 +125,9 @@ Status OffscreenRenderer::Render(Env& env, const std::string& text_left, const s
   auto* mujoco_env = dynamic_cast<MujocoEnv*>(&env);
   if (mujoco_env == nullptr || mujoco_env->model()->nbody != impl_->model->nbody)
     return Status::InvalidArgument("Render: not the env this renderer was made for");
+  // Another renderer may have made its context current since.
+  if (!eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context))
+    return Status::Unavailable("EGL cannot make the renderer's OpenGL context current");
   const mjrRect viewport = {0, 0, impl_->width, impl_->height};
   mjv_updateScene(mujoco_env->model(), mujoco_env->data(), &impl_->option, nullptr, &impl_->camera, mjCAT_ALL,
                   &impl_->scene);

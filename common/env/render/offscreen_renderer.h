@@ -1,9 +1,9 @@
 // OffscreenRenderer: pictures of a MuJoCo task's current state with MuJoCo's own renderer (mjv_/mjr_), in an
-// OpenGL context that needs no display and no GPU: EGL on Mesa's surfaceless platform, drawn by llvmpipe on the
-// CPU. The camera tracks the task's torso (body 1) from the side; two lines of text can go in the top-left corner.
+// OpenGL context that needs no display and no GPU: EGL on Mesa's surfaceless platform (drawn by llvmpipe on the
+// CPU, or by the machine's GPU driver if Mesa has one; LIBGL_ALWAYS_SOFTWARE=1 forces llvmpipe). The camera tracks the task's torso (body 1) from the side; two lines of text can go in the top-left corner.
 // The renderer keeps its own copy of the model (for its offscreen buffer size) and reads the env's data as-is:
 // render after a step, before the next. Frames are RGB, 3 bytes a pixel, rows top to bottom.
-// One renderer per thread (its GL context is made current on the creating thread); not copyable.
+// Use a renderer on one thread at a time (Render makes its GL context current on the calling thread); not copyable.
 #pragma once
 
 #include <cstdint>
