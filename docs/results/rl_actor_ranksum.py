@@ -44,7 +44,10 @@ def main():
     print("|---|---|" + "---|" * len(against))
     for arm in args.arms.split(","):
         a = finals(args.study, arm)
-        cells = [f"{u:g} of {len(a) * len(b)}, {p:.3f}" for u, p in (exact_p(a, b) for b in against.values())]
+        cells = []
+        for b in against.values():
+            u, p = exact_p(a, b)
+            cells.append(f"{u:g} of {len(a) * len(b)}, {p:.3f}")
         print(f"| {arm} | {' / '.join(f'{x:.1f}' for x in a)} | " + " | ".join(cells) + " |")
 
 
