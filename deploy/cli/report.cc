@@ -381,6 +381,39 @@ struct Figures {
   std::vector<Figure> states;    // with --kde-dims: per task and arm with states.csv, visited-state density (Fig. 10)
 };
 
+// The report's chart sections in order, with what each shows: report.md and report.html both list them so.
+struct FigureSection {
+  const char* heading;
+  const char* intro;
+  const std::vector<Figure>* figures;
+};
+std::vector<FigureSection> Sections(const Figures& figures) {
+  return {
+      {"Learning curves", "Mean over seeds with a ±1 std band, x: counted steps.", &figures.curves},
+      {"Critic over the run (the paper's Fig. 9)",
+       "From each run's metrics/*.csv, at each evaluation: the mean Q1(s, π(s)) over the minibatch of the latest "
+       "actor update, and the latest update's critic loss (the two critics' mean squared TD errors, summed; one "
+       "minibatch, so single points are noisy). Mean over the seeds that kept metrics (the legend counts them) "
+       "with a ±1 std band, x: counted steps. Arms whose runs kept no metrics are left out.",
+       &figures.learner},
+      {"Cumulative test cost (the paper's Fig. 12)",
+       "Per arm whose runs hold a memg_test_days.csv (`lcerl eval --actor RUN/final_actor.pb --config "
+       "RUN/config.pbtxt --split test --out RUN`): the cost summed over the test days in order, mean over those "
+       "seeds with a ±1 std band.",
+       &figures.memg},
+      {"Visited states (the paper's Fig. 10)",
+       "Per arm, a Gaussian kernel density estimate (Scott's bandwidth per axis) of two observation coordinates "
+       "over every step each run recorded in its states.csv (`lcerl eval --record-states`), all seeds pooled; one "
+       "grid range per task, a colour scale per map.",
+       &figures.states},
+      {"Fitness per generation",
+       "Per LCERL run, from its generations.jsonl: the RL actor's fitness when the generation started (f_before), "
+       "each child's fitness by operator (DOPM or proximal mutation, SGD), and the best fitness in the archive "
+       "after insertion. Fitness: mean return of lcerl.fitness_episodes noise-free episodes.",
+       &figures.fitness},
+  };
+}
+
 // The SVG without its XML declaration: an element that HTML can hold inline.
 std::string InlineSvg(const std::string& svg) {
   const size_t start = svg.find("<svg");
@@ -602,14 +635,10 @@ std::string HtmlReport(const std::vector<GroupStats>& statistics, const Figures&
             Format("%.1f", st.wall_seconds / 60) + "</td></tr>\n";
   }
   html += "</table>\n";
-  for (const auto& [heading, list] : {std::pair{"Learning curves", &figures.curves},
-                                      std::pair{"Critic over the run (the paper's Fig. 9)", &figures.learner},
-                                      std::pair{"Cumulative test cost (the paper's Fig. 12)", &figures.memg},
-                                      std::pair{"Visited states (the paper's Fig. 10)", &figures.states},
-                                      std::pair{"Fitness per generation", &figures.fitness}}) {
-    if (list->empty()) continue;
-    html += std::string("<h2>") + heading + "</h2>\n";
-    for (const Figure& f : *list)
+  for (const FigureSection& section : Sections(figures)) {
+    if (section.figures->empty()) continue;
+    html += std::string("<h2>") + section.heading + "</h2>\n<p>" + HtmlEscape(section.intro) + "</p>\n";
+    for (const Figure& f : *section.figures)
       html += "<figure>" + InlineSvg(f.svg) + "<figcaption>" + HtmlEscape(f.caption) + " (" + HtmlEscape(f.file) +
               ")</figcaption></figure>\n";
   }
@@ -666,34 +695,10 @@ std::string MarkdownReport(const std::vector<Group>& groups, size_t run_count, c
     }
   if (tests == 0) md += "| (no task with two algorithms) | | | | | | | | |\n";
 
-  md += "\n## Learning curves\n\nMean over seeds with a ±1 std band, x: counted steps.\n\n";
-  for (const Figure& f : figures.curves) md += "![" + f.caption + "](" + f.file + ")\n\n";
-  if (!figures.learner.empty()) {
-    md += "## Critic over the run (the paper's Fig. 9)\n\nFrom each run's metrics/*.csv, at each evaluation: the "
-          "mean Q1(s, π(s)) over the minibatch of the latest actor update, and the latest update's critic loss "
-          "(the two critics' mean squared TD errors, summed; one minibatch, so single points are noisy). Mean over "
-          "the seeds that kept metrics (the legend counts them) with a ±1 std band, x: counted steps. Arms whose "
-          "runs kept no metrics are left out.\n\n";
-    for (const Figure& f : figures.learner) md += "![" + f.caption + "](" + f.file + ")\n\n";
-  }
-  if (!figures.memg.empty()) {
-    md += "## Cumulative test cost (the paper's Fig. 12)\n\nPer arm whose runs hold a memg_test_days.csv "
-          "(`lcerl eval --actor RUN/final_actor.pb --config RUN/config.pbtxt --split test --out RUN`): the cost "
-          "summed over the test days in order, mean over those seeds with a ±1 std band.\n\n";
-    for (const Figure& f : figures.memg) md += "![" + f.caption + "](" + f.file + ")\n\n";
-  }
-  if (!figures.states.empty()) {
-    md += "## Visited states (the paper's Fig. 10)\n\nPer arm, a Gaussian kernel density estimate (Scott's "
-          "bandwidth per axis) of two observation coordinates over every step each run recorded in its "
-          "states.csv (`lcerl eval --record-states`), all seeds pooled; one grid range per task.\n\n";
-    for (const Figure& f : figures.states) md += "![" + f.caption + "](" + f.file + ")\n\n";
-  }
-  if (!figures.fitness.empty()) {
-    md += "## Fitness per generation\n\nPer LCERL run, from its generations.jsonl: the RL actor's fitness when the "
-          "generation started (f_before), each child's fitness by operator (DOPM or proximal mutation, SGD), and "
-          "the best fitness in the archive after insertion. Fitness: mean return of lcerl.fitness_episodes "
-          "noise-free episodes.\n\n";
-    for (const Figure& f : figures.fitness) md += "![" + f.caption + "](" + f.file + ")\n\n";
+  for (const FigureSection& section : Sections(figures)) {
+    if (section.figures->empty()) continue;
+    md += "\n## " + std::string(section.heading) + "\n\n" + section.intro + "\n\n";
+    for (const Figure& f : *section.figures) md += "![" + f.caption + "](" + f.file + ")\n\n";
   }
   return md;
 }
