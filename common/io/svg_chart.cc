@@ -56,6 +56,57 @@ struct Range {
   }
 };
 
+// One axis: its range in data units, its ticks (step apart) and its name.
+struct Axis {
+  double lo, hi;
+  std::vector<double> ticks;
+  double step;
+  std::string label;
+};
+
+// The document's opening: the <svg> element, a white background and the title centred over the plot.
+std::string SvgOpening(int width, int height, const std::string& title, double title_x) {
+  std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(width) + "\" height=\"" +
+         std::to_string(height) + "\" viewBox=\"0 0 " + std::to_string(width) + " " + std::to_string(height) +
+         "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  svg += "<text x=\"" + Fmt("%.1f", title_x) + "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" +
+         EscapeXml(title) + "</text>\n";
+  return svg;
+}
+
+// Tick marks, tick labels and the names of both axes around a plot of pw x ph pixels at (kLeft, kTop), in a
+// chart `height` pixels high. Ticks outside an axis's range are left out.
+std::string AxesSvg(const Axis& x, const Axis& y, double pw, double ph, int height) {
+  auto px = [&](double v) { return kLeft + (v - x.lo) / (x.hi - x.lo) * pw; };
+  auto py = [&](double v) { return kTop + (y.hi - v) / (y.hi - y.lo) * ph; };
+  std::string svg = "<g class=\"x-axis\" text-anchor=\"middle\">\n";
+  for (double t : x.ticks) {
+    if (t < x.lo - x.step * 1e-9 || t > x.hi + x.step * 1e-9) continue;
+    const std::string at = Fmt("%.2f", px(t)), y0 = Fmt("%.2f", kTop + ph);
+    svg += "<line x1=\"" + at + "\" y1=\"" + y0 + "\" x2=\"" + at + "\" y2=\"" + Fmt("%.2f", kTop + ph + 5) +
+           "\" stroke=\"#333333\"/>";
+    svg += "<text x=\"" + at + "\" y=\"" + Fmt("%.2f", kTop + ph + 19) + "\">" +
+           EscapeXml(TickLabel(t, x.step, std::max(std::fabs(x.lo), std::fabs(x.hi)))) + "</text>\n";
+  }
+  svg += "<text x=\"" + Fmt("%.1f", kLeft + pw / 2) + "\" y=\"" + Fmt("%.1f", height - 14.0) + "\">" +
+         EscapeXml(x.label) + "</text>\n</g>\n";
+  svg += "<g class=\"y-axis\" text-anchor=\"end\">\n";
+  for (double t : y.ticks) {
+    if (t < y.lo - y.step * 1e-9 || t > y.hi + y.step * 1e-9) continue;
+    const std::string at = Fmt("%.2f", py(t));
+    svg += "<line x1=\"" + Fmt("%.2f", kLeft - 5.0) + "\" y1=\"" + at + "\" x2=\"" + std::to_string(kLeft) +
+           "\" y2=\"" + at + "\" stroke=\"#333333\"/>";
+    svg += "<text x=\"" + Fmt("%.2f", kLeft - 8.0) + "\" y=\"" + Fmt("%.2f", py(t) + 4) + "\">" +
+           EscapeXml(TickLabel(t, y.step, std::max(std::fabs(y.lo), std::fabs(y.hi)))) + "</text>\n";
+  }
+  const std::string ymid = Fmt("%.1f", kTop + ph / 2);
+  svg += "<text x=\"18\" y=\"" + ymid + "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " + ymid + ")\">" +
+         EscapeXml(y.label) + "</text>\n</g>\n";
+  return svg;
+}
+
 }  // namespace
 
 std::string EscapeXml(std::string_view text) {
@@ -127,14 +178,7 @@ std::string RenderSvg(const LineChart& chart) {
   auto py = [&](double y) { return kTop + (yr.hi - y) / (yr.hi - yr.lo) * ph; };
   auto point = [&](double x, double y) { return Fmt("%.2f", px(x)) + "," + Fmt("%.2f", py(y)) + " "; };
 
-  std::string svg;
-  svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(chart.width) + "\" height=\"" +
-         std::to_string(chart.height) + "\" viewBox=\"0 0 " + std::to_string(chart.width) + " " +
-         std::to_string(chart.height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg += "<text x=\"" + Fmt("%.1f", kLeft + pw / 2) + "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" +
-         EscapeXml(chart.title) + "</text>\n";
+  std::string svg = SvgOpening(chart.width, chart.height, chart.title, kLeft + pw / 2);
 
   svg += "<g class=\"grid\" stroke=\"#dddddd\" stroke-width=\"1\">\n";
   for (double t : yticks)
@@ -144,29 +188,8 @@ std::string RenderSvg(const LineChart& chart) {
   svg += "<rect x=\"" + std::to_string(kLeft) + "\" y=\"" + std::to_string(kTop) + "\" width=\"" +
          Fmt("%.2f", pw) + "\" height=\"" + Fmt("%.2f", ph) + "\" fill=\"none\" stroke=\"#333333\"/>\n";
 
-  svg += "<g class=\"x-axis\" text-anchor=\"middle\">\n";
-  for (double t : xticks) {
-    if (t < xr.lo - xstep * 1e-9 || t > xr.hi + xstep * 1e-9) continue;
-    const std::string x = Fmt("%.2f", px(t)), y0 = Fmt("%.2f", kTop + ph);
-    svg += "<line x1=\"" + x + "\" y1=\"" + y0 + "\" x2=\"" + x + "\" y2=\"" + Fmt("%.2f", kTop + ph + 5) +
-           "\" stroke=\"#333333\"/>";
-    svg += "<text x=\"" + x + "\" y=\"" + Fmt("%.2f", kTop + ph + 19) + "\">" +
-           EscapeXml(TickLabel(t, xstep, std::max(std::fabs(xr.lo), std::fabs(xr.hi)))) + "</text>\n";
-  }
-  svg += "<text x=\"" + Fmt("%.1f", kLeft + pw / 2) + "\" y=\"" + Fmt("%.1f", chart.height - 14.0) + "\">" +
-         EscapeXml(chart.x_label) + "</text>\n</g>\n";
-
-  svg += "<g class=\"y-axis\" text-anchor=\"end\">\n";
-  for (double t : yticks) {
-    const std::string y = Fmt("%.2f", py(t));
-    svg += "<line x1=\"" + Fmt("%.2f", kLeft - 5.0) + "\" y1=\"" + y + "\" x2=\"" + std::to_string(kLeft) +
-           "\" y2=\"" + y + "\" stroke=\"#333333\"/>";
-    svg += "<text x=\"" + Fmt("%.2f", kLeft - 8.0) + "\" y=\"" + Fmt("%.2f", py(t) + 4) + "\">" +
-           EscapeXml(TickLabel(t, ystep, std::max(std::fabs(yr.lo), std::fabs(yr.hi)))) + "</text>\n";
-  }
-  const std::string ymid = Fmt("%.1f", kTop + ph / 2);
-  svg += "<text x=\"18\" y=\"" + ymid + "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " + ymid + ")\">" +
-         EscapeXml(chart.y_label) + "</text>\n</g>\n";
+  svg += AxesSvg({xr.lo, xr.hi, xticks, xstep, chart.x_label}, {yr.lo, yr.hi, yticks, ystep, chart.y_label}, pw, ph,
+                 chart.height);
 
   for (size_t k = 0; k < chart.series.size(); ++k) {
     const ChartSeries& s = chart.series[k];
@@ -264,16 +287,7 @@ std::string RenderHeatMapSvg(const HeatMap& map) {
   const double span = highest > lowest ? highest - lowest : 1;
   const double xr = map.x_high > map.x_low ? map.x_high - map.x_low : 1;
   const double yr = map.y_high > map.y_low ? map.y_high - map.y_low : 1;
-  auto px = [&](double x) { return kLeft + (x - map.x_low) / xr * pw; };
-  auto py = [&](double y) { return kTop + (map.y_high - y) / yr * ph; };
-
-  std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(map.width) + "\" height=\"" +
-         std::to_string(map.height) + "\" viewBox=\"0 0 " + std::to_string(map.width) + " " +
-         std::to_string(map.height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg += "<text x=\"" + Fmt("%.1f", kLeft + pw / 2) + "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" +
-         EscapeXml(map.title) + "</text>\n";
+  std::string svg = SvgOpening(map.width, map.height, map.title, kLeft + pw / 2);
   svg += "<rect x=\"" + std::to_string(kLeft) + "\" y=\"" + std::to_string(kTop) + "\" width=\"" + Fmt("%.2f", pw) +
          "\" height=\"" + Fmt("%.2f", ph) + "\" fill=\"" + RampColour(0) + "\"/>\n";
   svg += "<g class=\"cells\" shape-rendering=\"crispEdges\">\n";
@@ -294,28 +308,9 @@ std::string RenderHeatMapSvg(const HeatMap& map) {
          "\" height=\"" + Fmt("%.2f", ph) + "\" fill=\"none\" stroke=\"#333333\"/>\n";
 
   const std::vector<double> xticks = NiceTicks(map.x_low, map.x_high), yticks = NiceTicks(map.y_low, map.y_high);
-  const double xstep = xticks.size() > 1 ? xticks[1] - xticks[0] : 1, ystep = yticks.size() > 1 ? yticks[1] - yticks[0] : 1;
-  svg += "<g class=\"x-axis\" text-anchor=\"middle\">\n";
-  for (double t : xticks) {
-    if (t < map.x_low || t > map.x_high) continue;
-    svg += "<line x1=\"" + Fmt("%.2f", px(t)) + "\" y1=\"" + Fmt("%.2f", kTop + ph) + "\" x2=\"" + Fmt("%.2f", px(t)) +
-           "\" y2=\"" + Fmt("%.2f", kTop + ph + 5) + "\" stroke=\"#333333\"/><text x=\"" + Fmt("%.2f", px(t)) + "\" y=\"" +
-           Fmt("%.2f", kTop + ph + 19) + "\">" +
-           EscapeXml(TickLabel(t, xstep, std::max(std::fabs(map.x_low), std::fabs(map.x_high)))) + "</text>\n";
-  }
-  svg += "<text x=\"" + Fmt("%.1f", kLeft + pw / 2) + "\" y=\"" + Fmt("%.1f", map.height - 14.0) + "\">" +
-         EscapeXml(map.x_label) + "</text>\n</g>\n";
-  svg += "<g class=\"y-axis\" text-anchor=\"end\">\n";
-  for (double t : yticks) {
-    if (t < map.y_low || t > map.y_high) continue;
-    svg += "<line x1=\"" + Fmt("%.2f", kLeft - 5.0) + "\" y1=\"" + Fmt("%.2f", py(t)) + "\" x2=\"" +
-           std::to_string(kLeft) + "\" y2=\"" + Fmt("%.2f", py(t)) + "\" stroke=\"#333333\"/><text x=\"" +
-           Fmt("%.2f", kLeft - 8.0) + "\" y=\"" + Fmt("%.2f", py(t) + 4) + "\">" +
-           EscapeXml(TickLabel(t, ystep, std::max(std::fabs(map.y_low), std::fabs(map.y_high)))) + "</text>\n";
-  }
-  const std::string ymid = Fmt("%.1f", kTop + ph / 2);
-  svg += "<text x=\"18\" y=\"" + ymid + "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " + ymid + ")\">" +
-         EscapeXml(map.y_label) + "</text>\n</g>\n";
+  svg += AxesSvg({map.x_low, map.x_low + xr, xticks, xticks.size() > 1 ? xticks[1] - xticks[0] : 1, map.x_label},
+                 {map.y_low, map.y_low + yr, yticks, yticks.size() > 1 ? yticks[1] - yticks[0] : 1, map.y_label},
+                 pw, ph, map.height);
 
   // The colour bar: the ramp bottom (lowest) to top (highest), with both values and the name.
   const double bx = kLeft + pw + kBarGap;
