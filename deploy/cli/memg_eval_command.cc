@@ -15,6 +15,7 @@
 #include "common/nn/actor_file.h"
 #include "common/nn/mlp.h"
 #include "common/util/args.h"
+#include "common/util/text.h"
 
 namespace lcerl {
 namespace {
@@ -104,7 +105,7 @@ int RunMemgSplitEval(const MemgEvalArgs& a) {
   MemgEnv& e = **env;
 
   std::vector<MemgStepInfo> hours;  // of the policy evaluated: the actor, or the rule-based dispatcher
-  const SplitTotals rule = EvaluateTestSplit(e, RuleBasedPolicy(e), &hours);
+  const SplitTotals rule = EvaluateTestSplit(e, RuleBasedPolicy(e), a.actor_path.empty() ? &hours : nullptr);
   SplitTotals totals = rule;
   std::string label = "rule-based dispatcher";
   if (!a.actor_path.empty()) {
@@ -116,7 +117,6 @@ int RunMemgSplitEval(const MemgEvalArgs& a) {
                                        " -> " + std::to_string(actor->shape.output_dim()) + ", MEMG-v0 needs " +
                                        std::to_string(kObsDim) + " -> " + std::to_string(kActionDim)));
     nn::Mlp<float> mlp(actor->shape, 1);
-    hours.clear();
     totals = EvaluateTestSplit(
         e,
         [&](const float* obs, float* action) {
@@ -143,11 +143,9 @@ int RunMemgSplitEval(const MemgEvalArgs& a) {
                                   (totals.days.empty() ? "" : totals.days.front().date) + " (first test day)";
     const std::string dispatch = a.out_dir + "/memg_dispatch.svg", soc = a.out_dir + "/memg_soc.svg";
     for (const auto& [path, chart] : {std::pair{dispatch, DispatchChart(first_day, day_title + ": electric supply")},
-                                      std::pair{soc, SocChart(first_day, day_title + ": storage")}}) {
-      std::ofstream out(path, std::ios::binary | std::ios::trunc);
-      out << io::RenderSvg(chart);
-      if (!out.flush()) return spdlog::error("{}: write failed", path), 1;
-    }
+                                      std::pair{soc, SocChart(first_day, day_title + ": storage")}})
+      if (Status s = WriteTextFileAtomically(path, io::RenderSvg(chart)); !s.ok())
+        return spdlog::error("{}", s.ToString()), 1;
     json.pop_back();  // the closing brace: add where the files are
     json += ",\"per_day_csv\":\"" + csv + "\",\"cumulative_cost_svg\":\"" + svg + "\",\"dispatch_svg\":\"" +
             dispatch + "\",\"soc_svg\":\"" + soc + "\"}";
