@@ -14,9 +14,11 @@ target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_io lc
 # The role process (docs/service.md).
 # coordinator_link.cc: its DDS endpoints, task scheduling over them and what has arrived on them.
 # service_ports.cc: Algorithm 1's ports over that link (what each step of a generation means in the service).
+# answer_checks.cc: whether an arrived sample answers what the coordinator asked.
 # run_metrics.cc: the service's metrics of every role (coordinator, learner, workers), written by the coordinator.
 lcerl_protoc(LCERL_COORDINATOR_PROTO coordinator_state.proto)  # coordinator/coordinator_state.pb.h
-lcerl_library(lcerl_coordinator_service coordinator_service.cc coordinator_link.cc service_ports.cc run_metrics.cc ${LCERL_COORDINATOR_PROTO})
+lcerl_library(lcerl_coordinator_service coordinator_service.cc coordinator_link.cc service_ports.cc run_metrics.cc
+  answer_checks.cc ${LCERL_COORDINATOR_PROTO})
 target_link_libraries(lcerl_coordinator_service PUBLIC lcerl_coordinator lcerl_dds lcerl_io)
 add_executable(lcerl-coordinator lcerl_coordinator_main.cc)
 target_link_libraries(lcerl-coordinator PRIVATE lcerl_coordinator_service)

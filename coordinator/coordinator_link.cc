@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "common/dds/open_endpoint.h"
+#include "common/dds/vocabulary.h"
 #include "coordinator/run_metrics.h"
 #include "coordinator/service_report.h"
 
@@ -20,7 +21,11 @@ StatusOr<std::unique_ptr<CoordinatorLink>> CoordinatorLink::Create(dds::RoleProc
 
 CoordinatorLink::CoordinatorLink(dds::RoleProcess& role, const TaskScheduler::Options& scheduling,
                                  ServiceMetrics* metrics)
-    : role_(role), metrics_(metrics), lease_seconds_(scheduling.lease_seconds), scheduler_(scheduling) {}
+    : role_(role),
+      metrics_(metrics),
+      lease_seconds_(scheduling.lease_seconds),
+      limits_(AnswerLimitsOf(role.config())),
+      scheduler_(scheduling) {}
 
 // The readers go first: their callbacks use the maps and the scheduler, which outlive them.
 CoordinatorLink::~CoordinatorLink() {
@@ -54,10 +59,10 @@ Status CoordinatorLink::CreateEndpoints() {
   for (Status s : {
            reader(results_reader_, dds::TopicId::kTaskResults, [this](const msg::TaskResult& m) { OnResult(m); }),
            reader(replies_reader_, dds::TopicId::kStateReplies,
-                  [this](const msg::StateSampleReply& m) { replies_[m.request_id()] = m; }),
+                  [this](const msg::StateSampleReply& m) { OnReply(m); }),
            reader(actors_reader_, dds::TopicId::kActors,
                   [this](const msg::ActorWeights& m) {
-                    if (m.request_id() != 0) sgd_children_[m.request_id()] = m;  // an SGD child
+                    if (m.request_id() != 0) OnSgdChild(m);  // an SGD child; the others are the workers'
                   }),
            reader(weights_reader_, dds::TopicId::kWeights,
                   [this](const msg::ActorWeights& m) {
@@ -65,10 +70,7 @@ Status CoordinatorLink::CreateEndpoints() {
                     weights_ = m;
                   }),
            reader(reports_reader_, dds::TopicId::kLearnerReports,
-                  [this](const msg::LearnerReport& m) {
-                    if (m.command_id() != 0) reports_[m.command_id()] = m;
-                    else OnProgress(m);
-                  }),
+                  [this](const msg::LearnerReport& m) { OnReport(m); }),
            reader(workers_reader_, dds::TopicId::kWorkerStatus,
                   [this](const msg::WorkerStatus& m) { OnHeartbeat(m); }),
            reader(learner_status_reader_, dds::TopicId::kLearnerStatus,
@@ -78,8 +80,56 @@ Status CoordinatorLink::CreateEndpoints() {
   return Status::OK();
 }
 
+void CoordinatorLink::DropForeign(const char* topic, uint64_t id, const std::string& why) {
+  ++foreign_samples_;
+  // A stream of them (a process writing under our run id) is told of in the first few and then every 1000th.
+  if (foreign_samples_ <= 5 || foreign_samples_ % 1000 == 0)
+    spdlog::warn("{} {} under this run's id dropped ({} so far): {}", topic, id, foreign_samples_, why);
+}
+
+void CoordinatorLink::OnReport(const msg::LearnerReport& m) {
+  if (m.command_id() == 0) {
+    const bool running_async = std::any_of(commands_sent_.begin(), commands_sent_.end(), [](const auto& sent) {
+      return sent.second.kind() == dds::learner_command::kRunAsync;
+    });
+    if (!running_async) return DropForeign("progress report", 0, "no RUN_ASYNC command is running");
+    if (std::string why = ProgressMismatch(m, learner_counted_, limits_); !why.empty())
+      return DropForeign("progress report", 0, why);
+    learner_counted_ = m.counted_steps();
+    return OnProgress(m);
+  }
+  auto sent = commands_sent_.find(m.command_id());
+  if (sent == commands_sent_.end()) return DropForeign("learner report", m.command_id(), "answers no command sent");
+  if (reports_.count(m.command_id()) > 0)
+    return DropForeign("learner report", m.command_id(), "the command's report already arrived");
+  if (std::string why = ReportMismatch(sent->second, m, learner_counted_, limits_); !why.empty())
+    return DropForeign("learner report", m.command_id(), why);
+  learner_counted_ = m.counted_steps();
+  reports_[m.command_id()] = m;
+}
+
+void CoordinatorLink::OnReply(const msg::StateSampleReply& m) {
+  auto sent = state_requests_sent_.find(m.request_id());
+  if (sent == state_requests_sent_.end() || replies_.count(m.request_id()) > 0)
+    return DropForeign("state reply", m.request_id(), "answers no open request");
+  if (std::string why = ReplyMismatch(sent->second.first, sent->second.second, m); !why.empty())
+    return DropForeign("state reply", m.request_id(), why);
+  replies_[m.request_id()] = m;
+}
+
+void CoordinatorLink::OnSgdChild(const msg::ActorWeights& m) {
+  auto sent = sgd_requests_sent_.find(m.request_id());
+  if (sent == sgd_requests_sent_.end() || sgd_children_.count(m.request_id()) > 0)
+    return DropForeign("SGD child", m.request_id(), "answers no open request");
+  const std::vector<uint32_t> shape = weights_ ? weights_->layer_sizes() : std::vector<uint32_t>{};
+  if (std::string why = SgdChildMismatch(sent->second, shape, m); !why.empty())
+    return DropForeign("SGD child", m.request_id(), why);
+  sgd_children_[m.request_id()] = m;
+}
+
 void CoordinatorLink::OnResult(const msg::TaskResult& m) {
-  if (!scheduler_.OnResult(m.task_id(), m.worker_id())) return;  // not ours, or a re-issued task's second answer
+  // Not ours, a re-issued task's second answer, or from a worker the task never went to (counted by the scheduler).
+  if (!scheduler_.OnResult(m.task_id(), m.worker_id())) return;
   if (!m.ok() && failure_.empty())
     failure_ = "task " + std::to_string(m.task_id()) + " failed on " + m.worker_id() + ": " + m.error();
   tasks_in_flight_[m.task_id()].result = m;
@@ -117,7 +167,9 @@ void CoordinatorLink::DispatchLocked() {
   // A worker takes tasks once our task writer has matched every live worker's reader (volatile topic: a task
   // written before the match would be lost).
   for (const TaskScheduler::Assignment& a : scheduler_.Dispatch(tasks_->matched_readers(), Clock::now())) {
-    msg::Task& task = tasks_in_flight_[a.task].task;
+    auto in_flight = tasks_in_flight_.find(a.task);
+    if (in_flight == tasks_in_flight_.end()) continue;  // its result was taken meanwhile
+    msg::Task& task = in_flight->second.task;
     task.worker_id(a.worker);
     task.publish_time_ns(RealtimeNs());
     WriteRetrying(*tasks_, task);
@@ -139,6 +191,9 @@ Status CoordinatorLink::Await(const std::function<bool()>& done) {
       for (const TaskScheduler::WorkerLoss& lost : scheduler_.ExpireLeases(Clock::now()))
         spdlog::warn("worker {} silent for {:.1f} s: dead; {} task(s) re-issued", lost.worker, lease_seconds_,
                      lost.requeued);
+      for (const TaskScheduler::WorkerLoss& late : scheduler_.ExpireTasks(Clock::now()))
+        spdlog::warn("worker {} did not answer {} task(s) in {:.0f} s: re-issued, and it takes no new task for a "
+                     "while", late.worker, late.requeued, role_.config().service().task_timeout_seconds());
       DispatchLocked();
       // Whatever arrived since done() was tried is seen at once: only an unchanged count sleeps.
       arrived_.wait_for(lock, std::chrono::milliseconds(50), [&] { return arrivals_ != seen; });
@@ -184,9 +239,30 @@ Status CoordinatorLink::TakeResult(uint64_t task_id, msg::TaskResult* result) {
   return Status::OK();
 }
 
-void CoordinatorLink::Send(const msg::LearnerCommand& command) { WriteRetrying(*commands_, command); }
-void CoordinatorLink::Send(const msg::StateSampleRequest& request) { WriteRetrying(*state_requests_, request); }
-void CoordinatorLink::Send(const msg::SgdChildRequest& request) { WriteRetrying(*sgd_requests_, request); }
+// Each question is on record before it is written: its answer can arrive before the write returns.
+void CoordinatorLink::Send(const msg::LearnerCommand& command) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    commands_sent_[command.command_id()] = command;
+  }
+  WriteRetrying(*commands_, command);
+}
+
+void CoordinatorLink::Send(const msg::StateSampleRequest& request, uint32_t obs_dim) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    state_requests_sent_[request.request_id()] = {request, obs_dim};
+  }
+  WriteRetrying(*state_requests_, request);
+}
+
+void CoordinatorLink::Send(const msg::SgdChildRequest& request) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    sgd_requests_sent_[request.request_id()] = request;
+  }
+  WriteRetrying(*sgd_requests_, request);
+}
 void CoordinatorLink::Publish(const msg::CoordinatorStatus& status) { status_->WriteBestEffort(status); }
 
 bool CoordinatorLink::Control(const msg::RunControl& control, std::chrono::milliseconds timeout) {
@@ -207,6 +283,7 @@ Status CoordinatorLink::TakeReport(uint64_t command_id, msg::LearnerReport* repo
   std::lock_guard<std::mutex> lock(mu_);
   *report = std::move(reports_[command_id]);
   reports_.erase(command_id);
+  commands_sent_.erase(command_id);
   return Status::OK();
 }
 
@@ -222,12 +299,16 @@ bool TakeArrived(std::map<uint64_t, Msg>& arrived, uint64_t id, Msg* out) {
 
 bool CoordinatorLink::TakeStateReply(uint64_t request_id, msg::StateSampleReply* reply) {
   std::lock_guard<std::mutex> lock(mu_);
-  return TakeArrived(replies_, request_id, reply);
+  if (!TakeArrived(replies_, request_id, reply)) return false;
+  state_requests_sent_.erase(request_id);
+  return true;
 }
 
 bool CoordinatorLink::TakeSgdChild(uint64_t request_id, msg::ActorWeights* child) {
   std::lock_guard<std::mutex> lock(mu_);
-  return TakeArrived(sgd_children_, request_id, child);
+  if (!TakeArrived(sgd_children_, request_id, child)) return false;
+  sgd_requests_sent_.erase(request_id);
+  return true;
 }
 
 std::optional<msg::ActorWeights> CoordinatorLink::LatestWeights() const {
@@ -271,6 +352,9 @@ void CoordinatorLink::FillDelivery(ServiceReport* r) const {
   r->tasks_reissued = scheduler_.counters().tasks_reissued;
   r->workers_lost = scheduler_.counters().workers_lost;
   r->assignments_lost = scheduler_.counters().assignments_lost;
+  r->tasks_timed_out = scheduler_.counters().tasks_timed_out;
+  r->results_refused = scheduler_.counters().results_refused;
+  r->foreign_samples_dropped = foreign_samples_;
   r->weights_received = weights_latency_.count();
   r->weights_latency_p50_ms = weights_latency_.Percentile(0.5);
   r->weights_latency_p99_ms = weights_latency_.Percentile(0.99);

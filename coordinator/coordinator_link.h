@@ -1,10 +1,12 @@
 // CoordinatorLink: the coordinator's DDS endpoints (docs/service.md, "Topics") and what has arrived on them.
 // Tasks go to the rollout workers through a TaskScheduler (at most service.tasks_per_worker each; a worker silent
-// for its lease is dead and its tasks are re-issued, as are tasks a live worker never received; nothing goes out
-// while the run is paused). Results, state-sample replies, SGD children and learner reports are kept by id until
-// taken; the latest RL actor (lcerl/weights) is kept, and the learner's async progress reports are merged until
-// taken. Await() blocks the caller on a condition and keeps the scheduler's housekeeping going meanwhile, so that
-// every wait of the coordinator notices a stop, a failed task or a dead worker.
+// for its lease is dead and its tasks are re-issued, as are tasks a live worker never received or did not answer
+// within service.task_timeout_seconds; nothing goes out while the run is paused). Results, state-sample replies,
+// SGD children and learner reports are kept by id until taken, and only when they answer what was sent and
+// asked (answer_checks.h: a sample under our run id that does not is dropped and counted as foreign); the
+// latest RL actor (lcerl/weights) is kept, and the learner's async progress reports are merged until taken.
+// Await() blocks the caller on a condition and keeps the scheduler's housekeeping going meanwhile, so that every
+// wait of the coordinator notices a stop, a failed task or a dead worker.
 // The link knows no Algorithm 1: the coordinator service (coordinator_service.h) builds every message.
 // Thread safety: one caller thread (the coordinator's run); the DDS callbacks only record arrivals.
 #pragma once
@@ -24,6 +26,7 @@
 #include "common/dds/typed_topic.h"
 #include "common/util/latency.h"
 #include "common/util/status.h"
+#include "coordinator/answer_checks.h"
 #include "coordinator/task_scheduler.h"
 
 namespace lcerl::coordinator {
@@ -60,9 +63,10 @@ class CoordinatorLink {
   // Waits for the task's result and forgets the task.
   Status TakeResult(uint64_t task_id, msg::TaskResult* result);
 
-  // Written until accepted (or the process is stopping): a lockstep peer waits for exactly these.
+  // Written until accepted (or the process is stopping): a lockstep peer waits for exactly these. Only an answer
+  // to a request sent and not yet taken is kept. obs_dim: the states' expected width (0: not checked).
   void Send(const msg::LearnerCommand& command);
-  void Send(const msg::StateSampleRequest& request);
+  void Send(const msg::StateSampleRequest& request, uint32_t obs_dim);
   void Send(const msg::SgdChildRequest& request);
   // The next sample replaces it: best effort.
   void Publish(const msg::CoordinatorStatus& status);
@@ -103,6 +107,11 @@ class CoordinatorLink {
   void OnResult(const msg::TaskResult& m);
   void OnProgress(const msg::LearnerReport& m);
   void OnHeartbeat(const msg::WorkerStatus& m);
+  void OnReport(const msg::LearnerReport& m);
+  void OnReply(const msg::StateSampleReply& m);
+  void OnSgdChild(const msg::ActorWeights& m);
+  // Counts a sample that answers nothing we asked; says why for the first few.
+  void DropForeign(const char* topic, uint64_t id, const std::string& why);
   void DispatchLocked();
   template <typename Msg>
   void WriteRetrying(dds::TopicWriter<Msg>& writer, const Msg& m) {
@@ -112,6 +121,7 @@ class CoordinatorLink {
   dds::RoleProcess& role_;
   ServiceMetrics* const metrics_;
   const double lease_seconds_;
+  const AnswerLimits limits_;
   std::function<void()> on_idle_;
 
   std::unique_ptr<dds::TopicWriter<msg::Task>> tasks_;
@@ -137,6 +147,12 @@ class CoordinatorLink {
   std::map<uint64_t, msg::StateSampleReply> replies_;
   std::map<uint64_t, msg::ActorWeights> sgd_children_;
   std::map<uint64_t, msg::LearnerReport> reports_;
+  // What was sent and not yet answered and taken: the questions the answers above are checked against.
+  std::map<uint64_t, msg::LearnerCommand> commands_sent_;
+  std::map<uint64_t, std::pair<msg::StateSampleRequest, uint32_t>> state_requests_sent_;  // with the states' width
+  std::map<uint64_t, msg::SgdChildRequest> sgd_requests_sent_;
+  uint64_t learner_counted_ = 0;  // j in the learner's last accepted report
+  uint64_t foreign_samples_ = 0;  // dropped by DropForeign
   std::optional<msg::ActorWeights> weights_;
   LatencyHistogram weights_latency_;  // lcerl/weights delivery to this process
   msg::LearnerReport progress_;       // async progress merged since the last TakeProgress()

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "common/dds/vocabulary.h"
 #include "common/io/checkpoint_file.h"
 #include "common/nn/flat_params.h"
+#include "common/nn/mlp_shape.h"
 #include "common/util/test_hooks.h"
 #include "common/util/text.h"
 #include "coordinator/archive.h"
@@ -32,7 +34,39 @@ TaskScheduler::Options SchedulerOptions(const config::ServiceConfig& service) {
   TaskScheduler::Options o;
   o.tasks_per_worker = service.tasks_per_worker();
   o.lease_seconds = service.worker_lease_seconds();
+  o.task_timeout_seconds = service.task_timeout_seconds();
   return o;
+}
+
+// What a checkpoint's CRC cannot say: whether its counts and actors make sense for this run. Checked before the
+// learner is asked to restore its side, so that a checkpoint that fails is passed over for the one before.
+Status CheckCoordinatorState(const CoordinatorState& state, const config::RunConfig& config) {
+  const ServiceCounts& c = state.counts();
+  const int64_t budget = config.budget().counted_steps();
+  if (c.counted_steps() < 0 || c.counted_steps() > budget)
+    return Status::Corruption("j = " + std::to_string(c.counted_steps()) + " is outside [0, " + std::to_string(budget) +
+                              "]");
+  if (c.fitness_steps() < 0) return Status::Corruption("fitness steps " + std::to_string(c.fitness_steps()) + " < 0");
+  if (c.next_task_id() < 1 || c.next_request_id() < 1 || c.next_command_id() < 1)
+    return Status::Corruption("next ids (task " + std::to_string(c.next_task_id()) + ", request " +
+                              std::to_string(c.next_request_id()) + ", command " + std::to_string(c.next_command_id()) +
+                              ") must be >= 1");
+  if (c.elite_transitions_applied() < 0 || c.elite_transitions_applied() > c.elite_transitions_expected())
+    return Status::Corruption("elite transitions applied " + std::to_string(c.elite_transitions_applied()) +
+                              " of " + std::to_string(c.elite_transitions_expected()) + " expected");
+  if (!std::isfinite(state.wall_seconds()) || state.wall_seconds() < 0)
+    return Status::Corruption("wall seconds " + NumberText(state.wall_seconds()));
+  nn::MlpShape shape;
+  if (!state.actor_layer_sizes().empty()) {
+    shape.sizes.assign(state.actor_layer_sizes().begin(), state.actor_layer_sizes().end());
+    shape.output = nn::OutputActivation::kTanhScaled;
+    shape.max_action = state.actor_max_action();
+    if (Status s = shape.Validate(); !s.ok()) return Status::Corruption("actor shape: " + s.message());
+  } else if (state.driver().archive_size() > 0 || state.driver().last_elites_size() > 0) {
+    return Status::Corruption("actors in the EA state but no actor shape");
+  }
+  const size_t actor_size = shape.sizes.empty() ? 0 : static_cast<size_t>(nn::ParamCount(shape));
+  return LcerlDriver::CheckState(state.driver(), config.lcerl(), actor_size);
 }
 
 }  // namespace
@@ -232,6 +266,8 @@ Status CoordinatorService::Impl::Checkpoint() {
   state.set_tasks_reissued(scheduling.tasks_reissued);
   state.set_workers_lost(scheduling.workers_lost);
   state.set_assignments_lost(scheduling.assignments_lost);
+  state.set_tasks_timed_out(scheduling.tasks_timed_out);
+  state.set_results_refused(scheduling.results_refused);
   const io::CheckpointId id{CheckpointDir(), kRole, sequence, ports_->counted(), config::DefiningConfigText(config_)};
   Status s = ports_->SaveTo(&state);
   if (s.ok()) s = io::SaveCheckpoint(id, state, {}, /*keep=*/2);
@@ -262,6 +298,10 @@ Status CoordinatorService::Impl::Resume() {
                     "previous checkpoint", path);
       continue;
     }
+    if (Status c = CheckCoordinatorState(state, config_); !c.ok()) {
+      spdlog::error("{}: {}; trying the previous checkpoint", path, c.message());
+      continue;
+    }
     ports_->counts().set_next_command_id(state.counts().next_command_id());
     msg::LearnerReport report;
     if (Status c = ports_->Command(dds::learner_command::kRestore, {}, &report, *it); !c.ok()) return c;
@@ -275,7 +315,8 @@ Status CoordinatorService::Impl::Resume() {
     if (Status r = ports_->RestoreFrom(&state); !r.ok()) return r.WithContext(path);
     const auto actor_size = static_cast<size_t>(nn::ParamCount(ports_->ActorShape()));
     if (Status r = driver_->RestoreFrom(state.driver(), actor_size); !r.ok()) return r.WithContext(path);
-    link_->RestoreCounters({state.tasks_reissued(), state.workers_lost(), state.assignments_lost()});
+    link_->RestoreCounters({state.tasks_reissued(), state.workers_lost(), state.assignments_lost(),
+                            state.tasks_timed_out(), state.results_refused()});
     checkpoint_sequence_ = *it;
     metrics_.Open(config_.output_dir(), config_.service().worker_lease_seconds(), state.counts().counted_steps());
     spdlog::info("resumed from checkpoint {}: j = {}, generation {}, archive {}", *it, ports_->counted(),

@@ -211,33 +211,49 @@ void LcerlDriver::SaveTo(LcerlDriverState* state) const {
   for (const DriverActor& a : last_elites_) ActorToState(a.id, a.fitness, a.params, 1, state->add_last_elites());
 }
 
-Status LcerlDriver::RestoreFrom(const LcerlDriverState& state, size_t actor_size) {
-  auto check = [actor_size](const DriverActorState& a) {
-    return a.params_size() == static_cast<int>(actor_size)
-               ? Status::OK()
-               : Status::Corruption("actor " + std::to_string(a.id()) + " has " + std::to_string(a.params_size()) +
-                                    " parameters, the network " + std::to_string(actor_size));
+Status LcerlDriver::CheckState(const LcerlDriverState& state, const config::LcerlConfig& lcerl, size_t actor_size) {
+  // A checkpoint's CRC says its bytes are the ones written, not that they make sense: sizes, finiteness and
+  // counts.
+  auto check = [actor_size](const DriverActorState& a, const char* where) {
+    const std::string actor = std::string(where) + " actor " + std::to_string(a.id());
+    if (a.params_size() != static_cast<int>(actor_size))
+      return Status::Corruption(actor + " has " + std::to_string(a.params_size()) + " parameters, the network " +
+                                std::to_string(actor_size));
+    if (!std::isfinite(a.fitness())) return Status::Corruption(actor + " has fitness " + NumberText(a.fitness()));
+    for (int i = 0; i < a.params_size(); ++i)
+      if (!std::isfinite(a.params(i)))
+        return Status::Corruption(actor + ": parameter " + std::to_string(i) + " is " + NumberText(a.params(i)));
+    return Status::OK();
   };
-  if (state.archive_size() > lcerl_.archive_size())
+  if (state.generation() < 0)
+    return Status::Corruption("generation " + std::to_string(state.generation()) + " is negative");
+  if (state.archive_size() > lcerl.archive_size())
     return Status::Corruption("archive of " + std::to_string(state.archive_size()) + " entries, capacity " +
-                              std::to_string(lcerl_.archive_size()));
+                              std::to_string(lcerl.archive_size()));
+  if (state.last_elites_size() > lcerl.population_size())
+    return Status::Corruption(std::to_string(state.last_elites_size()) + " elites, more than the population of " +
+                              std::to_string(lcerl.population_size()));
+  for (const DriverActorState& a : state.archive())
+    if (Status s = check(a, "archive"); !s.ok()) return s;
+  if (state.has_best_archive())
+    if (Status s = check(state.best_archive(), "best archive"); !s.ok()) return s;
+  for (const DriverActorState& a : state.last_elites())
+    if (Status s = check(a, "elite"); !s.ok()) return s;
+  return Status::OK();
+}
+
+Status LcerlDriver::RestoreFrom(const LcerlDriverState& state, size_t actor_size) {
+  if (Status s = CheckState(state, lcerl_, actor_size); !s.ok()) return s;
   auto archive = std::make_unique<Archive>(lcerl_.archive_size());
   for (const DriverActorState& a : state.archive()) {
-    if (Status s = check(a); !s.ok()) return s;
     ArchiveEntry entry{a.id(), a.fitness(), {a.params().begin(), a.params().end()}};
     entry.evaluations = std::max(1, a.evaluations());
     archive->Insert(std::move(entry));  // within capacity: nothing evicted, order kept
   }
   DriverActor best_archive;
-  if (state.has_best_archive()) {
-    if (Status s = check(state.best_archive()); !s.ok()) return s;
-    best_archive = ActorOfState(state.best_archive());
-  }
+  if (state.has_best_archive()) best_archive = ActorOfState(state.best_archive());
   std::vector<DriverActor> last_elites;
-  for (const DriverActorState& a : state.last_elites()) {
-    if (Status s = check(a); !s.ok()) return s;
-    last_elites.push_back(ActorOfState(a));
-  }
+  for (const DriverActorState& a : state.last_elites()) last_elites.push_back(ActorOfState(a));
   generation_ = state.generation();
   archive_ = std::move(archive);
   best_archive_ = std::move(best_archive);

@@ -125,9 +125,12 @@ class LcerlDriver {
   // The loop until the budget, then the output (files in out_dir). Call once.
   Status Run();
 
-  // The EA state, for a role's checkpoint, and back (actor_size: the network's parameter count, checked).
+  // The EA state, for a role's checkpoint, and back (actor_size: the network's parameter count). RestoreFrom
+  // changes nothing unless CheckState passes: Corruption naming what does not fit (an actor's size, a fitness or
+  // parameter that is not finite, more entries than the archive or the population holds, a negative generation).
   void SaveTo(LcerlDriverState* state) const;
   Status RestoreFrom(const LcerlDriverState& state, size_t actor_size);
+  static Status CheckState(const LcerlDriverState& state, const config::LcerlConfig& lcerl, size_t actor_size);
 
   const LateStartGate& gate() const { return gate_; }
   int64_t generation() const { return generation_; }

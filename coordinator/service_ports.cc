@@ -134,7 +134,9 @@ void ServicePorts::SendStateRequest(uint64_t id, std::string_view source, int co
   q.seed(index);
   q.without_replacement(true);
   q.stream(std::string(stream));
-  link_->Send(q);
+  // States are asked for once the actors' shape is known (the first RL actor arrived); before it, width 0 is
+  // not checked.
+  link_->Send(q, shape_.sizes.empty() ? 0u : static_cast<uint32_t>(shape_.input_dim()));
 }
 
 void ServicePorts::AddRows(const msg::LearnerReport& report) {

@@ -18,6 +18,9 @@ std::string ServiceReportJson(const ServiceReport& r) {
   integer("tasks_reissued", static_cast<int64_t>(r.tasks_reissued));
   integer("workers_lost", static_cast<int64_t>(r.workers_lost));
   integer("assignments_lost", static_cast<int64_t>(r.assignments_lost));
+  integer("tasks_timed_out", static_cast<int64_t>(r.tasks_timed_out));
+  integer("foreign_samples_dropped", static_cast<int64_t>(r.foreign_samples_dropped));
+  integer("results_refused", static_cast<int64_t>(r.results_refused));
   real("learner_update_seconds", r.learner_update_seconds);
   real("learner_run_seconds", r.learner_run_seconds);
   real("learner_busy_fraction", fraction(r.learner_update_seconds, r.learner_run_seconds));

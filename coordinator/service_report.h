@@ -28,7 +28,10 @@ struct ServiceReport {
   // Exactly-once bookkeeping: the elites' episode steps within the budget, and what the learner applied of them.
   int64_t elite_transitions_expected = 0, elite_transitions_applied = 0;
   // The scheduler's repairs (task_scheduler.h).
-  uint64_t tasks_reissued = 0, workers_lost = 0, assignments_lost = 0;
+  uint64_t tasks_reissued = 0, workers_lost = 0, assignments_lost = 0, tasks_timed_out = 0;
+  // Samples under the run's id that answered nothing asked (answer_checks.h), and task results from a worker the
+  // task never went to: written by some other process, refused.
+  uint64_t foreign_samples_dropped = 0, results_refused = 0;
   // lcerl/weights delivery to the coordinator.
   int64_t weights_received = 0;
   double weights_latency_p50_ms = 0, weights_latency_p99_ms = 0;

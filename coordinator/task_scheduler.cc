@@ -1,6 +1,7 @@
 #include "coordinator/task_scheduler.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace lcerl::coordinator {
 
@@ -16,6 +17,7 @@ TaskScheduler::HeartbeatOutcome TaskScheduler::OnHeartbeat(const Heartbeat& beat
   auto [it, joined] = workers_.try_emplace(beat.worker);
   Worker& w = it->second;
   outcome.joined = joined;
+  if (joined || w.dead) w.joined = now;  // a revived worker's reader may be matching again
   w.last_seen = now;
   w.dead = false;
   const auto grace = std::chrono::duration<double>(options_.assignment_grace_seconds);
@@ -27,6 +29,7 @@ TaskScheduler::HeartbeatOutcome TaskScheduler::OnHeartbeat(const Heartbeat& beat
     outcome.requeued = Requeue(beat.worker);
     counters_.assignments_lost += static_cast<uint64_t>(outcome.requeued);
     w.idle_beats = 0;
+    Strike(w, now);
   }
   return outcome;
 }
@@ -34,10 +37,57 @@ TaskScheduler::HeartbeatOutcome TaskScheduler::OnHeartbeat(const Heartbeat& beat
 bool TaskScheduler::OnResult(uint64_t task, const std::string& from) {
   auto it = tasks_.find(task);
   if (it == tasks_.end() || it->second.done) return false;
+  const std::vector<std::string>& assignees = it->second.assignees;
+  if (std::find(assignees.begin(), assignees.end(), from) == assignees.end()) {
+    ++counters_.results_refused;
+    return false;
+  }
   it->second.done = true;
-  if (auto w = workers_.find(it->second.worker); w != workers_.end() && w->second.in_flight > 0) --w->second.in_flight;
-  if (auto w = workers_.find(from); w != workers_.end()) ++w->second.results;
+  if (it->second.worker.empty()) {
+    // Answered while queued again (re-issued after a lease, a lost assignment or a timeout): it goes out no more.
+    queue_.erase(std::remove(queue_.begin(), queue_.end(), task), queue_.end());
+  } else if (auto w = workers_.find(it->second.worker); w != workers_.end() && w->second.in_flight > 0) {
+    --w->second.in_flight;
+  }
+  if (auto w = workers_.find(from); w != workers_.end()) {
+    ++w->second.results;
+    w->second.strikes = 0;
+    w->second.benched_until = Clock::time_point();
+  }
   return true;
+}
+
+std::vector<TaskScheduler::WorkerLoss> TaskScheduler::ExpireTasks(Clock::time_point now) {
+  std::vector<WorkerLoss> lost;
+  if (options_.task_timeout_seconds <= 0) return lost;
+  const auto timeout = std::chrono::duration<double>(options_.task_timeout_seconds);
+  for (auto it = tasks_.rbegin(); it != tasks_.rend(); ++it) {  // pushed to the front newest first, as in Requeue
+    Task& t = it->second;
+    if (t.done || t.worker.empty() || now - t.assigned < timeout) continue;
+    Worker& w = workers_[t.worker];
+    if (w.in_flight > 0) --w.in_flight;
+    auto entry = std::find_if(lost.begin(), lost.end(), [&](const WorkerLoss& l) { return l.worker == t.worker; });
+    if (entry == lost.end()) {
+      Strike(w, now);  // once per worker per sweep, however many of its tasks ran out
+      entry = lost.insert(lost.end(), {t.worker, 0});
+    }
+    ++entry->requeued;
+    t.worker.clear();
+    queue_.push_front(it->first);
+    ++counters_.tasks_timed_out;
+  }
+  return lost;
+}
+
+void TaskScheduler::Strike(Worker& w, Clock::time_point now) {
+  w.strikes = std::min(w.strikes + 1, 30);
+  const double bench = std::min(300.0, options_.lease_seconds * std::ldexp(1.0, w.strikes - 1));
+  w.benched_until = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(bench));
+}
+
+bool TaskScheduler::Benched(const std::string& worker, Clock::time_point now) const {
+  auto it = workers_.find(worker);
+  return it != workers_.end() && now < it->second.benched_until;
 }
 
 std::vector<TaskScheduler::WorkerLoss> TaskScheduler::ExpireLeases(Clock::time_point now) {
@@ -58,18 +108,30 @@ std::vector<TaskScheduler::Assignment> TaskScheduler::Dispatch(int reachable_wor
   std::vector<Assignment> out;
   const int slots = std::max(1, options_.tasks_per_worker);
   const int alive = alive_workers();
-  if (alive == 0 || reachable_workers < alive) return out;
+  if (alive == 0) return out;
+  if (reachable_workers < alive) {
+    Clock::time_point newest;
+    for (const auto& [id, w] : workers_)
+      if (!w.dead) newest = std::max(newest, w.joined);
+    if (now - newest < std::chrono::duration<double>(options_.reachability_wait_seconds)) return out;
+  }
   while (!queue_.empty()) {
     Worker* chosen = nullptr;
     const std::string* chosen_id = nullptr;
     int least = slots;
     for (auto& [id, w] : workers_) {
-      if (!w.dead && w.in_flight < least) chosen = &w, chosen_id = &id, least = w.in_flight;
+      if (!w.dead && w.in_flight < least && now >= w.benched_until) chosen = &w, chosen_id = &id, least = w.in_flight;
     }
     if (!chosen) break;
     const uint64_t task = queue_.front();
     queue_.pop_front();
-    tasks_[task].worker = *chosen_id;
+    auto found = tasks_.find(task);
+    if (found == tasks_.end() || found->second.done) continue;  // forgotten or answered while queued
+    Task& t = found->second;
+    t.worker = *chosen_id;
+    t.assigned = now;
+    if (std::find(t.assignees.begin(), t.assignees.end(), *chosen_id) == t.assignees.end())
+      t.assignees.push_back(*chosen_id);
     ++chosen->in_flight;
     chosen->last_assigned = now;
     out.push_back({task, *chosen_id});

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "common/episode/evaluation.h"
 #include "common/episode/task_options.h"
 #include "common/util/test_hooks.h"
+#include "common/util/text.h"
 #include "learner/cpu_affinity.h"
 #include "learner/sgd_mutation.h"
 #include "learner/state_sampling.h"
@@ -273,6 +275,15 @@ void LearnerRun::SaveTo(LearnerServiceState* state, std::vector<io::CheckpointBl
 }
 
 Status LearnerRun::RestoreFrom(const LearnerServiceState& state, const io::CheckpointContents& contents) {
+  // A checkpoint's CRC says its bytes are the ones written, not that its counts make sense for this run.
+  const int64_t j = state.counted_steps();
+  if (j < 0 || j > budget_)
+    return Status::Corruption("j = " + std::to_string(j) + " is outside [0, " + std::to_string(budget_) + "]");
+  if (state.last_row_step() > j || state.next_eval_step() < 0)
+    return Status::Corruption("learning-curve row at " + std::to_string(state.last_row_step()) + ", next at " +
+                              std::to_string(state.next_eval_step()) + ", at j = " + std::to_string(j));
+  if (!std::isfinite(state.update_credit()) || state.update_credit() < 0 || state.update_credit() > 1000)
+    return Status::Corruption("update credit " + NumberText(state.update_credit()) + " is outside [0, 1000]");
   if (Status s = trainer_->RestoreFrom(state.trainer(), contents); !s.ok()) return s;
   counted_ = state.counted_steps();
   next_eval_ = state.next_eval_step();

@@ -1,9 +1,12 @@
 #include "learner/replay_buffer.h"
 
-#include "learner/learner_state.pb.h"
-
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <utility>
+
+#include "common/util/text.h"
+#include "learner/learner_state.pb.h"
 
 namespace lcerl::learner {
 namespace {
@@ -97,6 +100,18 @@ Status ReplayBuffer::RestoreFrom(const ReplayState& state, const io::CheckpointC
                    restore("replay.reward", reward_.get(), n), restore("replay.next_obs", next_obs_.get(), n * obs_dim_),
                    restore("replay.terminated", terminated_.get(), n)})
     if (!s.ok()) return s;
+  // The CRC vouches for the bytes, not for the numbers: a transition that is not finite would poison every update.
+  const std::pair<const char*, std::pair<const float*, int64_t>> arrays[] = {
+      {"replay.obs", {obs_.get(), n * obs_dim_}}, {"replay.act", {act_.get(), n * act_dim_}},
+      {"replay.reward", {reward_.get(), n}}, {"replay.next_obs", {next_obs_.get(), n * obs_dim_}}};
+  for (const auto& [name, array] : arrays)
+    for (int64_t i = 0; i < array.second; ++i)
+      if (!std::isfinite(array.first[i]))
+        return Status::Corruption(std::string(name) + "[" + std::to_string(i) + "] is " + NumberText(array.first[i]));
+  for (int64_t i = 0; i < n; ++i)
+    if (terminated_[i] != 0.0f && terminated_[i] != 1.0f)
+      return Status::Corruption("replay.terminated[" + std::to_string(i) + "] is " + NumberText(terminated_[i]) +
+                                ", not 0 or 1");
   size_ = n;
   next_ = state.next_slot();
   return Status::OK();

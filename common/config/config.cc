@@ -343,6 +343,7 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   check.Positive(c.service().worker_lease_seconds(), "service.worker_lease_seconds");
   check.Require(c.service().update_to_data_ratio() > 0 && c.service().update_to_data_ratio() <= 1000,
                 "service.update_to_data_ratio", "must be in (0, 1000] (TD3 updates per counted step)");
+  check.Positive(c.service().task_timeout_seconds(), "service.task_timeout_seconds");
   check.Require(c.service().worker_idle_exit_seconds() >= 0, "service.worker_idle_exit_seconds",
                 "must be >= 0 (0 = wait for a coordinator however long)");
 

@@ -44,9 +44,7 @@ std::unique_ptr<RoleProcess> RoleProcess::Start(const std::string& role, const s
   auto control = TopicReader<msg::RunControl>::Create(
       *self->participant_, TopicId::kControl, self->run_id_, [raw](const msg::RunControl& m) {
         // An issuer writes a command again when a new reader matches (lcerl-topics control): apply it once.
-        const std::string key = m.issuer() + "#" + std::to_string(m.command_id());
-        if (key == raw->last_control_) return;
-        raw->last_control_ = key;
+        if (!raw->applied_controls_.FirstTime(m.issuer(), m.command_id())) return;
         spdlog::info("run control {} from {}", m.command(), m.issuer());
         if (m.command() == control::kStop) stop_ = true;
         else if (m.command() == control::kPause) raw->paused_ = true;

@@ -1,8 +1,8 @@
 // RoleProcess: what every role executable (lcerl-learner, lcerl-worker, lcerl-coordinator) does around its own
 // work: the common flags (--domain, --discovery-server, --log-level) and --config/--set/--task, logging with the
 // role in every line, one participant on the run's domain, lcerl/control followed (STOP ends the process,
-// PAUSE/RESUME toggle paused(), CHECKPOINT is counted for the role to act on; a repeated sample, same issuer and
-// command_id, is applied once), SIGINT/SIGTERM as STOP.
+// PAUSE/RESUME toggle paused(), CHECKPOINT is counted for the role to act on; each command, by issuer and
+// command_id, is applied once: command_ledger.h), SIGINT/SIGTERM as STOP.
 // Thread safety: the flags may be read from any thread; one RoleProcess per process.
 #pragma once
 
@@ -13,6 +13,7 @@
 #include <string>
 
 #include "common/config/lcerl_config.pb.h"
+#include "common/dds/command_ledger.h"
 #include "common/dds/participant.h"
 #include "common/dds/typed_topic.h"
 #include "common/util/args.h"
@@ -47,7 +48,7 @@ class RoleProcess {
   std::string run_id_, process_id_;
   std::unique_ptr<Participant> participant_;
   std::unique_ptr<TopicReader<msg::RunControl>> control_;
-  std::string last_control_;  // issuer#command_id of the last RunControl applied; the reader's thread only
+  CommandLedger applied_controls_;  // the RunControl commands applied; the reader's thread only
   std::atomic<bool> paused_{false};
   std::atomic<uint64_t> checkpoint_requests_{0};
   static std::atomic<bool> stop_;

@@ -18,10 +18,12 @@ std::string& FilePattern() {
 }  // namespace
 
 
-std::string DefaultProcessId() {
+std::string DefaultProcessId() { return DefaultProcessId(static_cast<int>(getpid())); }
+
+std::string DefaultProcessId(int pid) {
   char host[256] = {0};
   if (gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
-  return std::string(host) + "-" + std::to_string(getpid());
+  return std::string(host) + "-" + std::to_string(pid);
 }
 
 Status InitLogging(std::string_view role, std::string_view level, std::string_view id) {

@@ -17,7 +17,9 @@ Status InitLogging(std::string_view role, std::string_view level, std::string_vi
 // without colours: a run directory's logs/<role>.log. IOError if it cannot be opened.
 Status AlsoLogToFile(const std::string& path);
 
-// "<hostname>-<pid>": the default process id in logs and status topics.
+// "<hostname>-<pid>": the default process id in logs and status topics; of this process, or of the process pid
+// on this host (a child the launcher started).
 std::string DefaultProcessId();
+std::string DefaultProcessId(int pid);
 
 }  // namespace lcerl

@@ -14,12 +14,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "common/config/config.h"
 #include "common/dds/typed_topic.h"
 #include "common/dds/vocabulary.h"
 #include "common/io/checkpoint_file.h"
+#include "common/util/log.h"
 
 extern char** environ;
 
@@ -146,9 +148,11 @@ void StopAll(std::vector<Child>& children, std::chrono::seconds grace) {
   }
 }
 
-// What the status topics last said, for the combined progress line.
+// What the status topics last said, for the combined progress line: of this launch's own learner and
+// coordinator only (process ids <host>-<pid>), never of a process that writes status under the run's id.
 struct RunView {
   std::mutex mu;
+  std::set<std::string> own_process_ids;
   msg::CoordinatorStatus coordinator;
   msg::LearnerStatus learner;
   bool have_coordinator = false, have_learner = false;
@@ -215,12 +219,14 @@ Outcome Launch(const LaunchOptions& options, std::string* failure) {
   auto coordinator_status = dds::TopicReader<msg::CoordinatorStatus>::Create(
       **participant, dds::TopicId::kCoordinatorStatus, run_id, [&view](const msg::CoordinatorStatus& m) {
         std::lock_guard<std::mutex> lock(view.mu);
+        if (view.own_process_ids.count(m.process_id()) == 0) return;
         view.coordinator = m;
         view.have_coordinator = true;
       });
   auto learner_status = dds::TopicReader<msg::LearnerStatus>::Create(
       **participant, dds::TopicId::kLearnerStatus, run_id, [&view](const msg::LearnerStatus& m) {
         std::lock_guard<std::mutex> lock(view.mu);
+        if (view.own_process_ids.count(m.process_id()) == 0) return;
         view.learner = m;
         view.have_learner = true;
       });
@@ -256,6 +262,10 @@ Outcome Launch(const LaunchOptions& options, std::string* failure) {
       c.exit_code = 127;
       StopAll(children, std::chrono::seconds(5));
       return *failure = c.name + ": " + s.message(), Outcome::kFailed;
+    }
+    if (c.essential) {
+      std::lock_guard<std::mutex> lock(view.mu);
+      view.own_process_ids.insert(DefaultProcessId(c.pid));
     }
   }
   spdlog::info("run {} on domain {}: learner, coordinator and {} worker(s); output in {}", run_id, domain,

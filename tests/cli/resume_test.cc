@@ -1,16 +1,24 @@
 // Checkpoints and `lcerl train --resume` (docs/service.md, "Checkpoints"): a lockstep service run whose learner or
 // coordinator is SIGKILLed mid-run (the roles' test hooks raise a real SIGKILL at a given j) and then resumed ends
 // with the same learning curve, generations and final actor as an uninterrupted run, bit for bit; a truncated or
-// byte-flipped newest checkpoint is refused with an error naming the file and the previous one is used.
+// byte-flipped newest checkpoint is refused with an error naming the file and the previous one is used, and so is
+// one under a valid CRC whose contents do not make sense (a non-finite fitness, a non-finite transition).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "common/io/checkpoint_file.h"
+#include "coordinator/coordinator_state.pb.h"
+#include "learner/learner_state.pb.h"
 #include "tests/support/paths.h"
 #include "tests/support/run_files.h"
 #include "tests/support/subprocess.h"
@@ -183,6 +191,66 @@ TEST(ResumeTest, FlippedBytesInTheLearnerCheckpointFallBackToThePreviousOne) {
   ASSERT_EQ(Resume(out, 193, &second), 0) << second;
   EXPECT_NE(second.find(damaged), std::string::npos) << "the damaged file is not named:\n" << second;
   EXPECT_NE(second.find("CRC"), std::string::npos) << second;
+  EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
+  ExpectSameAsUninterrupted(out);
+}
+
+// Rewrites the newest checkpoint of `role` in out (its state a State message) with edit applied to its state
+// and arrays, framed anew: a valid CRC over contents that do not make sense. Returns the file's path ("" if there
+// is none, or it did not read).
+template <typename State>
+std::string Tamper(const std::string& out, const std::string& role,
+                   const std::function<void(State*, io::CheckpointContents*)>& edit) {
+  const std::vector<uint64_t> sequences = io::ListCheckpoints(out + "/checkpoints", role);
+  if (sequences.empty()) return "";
+  const std::string path = io::CheckpointPath(out + "/checkpoints", role, sequences.back());
+  auto contents = io::ReadCheckpointFile(path, role, sequences.back());
+  State state;
+  if (!contents.ok() || !state.ParseFromString(contents->state)) return "";
+  edit(&state, &*contents);
+  std::vector<io::CheckpointBlob> blobs;
+  for (int i = 0; i < contents->header.blob_names_size(); ++i)
+    blobs.push_back({contents->header.blob_names(i), contents->blobs[i]});
+  if (!io::WriteCheckpointFile(path, contents->header, state, blobs).ok()) return "";
+  return path;
+}
+
+TEST(ResumeTest, ACoordinatorCheckpointThatDoesNotMakeSenseUnderAValidCrcFallsBackToThePreviousOne) {
+  const std::string out = TempDir("tampered_coordinator");
+  std::string first, second;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2900, 187, &first), 0) << first;
+  const std::string tampered =
+      Tamper<coordinator::CoordinatorState>(out, "coordinator", [](coordinator::CoordinatorState* state,
+                                                                    io::CheckpointContents*) {
+        ASSERT_GT(state->driver().archive_size(), 0);
+        state->mutable_driver()->mutable_archive(0)->set_fitness(std::nan(""));
+      });
+  ASSERT_NE(tampered, "");
+  ASSERT_EQ(Resume(out, 187, &second), 0) << second;
+  EXPECT_NE(second.find(tampered), std::string::npos) << "the tampered file is not named:\n" << second;
+  EXPECT_NE(second.find("has fitness nan"), std::string::npos) << second;
+  EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
+  ExpectSameAsUninterrupted(out);
+}
+
+TEST(ResumeTest, ALearnerCheckpointWithANonFiniteTransitionUnderAValidCrcFallsBackToThePreviousOne) {
+  const std::string out = TempDir("tampered_learner");
+  std::string first, second;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2900, 167, &first), 0) << first;
+  const std::string tampered =
+      Tamper<learner::LearnerServiceState>(out, "learner", [](learner::LearnerServiceState*, io::CheckpointContents* c) {
+    for (int i = 0; i < c->header.blob_names_size(); ++i) {
+      if (c->header.blob_names(i) != "replay.reward") continue;
+      const float inf = std::numeric_limits<float>::infinity();
+      ASSERT_GE(c->blobs[i].size(), 8 * sizeof(float));
+      std::memcpy(c->blobs[i].data() + 7 * sizeof(float), &inf, sizeof(float));
+      return;
+    }
+    FAIL() << "no replay.reward array";
+  });
+  ASSERT_NE(tampered, "");
+  ASSERT_EQ(Resume(out, 167, &second), 0) << second;
+  EXPECT_NE(second.find("replay.reward[7] is inf"), std::string::npos) << second;
   EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
   ExpectSameAsUninterrupted(out);
 }

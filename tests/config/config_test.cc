@@ -118,6 +118,8 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   ExpectError(LoadRunConfig("", {"budget.counting=SOMETIMES"}), {"budget.counting", "PAPER_LITERAL|EVERY_STEP"});
   ExpectError(LoadRunConfig("", {"service.side_thread=MAYBE"}), {"service.side_thread", "SIDE_THREAD_AUTO"});
   ExpectError(LoadRunConfig("", {"service.worker_idle_exit_seconds=-1"}), {"service.worker_idle_exit_seconds", ">= 0"});
+  ExpectError(LoadRunConfig("", {"service.task_timeout_seconds=0"}), {"service.task_timeout_seconds", "> 0"});
+  ExpectError(LoadRunConfig("", {"service.task_timeout_seconds=inf"}), {"service.task_timeout_seconds"});
   ExpectError(LoadRunConfig("", {"lcerl.nope=1"}), {"lcerl.nope", "no field 'nope'"});
   ExpectError(LoadRunConfig("", {"seed=-1"}), {"seed", "negative"});
   ExpectError(LoadRunConfig("", {"dds.discovery_server=localhost"}), {"dds.discovery_server", "HOST:PORT"});

@@ -1,6 +1,7 @@
 // CoordinatorLink (coordinator/coordinator_link.h) over real Fast DDS participants on one host: a task waits for a
 // worker, goes to it with its id, comes back through TakeResult; a failed task ends every wait naming it; a
-// stop ends a wait; the learner's endpoints and first actor make the peers ready. The "worker" and "learner" here
+// stop ends a wait; the learner's endpoints and first actor make the peers ready; answers to nothing asked and a
+// result from a worker the task never went to are dropped and counted. The "worker" and "learner" here
 // are plain participants of this test process. Each TEST runs in its own process (ctest), as a RoleProcess must.
 #include "coordinator/coordinator_link.h"
 
@@ -20,6 +21,7 @@
 #include "common/dds/demo_samples.h"
 #include "common/dds/participant.h"
 #include "common/dds/typed_topic.h"
+#include "common/dds/vocabulary.h"
 #include "coordinator/run_metrics.h"
 #include "coordinator/service_report.h"
 
@@ -96,6 +98,38 @@ struct FakeWorker {
     m.error(error);
     m.fitness(fitness);
     ASSERT_TRUE(results->Write(m).ok());
+  }
+};
+
+// The learner reduced to its topics: readers of commands and requests (ignored), writers of reports, replies,
+// actors (SGD children) and weights.
+struct FakeLearner {
+  std::unique_ptr<dds::TopicReader<msg::LearnerCommand>> commands;
+  std::unique_ptr<dds::TopicReader<msg::StateSampleRequest>> states;
+  std::unique_ptr<dds::TopicReader<msg::SgdChildRequest>> sgd;
+  std::unique_ptr<dds::TopicWriter<msg::LearnerReport>> reports;
+  std::unique_ptr<dds::TopicWriter<msg::StateSampleReply>> replies;
+  std::unique_ptr<dds::TopicWriter<msg::ActorWeights>> actors, weights;
+
+  void Open(dds::Participant& p, const std::string& run) {
+    auto c = dds::TopicReader<msg::LearnerCommand>::Create(p, dds::TopicId::kLearnerCommands, run,
+                                                           [](const msg::LearnerCommand&) {});
+    auto st = dds::TopicReader<msg::StateSampleRequest>::Create(p, dds::TopicId::kStateRequests, run,
+                                                                [](const msg::StateSampleRequest&) {});
+    auto sg = dds::TopicReader<msg::SgdChildRequest>::Create(p, dds::TopicId::kSgdRequests, run,
+                                                             [](const msg::SgdChildRequest&) {});
+    auto rep = dds::TopicWriter<msg::LearnerReport>::Create(p, dds::TopicId::kLearnerReports);
+    auto rpl = dds::TopicWriter<msg::StateSampleReply>::Create(p, dds::TopicId::kStateReplies);
+    auto a = dds::TopicWriter<msg::ActorWeights>::Create(p, dds::TopicId::kActors);
+    auto w = dds::TopicWriter<msg::ActorWeights>::Create(p, dds::TopicId::kWeights);
+    ASSERT_TRUE(c.ok() && st.ok() && sg.ok() && rep.ok() && rpl.ok() && a.ok() && w.ok());
+    commands = std::move(*c);
+    states = std::move(*st);
+    sgd = std::move(*sg);
+    reports = std::move(*rep);
+    replies = std::move(*rpl);
+    actors = std::move(*a);
+    weights = std::move(*w);
   }
 };
 
@@ -198,22 +232,12 @@ TEST(CoordinatorLink, AStopEndsAWaitAndPeersAreReadyOnlyWithTheLearnerAndAWorker
   auto peer = Join(197);
   EXPECT_FALSE((*link)->PeersReady());
 
-  // The learner's endpoints: readers of commands and requests, writers of reports, replies and actors.
-  auto commands = dds::TopicReader<msg::LearnerCommand>::Create(*peer, dds::TopicId::kLearnerCommands, run,
-                                                                [](const msg::LearnerCommand&) {});
-  auto states = dds::TopicReader<msg::StateSampleRequest>::Create(*peer, dds::TopicId::kStateRequests, run,
-                                                                  [](const msg::StateSampleRequest&) {});
-  auto sgd = dds::TopicReader<msg::SgdChildRequest>::Create(*peer, dds::TopicId::kSgdRequests, run,
-                                                            [](const msg::SgdChildRequest&) {});
-  auto reports = dds::TopicWriter<msg::LearnerReport>::Create(*peer, dds::TopicId::kLearnerReports);
-  auto replies = dds::TopicWriter<msg::StateSampleReply>::Create(*peer, dds::TopicId::kStateReplies);
-  auto actors = dds::TopicWriter<msg::ActorWeights>::Create(*peer, dds::TopicId::kActors);
-  auto weights = dds::TopicWriter<msg::ActorWeights>::Create(*peer, dds::TopicId::kWeights);
-  ASSERT_TRUE(commands.ok() && states.ok() && sgd.ok() && reports.ok() && replies.ok() && actors.ok() && weights.ok());
+  FakeLearner learner;
+  learner.Open(*peer, run);
   msg::ActorWeights actor = dds::DemoActorWeights(run, 4);
   actor.version(4);
   actor.request_id(0);
-  ASSERT_TRUE(RepeatUntil([&] { (void)(*weights)->Write(actor); },
+  ASSERT_TRUE(RepeatUntil([&] { (void)learner.weights->Write(actor); },
                           [&] { return (*link)->LatestWeightsVersion() == std::optional<uint64_t>(4); }));
   EXPECT_FALSE((*link)->PeersReady()) << "no worker yet";
   FakeWorker worker;
@@ -232,6 +256,125 @@ TEST(CoordinatorLink, AStopEndsAWaitAndPeersAreReadyOnlyWithTheLearnerAndAWorker
   });
   stopper.join();
   EXPECT_EQ(s.code(), Status::Code::kUnavailable) << s.ToString();
+}
+
+
+// Samples under the run's id that answer nothing the link asked (a process writing under a live run's id:
+// lcerl-topics demo-publish, a stale process) are dropped and counted; the real answers still come through.
+TEST(CoordinatorLink, AnswersToNothingAskedAreDroppedAndCountedAndTheRealAnswersKept) {
+  auto role = StartRole(198, "test-link-" + std::to_string(getpid()));
+  ASSERT_NE(role, nullptr);
+  const std::string run = role->run_id();
+  ServiceMetrics metrics;
+  auto link = CoordinatorLink::Create(*role, {}, &metrics);
+  ASSERT_TRUE(link.ok()) << link.status().ToString();
+  auto peer = Join(198);
+  FakeLearner learner;
+  learner.Open(*peer, run);
+  auto& reports = learner.reports;
+  auto& replies = learner.replies;
+  auto& actors = learner.actors;
+  ASSERT_TRUE(reports->WaitForReaders(1, 10s) && replies->WaitForReaders(1, 10s) && actors->WaitForReaders(1, 10s));
+
+  msg::LearnerCommand episode;
+  episode.run_id(run);
+  episode.command_id(1);
+  episode.kind(std::string(dds::learner_command::kRlEpisode));
+  (*link)->Send(episode);
+  msg::LearnerReport report = dds::DemoLearnerReport(run, 0);  // command 1, j = 25,000, three elites
+  report.elite_steps({});
+  report.counted_steps(2'000'000);  // past the default budget of 1M
+  ASSERT_TRUE(reports->Write(report).ok());
+  report.counted_steps(1001);  // more than one 1000-step episode adds
+  ASSERT_TRUE(reports->Write(report).ok());
+  report.command_id(9);  // a command never sent
+  report.counted_steps(1000);
+  ASSERT_TRUE(reports->Write(report).ok());
+  report.command_id(1);
+  report.counted_steps(640);  // the real one
+  ASSERT_TRUE(reports->Write(report).ok());
+  msg::LearnerReport taken;
+  ASSERT_TRUE((*link)->TakeReport(1, &taken).ok());
+  EXPECT_EQ(taken.counted_steps(), 640u);
+
+  msg::StateSampleRequest request;
+  request.run_id(run);
+  request.request_id(5);
+  request.source(std::string(dds::state_source::kReplay));
+  request.count(128);
+  request.stream("cluster-states");
+  (*link)->Send(request, /*obs_dim=*/11);
+  msg::StateSampleReply reply = dds::DemoStateSampleReply(run, 4);  // request 5: 1024 states of width 17
+  ASSERT_TRUE(replies->Write(reply).ok());
+  reply.count(128);
+  reply.states(std::vector<float>(128 * 17, 0.5f));  // the right count, the wrong width
+  ASSERT_TRUE(replies->Write(reply).ok());
+  reply.obs_dim(11);
+  reply.states(std::vector<float>(128 * 11, 0.25f));
+  ASSERT_TRUE(replies->Write(reply).ok());
+  msg::StateSampleReply states_taken;
+  ASSERT_TRUE((*link)->Await([&] { return (*link)->TakeStateReply(5, &states_taken); }).ok());
+  EXPECT_EQ(states_taken.obs_dim(), 11u);
+  EXPECT_EQ(states_taken.states().size(), 128u * 11);
+
+  msg::SgdChildRequest child_request;
+  child_request.run_id(run);
+  child_request.request_id(6);
+  child_request.child_actor_id(100);
+  child_request.steps(10);
+  (*link)->Send(child_request);
+  msg::ActorWeights child = dds::DemoActorWeights(run, 101);  // another child id
+  child.request_id(6);
+  ASSERT_TRUE(actors->Write(child).ok());
+  child.actor_id(100);
+  ASSERT_TRUE(actors->Write(child).ok());
+  msg::ActorWeights child_taken;
+  ASSERT_TRUE((*link)->Await([&] { return (*link)->TakeSgdChild(6, &child_taken); }).ok());
+  EXPECT_EQ(child_taken.actor_id(), 100u);
+  // Answered and taken: the same answer again answers nothing.
+  ASSERT_TRUE(actors->Write(child).ok());
+  ASSERT_TRUE(reports->Write(report).ok());
+
+  ServiceReport delivery;
+  ASSERT_TRUE(dds::WaitUntil([&] {
+    (*link)->FillDelivery(&delivery);
+    return delivery.foreign_samples_dropped >= 8;
+  }, 10s)) << delivery.foreign_samples_dropped;
+  EXPECT_EQ(delivery.foreign_samples_dropped, 8u) << "3 reports, 2 replies, 1 child, then a child and a report again";
+}
+
+// A task result from a worker the task never went to is refused; the assigned worker's completes the task.
+TEST(CoordinatorLink, AResultFromAnotherWorkerThanTheTasksIsRefused) {
+  auto role = StartRole(189, "test-link-" + std::to_string(getpid()));
+  ASSERT_NE(role, nullptr);
+  const std::string run = role->run_id();
+  ServiceMetrics metrics;
+  auto link = CoordinatorLink::Create(*role, {}, &metrics);
+  ASSERT_TRUE(link.ok()) << link.status().ToString();
+  auto peer = Join(189);
+  FakeWorker worker;
+  worker.run = run;
+  worker.Open(*peer);
+  FakeWorker stranger;  // writes results only, under the run's id
+  stranger.id = "demo";
+  stranger.run = run;
+  stranger.Open(*peer);
+  (*link)->Submit(NewTask(run, 3));
+  ASSERT_TRUE((*link)->Await([&] {
+    worker.Beat();
+    return worker.count() > 0;
+  }).ok());
+  stranger.Answer(3, true, -5.0);
+  ASSERT_TRUE(dds::WaitUntil([&] {
+    ServiceReport r;
+    (*link)->FillDelivery(&r);
+    return r.results_refused == 1;
+  }, 10s));
+  EXPECT_FALSE((*link)->ResultReady(3));
+  worker.Answer(3, true, 42.0);
+  msg::TaskResult result;
+  ASSERT_TRUE((*link)->TakeResult(3, &result).ok());
+  EXPECT_EQ(result.fitness(), 42.0);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -340,6 +341,44 @@ TEST(LcerlDriver, StateRoundTripsAndAWrongSizedActorIsCorruption) {
   state.mutable_archive()->Add()->CopyFrom(state.archive(0));
   for (int i = 0; i < 6; ++i) state.add_archive()->CopyFrom(state.archive(0));
   EXPECT_EQ(restored.RestoreFrom(state, actor_size).code(), Status::Code::kCorruption);  // over capacity
+}
+
+// What a valid CRC cannot vouch for: a non-finite fitness or parameter, more elites than the population, a
+// negative generation. Each is Corruption naming it, and leaves the driver as it was.
+TEST(LcerlDriver, ARestoredStateThatDoesNotMakeSenseIsCorruptionNamingWhat) {
+  const config::RunConfig config = Config();
+  FakePorts ports(config);
+  LcerlDriver driver(config, TempDir("state_checks"), &ports);
+  ASSERT_TRUE(driver.Run().ok());
+  LcerlDriverState good;
+  driver.SaveTo(&good);
+  const size_t actor_size = ports.rl_params_.size();
+  ASSERT_GT(good.archive_size(), 0);
+  ASSERT_GT(good.last_elites_size(), 0);
+  FakePorts other_ports(config);
+  LcerlDriver restored(config, TempDir("state_checks2"), &other_ports);
+  auto expect_corruption = [&](LcerlDriverState state, const std::string& what) {
+    const Status s = restored.RestoreFrom(state, actor_size);
+    EXPECT_EQ(s.code(), Status::Code::kCorruption) << what;
+    EXPECT_NE(s.message().find(what), std::string::npos) << s.message();
+    EXPECT_EQ(restored.generation(), 0) << "a failed restore changes nothing";
+  };
+  LcerlDriverState bad = good;
+  bad.mutable_archive(0)->set_fitness(std::numeric_limits<double>::infinity());
+  expect_corruption(bad, "has fitness inf");
+  bad = good;
+  bad.mutable_last_elites(0)->set_params(2, std::nanf(""));
+  expect_corruption(bad, "parameter 2 is nan");
+  bad = good;
+  bad.mutable_best_archive()->set_params(0, -std::numeric_limits<float>::infinity());
+  expect_corruption(bad, "best archive actor");
+  bad = good;
+  while (bad.last_elites_size() <= config.lcerl().population_size()) bad.add_last_elites()->CopyFrom(good.last_elites(0));
+  expect_corruption(bad, "more than the population");
+  bad = good;
+  bad.set_generation(-1);
+  expect_corruption(bad, "generation -1 is negative");
+  EXPECT_TRUE(restored.RestoreFrom(good, actor_size).ok());
 }
 
 }  // namespace

@@ -116,8 +116,94 @@ TEST(TaskScheduler, AssignmentsALiveWorkerNeverGotAreReissuedAfterTwoIdleHeartbe
   EXPECT_EQ(s.counters().assignments_lost, 2u);
   EXPECT_EQ(s.counters().tasks_reissued, 0u);
   EXPECT_EQ(s.queued(), 2u);
-  EXPECT_EQ(Pairs(s.Dispatch(1, t0 + milliseconds(2000))),
+  // The worker is benched for a lease (3 s): a worker whose reader never matches must not take them back at once.
+  EXPECT_TRUE(s.Benched("a", t0 + milliseconds(4900)));
+  EXPECT_TRUE(s.Dispatch(1, t0 + milliseconds(4900)).empty());
+  EXPECT_EQ(Pairs(s.Dispatch(1, t0 + milliseconds(5000))),
             (std::vector<std::pair<uint64_t, std::string>>{{1, "a"}, {2, "a"}}));
+}
+
+TEST(TaskScheduler, ATaskUnansweredPastTheTimeoutGoesToAnotherWorkerAndItsWorkerIsBenched) {
+  TaskScheduler::Options o = TwoPerWorker();
+  o.tasks_per_worker = 1;
+  o.task_timeout_seconds = 10;
+  TaskScheduler s(o);
+  const Clock::time_point t0;
+  // "a" beats as a busy worker that finishes things, but never answers: heartbeats are no proof of work.
+  s.OnHeartbeat({"a", 1, 0}, t0);
+  s.OnHeartbeat({"b", 0, 0}, t0);
+  s.Submit(1);
+  s.Submit(2);
+  s.Submit(3);
+  EXPECT_EQ(Pairs(s.Dispatch(2, t0)), (std::vector<std::pair<uint64_t, std::string>>{{1, "a"}, {2, "b"}}));
+  EXPECT_TRUE(s.OnResult(2, "b"));
+  EXPECT_EQ(Pairs(s.Dispatch(2, t0)), (std::vector<std::pair<uint64_t, std::string>>{{3, "b"}}));
+  for (int beat = 1; beat <= 9; ++beat) s.OnHeartbeat({"a", 1, static_cast<uint64_t>(beat)}, t0 + std::chrono::seconds(beat));
+  EXPECT_TRUE(s.ExpireTasks(t0 + milliseconds(9999)).empty());
+  EXPECT_TRUE(s.OnResult(3, "b"));
+  const auto t1 = t0 + std::chrono::seconds(10);
+  s.OnHeartbeat({"a", 1, 10}, t1);
+  const auto late = s.ExpireTasks(t1);
+  ASSERT_EQ(late.size(), 1u);
+  EXPECT_EQ(late[0].worker, "a");
+  EXPECT_EQ(late[0].requeued, 1);
+  EXPECT_EQ(s.counters().tasks_timed_out, 1u);
+  EXPECT_TRUE(s.ExpireTasks(t1).empty()) << "re-queued once";
+  EXPECT_TRUE(s.Benched("a", t1));
+  EXPECT_EQ(Pairs(s.Dispatch(2, t1)), (std::vector<std::pair<uint64_t, std::string>>{{1, "b"}}))
+      << "the timed-out task, to the worker that works";
+  // a is benched for a lease (3 s), then the next strike doubles it: 6 s.
+  s.Submit(4);
+  EXPECT_TRUE(s.Dispatch(2, t1 + milliseconds(2999)).empty());
+  const auto t2 = t1 + std::chrono::seconds(3);
+  EXPECT_EQ(Pairs(s.Dispatch(2, t2)), (std::vector<std::pair<uint64_t, std::string>>{{4, "a"}}));
+  const auto t3 = t2 + std::chrono::seconds(10);
+  s.OnHeartbeat({"a", 1, 20}, t3);
+  s.OnHeartbeat({"b", 1, 2}, t3);
+  EXPECT_EQ(s.ExpireTasks(t3).size(), 2u) << "a's task 4 and b's task 1 both ran out";
+  EXPECT_TRUE(s.Benched("a", t3 + milliseconds(5999)));
+  EXPECT_FALSE(s.Benched("a", t3 + std::chrono::seconds(6)));
+  // An accepted result is what clears a worker: a's late answer to task 1 counts (the task went to it once),
+  // though task 1 is queued again; it is not sent out a third time.
+  EXPECT_TRUE(s.OnResult(1, "a"));
+  EXPECT_FALSE(s.Benched("a", t3));
+  EXPECT_EQ(Pairs(s.Dispatch(2, t3)), (std::vector<std::pair<uint64_t, std::string>>{{4, "a"}}));
+  EXPECT_EQ(s.queued(), 0u);
+}
+
+TEST(TaskScheduler, AResultFromAWorkerTheTaskNeverWentToIsRefused) {
+  TaskScheduler s(TwoPerWorker());
+  const Clock::time_point t0;
+  s.OnHeartbeat({"a", 0, 0}, t0);
+  s.Submit(1);
+  s.Dispatch(1, t0);
+  EXPECT_FALSE(s.OnResult(1, "demo"));
+  EXPECT_FALSE(s.Done(1));
+  EXPECT_EQ(s.counters().results_refused, 1u);
+  EXPECT_TRUE(s.OnResult(1, "a"));
+  EXPECT_EQ(s.counters().results_refused, 1u);
+}
+
+TEST(TaskScheduler, AWorkerWithoutATaskReaderHoldsTasksBackOnlyForTheReachabilityWait) {
+  TaskScheduler::Options o = TwoPerWorker();
+  o.reachability_wait_seconds = 5;
+  TaskScheduler s(o);
+  const Clock::time_point t0;
+  s.OnHeartbeat({"b", 0, 0}, t0);
+  s.Submit(1);
+  s.Submit(2);
+  // "a" joins at 1 s and its reader never matches: one reader for two live workers.
+  const auto t1 = t0 + std::chrono::seconds(1);
+  s.OnHeartbeat({"a", 0, 0}, t1);
+  EXPECT_TRUE(s.Dispatch(1, t1 + milliseconds(4999)).empty());
+  const auto t2 = t1 + std::chrono::seconds(5);
+  EXPECT_EQ(Pairs(s.Dispatch(1, t2)), (std::vector<std::pair<uint64_t, std::string>>{{1, "a"}, {2, "b"}}));
+  // a's assignment is lost after two idle beats past the grace; it is benched and b takes the task.
+  s.OnHeartbeat({"a", 0, 0}, t2 + std::chrono::seconds(2));
+  EXPECT_EQ(s.OnHeartbeat({"a", 0, 0}, t2 + std::chrono::seconds(3)).requeued, 1);
+  EXPECT_TRUE(s.OnResult(2, "b"));
+  EXPECT_EQ(Pairs(s.Dispatch(1, t2 + std::chrono::seconds(3))),
+            (std::vector<std::pair<uint64_t, std::string>>{{1, "b"}}));
 }
 
 TEST(TaskScheduler, ABusyOrFinishingWorkerIsNotSuspected) {

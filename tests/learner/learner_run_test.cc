@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <utility>
 #include <vector>
@@ -163,6 +165,49 @@ TEST(LearnerRun, RestoredFromACheckpointContinuesBitForBit) {
   EXPECT_EQ(resumed->trainer().stored_transitions(), uninterrupted->trainer().stored_transitions());
   EXPECT_EQ(d.eval_steps(), c.eval_steps());
   EXPECT_EQ(d.eval_return_mean(), c.eval_return_mean());
+}
+
+// A checkpoint under a valid CRC whose contents do not make sense is refused, naming what: j past the budget, a
+// non-finite actor parameter, a negative second moment of Adam, a non-finite transition in the replay buffer.
+TEST(LearnerRun, ARestoredStateThatDoesNotMakeSenseIsCorruptionNamingWhat) {
+  const config::RunConfig config = TinyConfig();
+  auto run = MakeRun(config);
+  msg::LearnerReport report;
+  for (int e = 0; e < 3; ++e) run->RlEpisode(&report);
+  LearnerServiceState good;
+  std::vector<io::CheckpointBlob> blobs;
+  run->SaveTo(&good, &blobs);
+  io::CheckpointContents contents;
+  for (const io::CheckpointBlob& b : blobs) {
+    contents.header.add_blob_names(b.name);
+    contents.blobs.emplace_back(b.bytes);
+  }
+  auto expect_corruption = [&](const LearnerServiceState& state, const io::CheckpointContents& with,
+                               const std::string& what) {
+    auto fresh = MakeRun(config);
+    const Status s = fresh->RestoreFrom(state, with);
+    EXPECT_EQ(s.code(), Status::Code::kCorruption) << what << ": " << s.ToString();
+    EXPECT_NE(s.message().find(what), std::string::npos) << s.message();
+  };
+  LearnerServiceState bad = good;
+  bad.set_counted_steps(config.budget().counted_steps() + 1);
+  expect_corruption(bad, contents, "is outside [0, ");
+  bad = good;
+  bad.mutable_trainer()->mutable_td3()->set_actor(5, std::nanf(""));
+  expect_corruption(bad, contents, "actor: parameter 5 is nan");
+  bad = good;
+  ASSERT_GT(bad.trainer().td3().critics(0).adam().v_size(), 0);
+  bad.mutable_trainer()->mutable_td3()->mutable_critics(0)->mutable_adam()->set_v(0, -1.0f);
+  expect_corruption(bad, contents, "second moment 0 is -1");
+  io::CheckpointContents bad_contents = contents;
+  for (size_t i = 0; i < bad_contents.blobs.size(); ++i) {
+    if (bad_contents.header.blob_names(static_cast<int>(i)) != "replay.next_obs") continue;
+    const float nan = std::nanf("");
+    std::memcpy(bad_contents.blobs[i].data() + 3 * sizeof(float), &nan, sizeof(float));
+  }
+  expect_corruption(good, bad_contents, "replay.next_obs[3] is nan");
+  auto fresh = MakeRun(config);
+  EXPECT_TRUE(fresh->RestoreFrom(good, contents).ok());
 }
 
 TEST(LearnerRun, RefusesAsyncWithEveryStepCounting) {

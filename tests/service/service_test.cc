@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
@@ -21,7 +22,10 @@
 #include <vector>
 
 #include "common/config/config.h"
+#include "common/dds/demo_samples.h"
+#include "common/dds/participant.h"
 #include "common/dds/typed_topic.h"
+#include "common/io/checkpoint_file.h"
 #include "common/io/event_file_reader.h"
 #include "deploy/reference/reference_runner.h"
 #include "tests/support/paths.h"
@@ -461,6 +465,62 @@ TEST(ServiceWorkers, KilledWorkerTasksReissuedExactlyOnceAndLateJoinerServes) {
     EXPECT_GT(std::stoll(results.substr(at + id.size())), 0) << (i == 1 ? "the survivor" : "the late joiner")
                                                              << " took no task: " << json;
   }
+}
+
+// Another process writes under the live run's id (the door DDS Security closes, open here): learner reports,
+// task results and state replies that answer nothing asked, a phantom worker that beats as busy but never
+// answers, and one CHECKPOINT written over and over. The run refuses them, re-issues what the phantom held, takes
+// one checkpoint, and ends with the reference runner's result bit for bit.
+TEST(ServiceInjection, SamplesOfAnotherProcessUnderTheLiveRunIdAreRefusedAndTheRunStaysExact) {
+  ServiceRun run;
+  run.domain = 188;
+  run.out = TempDir("injected");
+  run.sets = {"service.task_timeout_seconds=3"};
+  std::atomic<bool> stop{false};
+  std::atomic<uint64_t> written{0};
+  std::thread injector([&] {
+    lcerl::dds::ParticipantOptions options;
+    options.domain = run.domain;
+    options.role = "injector";
+    auto participant = lcerl::dds::Participant::Create(options);
+    ASSERT_TRUE(participant.ok()) << participant.status().ToString();
+    auto reports = lcerl::dds::TopicWriter<lcerl::msg::LearnerReport>::Create(**participant,
+                                                                              lcerl::dds::TopicId::kLearnerReports);
+    auto results = lcerl::dds::TopicWriter<lcerl::msg::TaskResult>::Create(**participant,
+                                                                           lcerl::dds::TopicId::kTaskResults);
+    auto replies = lcerl::dds::TopicWriter<lcerl::msg::StateSampleReply>::Create(**participant,
+                                                                                 lcerl::dds::TopicId::kStateReplies);
+    auto phantom = lcerl::dds::TopicWriter<lcerl::msg::WorkerStatus>::Create(**participant,
+                                                                             lcerl::dds::TopicId::kWorkerStatus);
+    auto control = lcerl::dds::TopicWriter<lcerl::msg::RunControl>::Create(**participant,
+                                                                           lcerl::dds::TopicId::kControl);
+    ASSERT_TRUE(reports.ok() && results.ok() && replies.ok() && phantom.ok() && control.ok());
+    const std::string id = RunId(run);
+    const lcerl::msg::RunControl checkpoint = lcerl::dds::DemoRunControl(id, 0);  // CHECKPOINT, command 1, "demo"
+    for (uint64_t i = 0; !stop; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
+      // Ids cycle through the run's own: command, task and request ids 1-40 are all answered here, wrongly.
+      (void)(*reports)->Write(lcerl::dds::DemoLearnerReport(id, i % 40));
+      (void)(*results)->Write(lcerl::dds::DemoTaskResult(id, i % 40));
+      (void)(*replies)->Write(lcerl::dds::DemoStateSampleReply(id, i % 40));
+      (void)(*phantom)->Write(lcerl::dds::DemoWorkerStatus(id, i));
+      (void)(*control)->Write(checkpoint);
+      ++written;
+    }
+  });
+  const int code = RunService(run);
+  stop = true;
+  injector.join();
+  ASSERT_EQ(code, 0);
+  EXPECT_GT(written.load(), 100u);
+  ExpectSameAsReference(run.out);
+  const std::string json = ReadFile(run.out + "/service.json");
+  EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
+  EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
+  EXPECT_GT(JsonInt(json, "foreign_samples_dropped"), 0) << json;
+  EXPECT_GT(JsonInt(json, "results_refused"), 0) << json;
+  EXPECT_GT(JsonInt(json, "tasks_timed_out"), 0) << "the phantom held no task: " << json;
+  // The CHECKPOINT was obeyed once: one checkpoint, the first.
+  EXPECT_EQ(lcerl::io::ListCheckpoints(run.out + "/checkpoints", "coordinator"), (std::vector<uint64_t>{1}));
 }
 
 // A worker that finds no coordinator of its run (e.g. started after the run ended, when the run's STOP is gone
