@@ -75,6 +75,10 @@ struct ServiceRun {
   // arrives after the run's end and misses the STOP). Not in async mode, where the rest of a tiny run can be over
   // before it joins and "the late joiner took tasks" could not be asserted.
   bool late_joiner = true;
+  // With kill_one: once the first worker is dead, the second is SIGSTOPped for stop_seconds (longer than the 3 s
+  // lease: it is declared dead and its tasks re-issued) and then SIGCONTed, before the late joiner starts.
+  bool stop_one = false;
+  int stop_seconds = 5;
   mutable std::vector<pid_t> worker_pids;  // filled by RunService, in start order (the late joiner last)
 };
 
@@ -129,6 +133,11 @@ int RunService(const ServiceRun& run) {
   if (run.kill_one) {
     const int killed = pool[0]->Wait();
     EXPECT_EQ(killed, 128 + SIGKILL) << "the worker to be killed was not (it ran no elite task)";
+    if (run.stop_one && killed == 128 + SIGKILL) {
+      kill(pool[1]->pid(), SIGSTOP);
+      std::this_thread::sleep_for(std::chrono::seconds(run.stop_seconds));
+      kill(pool[1]->pid(), SIGCONT);
+    }
     // A late joiner only makes sense while the run goes on: after a clean exit the run is over.
     if (killed == 128 + SIGKILL && run.late_joiner) {
       std::vector<std::string> args = RoleArgs(run, "lcerl-worker");
@@ -521,6 +530,31 @@ TEST(ServiceInjection, SamplesOfAnotherProcessUnderTheLiveRunIdAreRefusedAndTheR
   EXPECT_GT(JsonInt(json, "tasks_timed_out"), 0) << "the phantom held no task: " << json;
   // The CHECKPOINT was obeyed once: one checkpoint, the first.
   EXPECT_EQ(lcerl::io::ListCheckpoints(run.out + "/checkpoints", "coordinator"), (std::vector<uint64_t>{1}));
+}
+
+// The chaos soak's short variant (deploy/bench/chaos.sh runs the long one): four workers; one is SIGKILLed in its
+// first elite task, another SIGSTOPped past its lease while the run goes on and then woken, and a late worker
+// joins. The woken worker's late results and transitions for re-issued tasks are not applied twice: the run
+// ends with the reference runner's result bit for bit.
+TEST(ServiceChaos, FourWorkersOneKilledOneStoppedPastItsLeaseAndALateJoinerMatchReference) {
+  ServiceRun run;
+  run.workers = 4;
+  run.domain = 168;
+  run.out = TempDir("chaos");
+  run.kill_one = true;
+  run.stop_one = true;
+  // A worker woken after the run ended missed its STOP: it leaves by itself.
+  run.sets = {"service.worker_idle_exit_seconds=20"};
+  ASSERT_EQ(RunService(run), 0);
+  ExpectSameAsReference(run.out);
+  const std::string json = ReadFile(run.out + "/service.json");
+  EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
+  EXPECT_GE(JsonInt(json, "workers_lost"), 2) << "the killed and the stopped worker: " << json;
+  EXPECT_GE(JsonInt(json, "tasks_reissued"), 1) << json;
+  EXPECT_GT(JsonInt(json, "elite_transitions_expected"), 0) << json;
+  EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
+  const std::string results = WorkerResults(json);
+  EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 5) << "four workers and the late joiner: " << json;
 }
 
 // A worker that finds no coordinator of its run (e.g. started after the run ended, when the run's STOP is gone
