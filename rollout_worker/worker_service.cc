@@ -58,9 +58,10 @@ class WorkerService::Impl {
   LatencyHistogram task_latency_;  // delivery of this worker's own tasks (each carries an actor)
   std::mutex transitions_mu_;  // sequence numbers are per writer: assign and write under one lock
   uint64_t next_sequence_ = 0;
-  // Test hook (LCERL_TEST_WORKER_KILL_IN_ELITE set): SIGKILL itself in its first ELITE task, once the learner
-  // acknowledged the first batch, so that the re-issued task repeats transitions the learner already holds.
-  bool kill_in_elite_ = false;
+  // Test hooks: LCERL_TEST_WORKER_KILL_IN_ELITE set: SIGKILL itself in its first ELITE task, once the learner
+  // acknowledged the first batch, so that the re-issued task repeats transitions the learner already holds;
+  // LCERL_TEST_WORKER_STOP_IN_ELITE: SIGSTOP itself there instead, once, and go on when woken (SIGCONT). 0: none.
+  int elite_hook_signal_ = 0;
 };
 
 namespace {
@@ -122,7 +123,8 @@ void WorkerService::Impl::OnTask(const msg::Task& task) {
 
 Status WorkerService::Impl::Run() {
   worker_id_ = role_.process_id();
-  kill_in_elite_ = std::getenv("LCERL_TEST_WORKER_KILL_IN_ELITE") != nullptr;
+  if (std::getenv("LCERL_TEST_WORKER_KILL_IN_ELITE") != nullptr) elite_hook_signal_ = SIGKILL;
+  else if (std::getenv("LCERL_TEST_WORKER_STOP_IN_ELITE") != nullptr) elite_hook_signal_ = SIGSTOP;
   const int slots = std::max(1, config_.service().tasks_per_worker());
   queue_limit_ = static_cast<size_t>(4 * slots);
   auto& part = role_.participant();
@@ -293,10 +295,13 @@ void WorkerService::Impl::RunElite(const msg::Task& task, const dds::WireActor& 
     batch.sequence_number(next_sequence_++);
     transitions_->WaitForReaders(1, std::chrono::seconds(10));
     if (!transitions_->WriteRetrying(batch, [this] { return role_.stop_requested(); })) stopped = true;
-    if (kill_in_elite_) {
+    if (elite_hook_signal_ != 0) {
       transitions_->WaitForAcknowledgments(std::chrono::seconds(5));
-      spdlog::warn("test hook: killing this worker in task {} after {} transition(s)", task.task_id(), step);
-      std::raise(SIGKILL);
+      spdlog::warn("test hook: {} this worker in task {} after {} transition(s)",
+                   elite_hook_signal_ == SIGKILL ? "killing" : "stopping", task.task_id(), step);
+      const int signal = elite_hook_signal_;
+      elite_hook_signal_ = 0;  // a stopped worker, woken, goes on without the hook
+      std::raise(signal);
     }
     batch.first_step(step);
     batch.count(0);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -75,8 +76,8 @@ struct ServiceRun {
   // arrives after the run's end and misses the STOP). Not in async mode, where the rest of a tiny run can be over
   // before it joins and "the late joiner took tasks" could not be asserted.
   bool late_joiner = true;
-  // With kill_one: once the first worker is dead, the second is SIGSTOPped for stop_seconds (longer than the 3 s
-  // lease: it is declared dead and its tasks re-issued) and then SIGCONTed, before the late joiner starts.
+  // The second worker gets LCERL_TEST_WORKER_STOP_IN_ELITE: it SIGSTOPs itself in its first ELITE task, holding
+  // it; stop_seconds later (longer than the 3 s lease: it is declared dead and its task re-issued) it is woken.
   bool stop_one = false;
   int stop_seconds = 5;
   mutable std::vector<pid_t> worker_pids;  // filled by RunService, in start order (the late joiner last)
@@ -121,9 +122,22 @@ int RunService(const ServiceRun& run) {
   std::vector<std::unique_ptr<Subprocess>> pool;
   for (int i = 0; i < run.workers; ++i) {
     if (run.kill_one && i == 0) setenv("LCERL_TEST_WORKER_KILL_IN_ELITE", "1", 1);
+    if (run.stop_one && i == 1) setenv("LCERL_TEST_WORKER_STOP_IN_ELITE", "1", 1);
     pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker")));
     run.worker_pids.push_back(pool.back()->pid());
     unsetenv("LCERL_TEST_WORKER_KILL_IN_ELITE");
+    unsetenv("LCERL_TEST_WORKER_STOP_IN_ELITE");
+  }
+  // Wakes the stopped worker stop_seconds after it stopped itself (WNOWAIT: its exit stays for Wait() below).
+  std::thread waker;
+  if (run.stop_one && pool.size() > 1) {
+    waker = std::thread([pid = pool[1]->pid(), seconds = run.stop_seconds] {
+      siginfo_t info{};
+      if (waitid(P_PID, static_cast<id_t>(pid), &info, WSTOPPED | WEXITED | WNOWAIT) != 0) return;
+      if (info.si_code != CLD_STOPPED) return;  // it ended without stopping
+      std::this_thread::sleep_for(std::chrono::seconds(seconds));
+      kill(pid, SIGCONT);
+    });
   }
   // The worker to be killed must be in the run before it starts, or the others may take every elite task.
   if (run.kill_one) {
@@ -133,11 +147,6 @@ int RunService(const ServiceRun& run) {
   if (run.kill_one) {
     const int killed = pool[0]->Wait();
     EXPECT_EQ(killed, 128 + SIGKILL) << "the worker to be killed was not (it ran no elite task)";
-    if (run.stop_one && killed == 128 + SIGKILL) {
-      kill(pool[1]->pid(), SIGSTOP);
-      std::this_thread::sleep_for(std::chrono::seconds(run.stop_seconds));
-      kill(pool[1]->pid(), SIGCONT);
-    }
     // A late joiner only makes sense while the run goes on: after a clean exit the run is over.
     if (killed == 128 + SIGKILL && run.late_joiner) {
       std::vector<std::string> args = RoleArgs(run, "lcerl-worker");
@@ -147,6 +156,7 @@ int RunService(const ServiceRun& run) {
     }
   }
   const int code = coordinator.Wait();
+  if (waker.joinable()) waker.join();
   // The coordinator's STOP ends the others with 0.
   EXPECT_EQ(learner.Wait(), 0);
   // A late joiner that arrived after the run's end left by itself, 5 s after (exit 0 too).
@@ -533,9 +543,9 @@ TEST(ServiceInjection, SamplesOfAnotherProcessUnderTheLiveRunIdAreRefusedAndTheR
 }
 
 // The chaos soak's short variant (deploy/bench/chaos.sh runs the long one): four workers; one is SIGKILLed in its
-// first elite task, another SIGSTOPped past its lease while the run goes on and then woken, and a late worker
-// joins. The woken worker's late results and transitions for re-issued tasks are not applied twice: the run
-// ends with the reference runner's result bit for bit.
+// first elite task, another SIGSTOPped in its first elite task (the generation waits on it) past its lease and
+// then woken, and a late worker joins (it may find the run over). The woken worker's late result and transitions
+// are not applied twice: the run ends with the reference runner's result bit for bit.
 TEST(ServiceChaos, FourWorkersOneKilledOneStoppedPastItsLeaseAndALateJoinerMatchReference) {
   ServiceRun run;
   run.workers = 4;
@@ -550,11 +560,11 @@ TEST(ServiceChaos, FourWorkersOneKilledOneStoppedPastItsLeaseAndALateJoinerMatch
   const std::string json = ReadFile(run.out + "/service.json");
   EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
   EXPECT_GE(JsonInt(json, "workers_lost"), 2) << "the killed and the stopped worker: " << json;
-  EXPECT_GE(JsonInt(json, "tasks_reissued"), 1) << json;
+  EXPECT_GE(JsonInt(json, "tasks_reissued"), 2) << "the elite tasks of both: " << json;
   EXPECT_GT(JsonInt(json, "elite_transitions_expected"), 0) << json;
   EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
   const std::string results = WorkerResults(json);
-  EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 5) << "four workers and the late joiner: " << json;
+  EXPECT_GE(std::count(results.begin(), results.end(), ':'), 4) << "the four workers: " << json;
 }
 
 // A worker that finds no coordinator of its run (e.g. started after the run ended, when the run's STOP is gone
