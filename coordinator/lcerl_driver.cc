@@ -9,6 +9,7 @@
 
 #include "common/nn/actor_file.h"
 #include "common/rng/lcerl_streams.h"
+#include "common/util/finite.h"
 #include "common/util/text.h"
 #include "coordinator/generation_selection.h"
 #include "coordinator/output_choice.h"
@@ -220,9 +221,8 @@ Status LcerlDriver::CheckState(const LcerlDriverState& state, const config::Lcer
       return Status::Corruption(actor + " has " + std::to_string(a.params_size()) + " parameters, the network " +
                                 std::to_string(actor_size));
     if (!std::isfinite(a.fitness())) return Status::Corruption(actor + " has fitness " + NumberText(a.fitness()));
-    for (int i = 0; i < a.params_size(); ++i)
-      if (!std::isfinite(a.params(i)))
-        return Status::Corruption(actor + ": parameter " + std::to_string(i) + " is " + NumberText(a.params(i)));
+    if (int64_t i = FirstNonFinite(a.params().data(), a.params_size()); i >= 0)
+      return Status::Corruption(actor + ": parameter " + std::to_string(i) + " is " + NumberText(a.params(i)));
     return Status::OK();
   };
   if (state.generation() < 0)

@@ -1,10 +1,10 @@
 #include "learner/replay_buffer.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
 #include <utility>
 
+#include "common/util/finite.h"
 #include "common/util/text.h"
 #include "learner/learner_state.pb.h"
 
@@ -105,9 +105,8 @@ Status ReplayBuffer::RestoreFrom(const ReplayState& state, const io::CheckpointC
       {"replay.obs", {obs_.get(), n * obs_dim_}}, {"replay.act", {act_.get(), n * act_dim_}},
       {"replay.reward", {reward_.get(), n}}, {"replay.next_obs", {next_obs_.get(), n * obs_dim_}}};
   for (const auto& [name, array] : arrays)
-    for (int64_t i = 0; i < array.second; ++i)
-      if (!std::isfinite(array.first[i]))
-        return Status::Corruption(std::string(name) + "[" + std::to_string(i) + "] is " + NumberText(array.first[i]));
+    if (int64_t i = FirstNonFinite(array.first, array.second); i >= 0)
+      return Status::Corruption(std::string(name) + "[" + std::to_string(i) + "] is " + NumberText(array.first[i]));
   for (int64_t i = 0; i < n; ++i)
     if (terminated_[i] != 0.0f && terminated_[i] != 1.0f)
       return Status::Corruption("replay.terminated[" + std::to_string(i) + "] is " + NumberText(terminated_[i]) +

@@ -1,12 +1,12 @@
 #include "learner/td3.h"
 
-#include <cmath>
 #include <cstring>
 
 #include "common/io/checkpoint_file.h"
 #include "common/nn/flat_params.h"
 #include "common/nn/init.h"
 #include "common/nn/polyak.h"
+#include "common/util/finite.h"
 #include "common/util/text.h"
 #include "learner/learner_state.pb.h"
 #include "learner/td3_losses.h"
@@ -203,19 +203,11 @@ void SaveAdam(const nn::Adam& adam, io::AdamMoments* out) {
   out->set_steps(adam.steps());
 }
 
-// The index of the first value that is not finite (or, with non_negative, below 0); -1 when there is none.
-template <typename Values>
-int FirstBadValue(const Values& values, bool non_negative = false) {
-  for (int i = 0; i < static_cast<int>(values.size()); ++i)
-    if (!std::isfinite(values[i]) || (non_negative && values[i] < 0)) return i;
-  return -1;
-}
-
 // A checkpoint's CRC says its bytes are the ones written, not that they make sense.
 Status RestoreAdam(const io::AdamMoments& in, const std::string& what, nn::Adam* adam) {
-  if (int i = FirstBadValue(in.m()); i >= 0)
+  if (int64_t i = FirstNonFinite(in.m().data(), in.m().size()); i >= 0)
     return Status::Corruption(what + ": first moment " + std::to_string(i) + " is " + NumberText(in.m(i)));
-  if (int i = FirstBadValue(in.v(), /*non_negative=*/true); i >= 0)
+  if (int64_t i = FirstNonFinite(in.v().data(), in.v().size(), /*non_negative=*/true); i >= 0)
     return Status::Corruption(what + ": second moment " + std::to_string(i) + " is " + NumberText(in.v(i)));
   Status s = adam->Restore(std::vector<float>(in.m().begin(), in.m().end()),
                            std::vector<float>(in.v().begin(), in.v().end()), in.steps());
@@ -227,7 +219,7 @@ Status RestoreParams(const google::protobuf::RepeatedField<float>& in, const std
   if (static_cast<size_t>(in.size()) != params->size())
     return Status::InvalidArgument(what + ": " + std::to_string(in.size()) + " values, this network has " +
                                    std::to_string(params->size()));
-  if (int i = FirstBadValue(in); i >= 0)
+  if (int64_t i = FirstNonFinite(in.data(), in.size()); i >= 0)
     return Status::Corruption(what + ": parameter " + std::to_string(i) + " is " + NumberText(in[i]));
   params->assign(in.begin(), in.end());
   return Status::OK();
