@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include "common/dds/security_identity.h"
 #include "common/util/log.h"
 #include "idl/lcerlTypeObject.h"
 
@@ -48,7 +49,7 @@ std::string HostName() {
 }  // namespace
 
 ParticipantOptions OptionsFromConfig(const config::DdsConfig& dds, std::string role, int domain_flag,
-                                     const std::string& discovery_server_flag) {
+                                     const std::string& discovery_server_flag, const std::string& security_flag) {
   ParticipantOptions o;
   o.domain = domain_flag >= 0 ? domain_flag : dds.domain();
   o.discovery_server = discovery_server_flag.empty() ? dds.discovery_server() : discovery_server_flag;
@@ -56,6 +57,7 @@ ParticipantOptions OptionsFromConfig(const config::DdsConfig& dds, std::string r
   o.udp_transport = dds.udp_transport();
   o.socket_buffer_bytes = dds.socket_buffer_bytes();
   o.xml_profile = dds.xml_profile();
+  o.security_dir = security_flag.empty() ? dds.security_dir() : security_flag;
   o.role = std::move(role);
   return o;
 }
@@ -78,6 +80,14 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   qos.properties().properties().emplace_back(kRoleProperty, options.role, true);
   qos.properties().properties().emplace_back(kHostProperty, HostName(), true);
   qos.properties().properties().emplace_back(kProcessProperty, self->options_.process_id, true);
+  if (!options.security_dir.empty()) {
+    const std::string identity =
+        options.security_identity.empty() ? DefaultSecurityIdentity(options.role) : options.security_identity;
+    auto secured = LoadSecurityIdentity(options.security_dir, identity);
+    if (!secured.ok()) return secured.status();
+    AddSecurityProperties(*secured, &qos.properties());
+    spdlog::debug("DDS Security on: identity {} ({})", secured->subject, secured->dir);
+  }
 
   if (options.xml_profile.empty()) {
     // Transports: SHM for processes on one host, UDP with large socket buffers for other hosts
@@ -121,7 +131,9 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   if (self->participant_ == nullptr)
     return Status::Unavailable("DDS participant could not be created on domain " + std::to_string(options.domain) +
                                " (Fast DDS reports only 'initialization error'; check the XML profile, "
-                               "the discovery server address, and /dev/shm space: `fastdds shm clean`)");
+                               "the discovery server address, and /dev/shm space: `fastdds shm clean`" +
+                               (options.security_dir.empty() ? std::string(")")
+                                                             : "; with DDS Security, Fast DDS's log above says why)"));
   self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (self->publisher_ == nullptr || self->subscriber_ == nullptr)

@@ -30,11 +30,16 @@ struct ParticipantOptions {
   std::string xml_profile;        // Fast DDS XML profiles file; its default participant profile is the base QoS
   std::string role;               // "learner", "worker", "coordinator", "topics", "test", ...
   std::string process_id;         // default: <hostname>-<pid>
+  // DDS Security (security_identity.h): a security root or one identity's directory; empty = unsecured.
+  std::string security_dir;
+  std::string security_identity;  // the identity in a security root; default: DefaultSecurityIdentity(role)
 };
 
-// dds.* of a run config, with the command line's --domain / --discovery-server taking precedence when set.
+// dds.* of a run config, with the command line's --domain / --discovery-server / --security taking precedence
+// when set.
 ParticipantOptions OptionsFromConfig(const config::DdsConfig& dds, std::string role, int domain_flag = -1,
-                                     const std::string& discovery_server_flag = "");
+                                     const std::string& discovery_server_flag = "",
+                                     const std::string& security_flag = "");
 
 class Participant {
  public:

@@ -34,7 +34,8 @@ std::unique_ptr<RoleProcess> RoleProcess::Start(const std::string& role, const s
   self->run_id_ = config::EffectiveRunId(self->config_);
   self->process_id_ = DefaultProcessId();
   ParticipantOptions options =
-      OptionsFromConfig(self->config_.dds(), role, static_cast<int>(common.domain), common.discovery_server);
+      OptionsFromConfig(self->config_.dds(), role, static_cast<int>(common.domain), common.discovery_server,
+                        common.security);
   options.process_id = self->process_id_;
   auto participant = Participant::Create(options);
   if (!participant.ok()) return spdlog::error("{}", participant.status().message()), *exit_code = 1, nullptr;
@@ -55,8 +56,9 @@ std::unique_ptr<RoleProcess> RoleProcess::Start(const std::string& role, const s
   self->control_ = std::move(*control);
   std::signal(SIGINT, [](int) { stop_ = true; });
   std::signal(SIGTERM, [](int) { stop_ = true; });
-  spdlog::info("joined run {} on domain {} ({})", self->run_id_, options.domain,
-               options.discovery_server.empty() ? "multicast discovery" : "discovery server " + options.discovery_server);
+  spdlog::info("joined run {} on domain {} ({}{})", self->run_id_, options.domain,
+               options.discovery_server.empty() ? "multicast discovery" : "discovery server " + options.discovery_server,
+               options.security_dir.empty() ? "" : "; DDS Security from " + options.security_dir);
   return self;
 }
 

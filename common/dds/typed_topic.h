@@ -33,6 +33,15 @@
 
 namespace lcerl::dds {
 
+// Why a writer or reader was not made: under DDS Security, most likely this identity's permissions.
+inline Status NotCreated(const char* what, std::string_view topic, const Participant& participant) {
+  std::string message = "DDS " + std::string(what) + " for " + std::string(topic) + " not created";
+  if (!participant.options().security_dir.empty())
+    message += " (DDS Security: this identity's permissions.xml does not allow it, under " +
+               participant.options().security_dir + ")";
+  return Status::Internal(std::move(message));
+}
+
 // Polls cond every millisecond until it holds or timeout passes; returns cond().
 bool WaitUntil(const std::function<bool()>& cond, std::chrono::milliseconds timeout);
 
@@ -46,10 +55,12 @@ class TopicWriter {
     if (!topic.ok()) return topic.status();
     std::unique_ptr<TopicWriter> self(new TopicWriter(participant, info));
     self->writer_ = participant.publisher()->create_datawriter(*topic, WriterQos(info.kind));
-    if (self->writer_ == nullptr) return Status::Internal("DDS writer for " + std::string(info.name) + " not created");
+    if (self->writer_ == nullptr) return NotCreated("writer", info.name, participant);
     return self;
   }
-  ~TopicWriter() { participant_.publisher()->delete_datawriter(writer_); }
+  ~TopicWriter() {
+    if (writer_ != nullptr) participant_.publisher()->delete_datawriter(writer_);  // null: Create() failed
+  }
 
   // OK, or Unavailable when a reliable history stayed full past its blocking time (back-pressure: the caller
   // retries later or slows down; nothing was sent).
@@ -110,10 +121,11 @@ class TopicReader {
     if (!topic.ok()) return topic.status();
     std::unique_ptr<TopicReader> self(new TopicReader(participant, info, std::move(run_id), std::move(callback)));
     self->reader_ = participant.subscriber()->create_datareader(*topic, ReaderQos(info.kind), &self->listener_);
-    if (self->reader_ == nullptr) return Status::Internal("DDS reader for " + std::string(info.name) + " not created");
+    if (self->reader_ == nullptr) return NotCreated("reader", info.name, participant);
     return self;
   }
   ~TopicReader() {
+    if (reader_ == nullptr) return;  // Create() failed
     reader_->set_listener(nullptr);
     participant_.subscriber()->delete_datareader(reader_);
   }

@@ -149,6 +149,9 @@ void AddCommonFlags(ArgParser& parser, CommonFlags* flags) {
                                                : Status::InvalidArgument("--discovery-server: expected HOST:PORT, got '" +
                                                                          server + "'");
                    });
+  parser.AddString("security", &flags->security,
+                   "DDS Security: the directory `lcerl security init` made, or one identity's directory in it "
+                   "(default: dds.security_dir of the config; empty = unsecured)");
   parser.AddString("log-level", &flags->log_level, "trace|debug|info|warn|error");
 }
 

@@ -63,6 +63,7 @@ struct CommonFlags {
   int64_t domain = -1;
   std::string discovery_server;  // HOST:PORT of a Fast DDS Discovery Server; empty = multicast discovery
   std::string log_level = "info";
+  std::string security;          // DDS Security directory (`lcerl security init`); empty: dds.security_dir
 };
 void AddCommonFlags(ArgParser& parser, CommonFlags* flags);
 

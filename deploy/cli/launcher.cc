@@ -209,10 +209,11 @@ Outcome Launch(const LaunchOptions& options, std::string* failure) {
     common.insert(common.end(), {"--set", set});
   common.insert(common.end(), {"--domain", std::to_string(domain), "--log-level", options.log_level});
   if (!options.discovery_server.empty()) common.insert(common.end(), {"--discovery-server", options.discovery_server});
+  if (!options.security_dir.empty()) common.insert(common.end(), {"--security", options.security_dir});
 
   // Our own view of the run: the status topics, read with this run's id.
   dds::ParticipantOptions participant_options = dds::OptionsFromConfig(config.dds(), "launcher", domain,
-                                                                       options.discovery_server);
+                                                                       options.discovery_server, options.security_dir);
   auto participant = dds::Participant::Create(participant_options);
   if (!participant.ok()) return *failure = participant.status().message(), Outcome::kFailed;
   RunView view;

@@ -24,6 +24,7 @@ struct LaunchOptions {
   std::string out_dir;
   int domain = -1;                   // -1: dds.domain of the config
   std::string discovery_server;
+  std::string security_dir;          // --security: passed to every child; empty: dds.security_dir of the config
   std::string log_level = "info";
   std::string bin_dir;               // where lcerl-coordinator/-learner/-worker are; empty: next to this binary
   double progress_seconds = 5;

@@ -23,6 +23,7 @@
 #include "deploy/cli/render_command.h"
 #include "deploy/cli/launcher.h"
 #include "deploy/cli/report.h"
+#include "deploy/cli/security_command.h"
 #include "deploy/cli/sweep.h"
 #include "deploy/cli/memg_eval_command.h"
 #include "deploy/reference/reference_runner.h"
@@ -175,6 +176,7 @@ int Train(int argc, char** argv) {
     options.out_dir = out_dir;
     options.domain = static_cast<int>(common.domain);
     options.discovery_server = common.discovery_server;
+    options.security_dir = common.security;
     options.log_level = common.log_level;
     options.bin_dir = bin_dir;
     options.resume = !resume.empty();
@@ -212,6 +214,7 @@ int Main(int argc, char** argv) {
       "                   --seeds A-B --out DIR [--jobs N] [--baseline ARM] [--verbose]\n"
       "       lcerl sweep --resume DIR [--jobs N] [--verbose]\n"
       "       lcerl report DIR... [--out DIR] [--baseline ARM]\n"
+      "       lcerl security init DIR [--roles ...] [--days N] | add-worker DIR NAME | check DIR\n"
       "LCERL (late-start clustering evolutionary RL) and its TD3/DDPG baselines. --help on each command.\n";
   if (argc < 2) return std::fprintf(stderr, "%s", usage), 2;
   const std::string command = argv[1];
@@ -221,6 +224,7 @@ int Main(int argc, char** argv) {
   if (command == "render") return RunRenderCommand(argc, argv);
   if (command == "report") return RunReportCommand(argc, argv);
   if (command == "sweep") return RunSweepCommand(argc, argv);
+  if (command == "security") return RunSecurityCommand(argc, argv);
   if (command == "config") {
     const std::string sub = argc >= 3 ? argv[2] : "";
     if (sub == "print") return ConfigPrint(argc, argv);

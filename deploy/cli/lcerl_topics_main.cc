@@ -29,6 +29,7 @@ dds::ParticipantOptions OptionsFrom(const CommonFlags& flags) {
   dds::ParticipantOptions o;
   o.domain = flags.domain >= 0 ? static_cast<int>(flags.domain) : 42;
   o.discovery_server = flags.discovery_server;
+  o.security_dir = flags.security;
   o.role = "topics";
   return o;
 }
@@ -391,7 +392,7 @@ int Main(int argc, char** argv) {
   const std::string usage =
       "usage: lcerl-topics list | hz TOPIC | echo TOPIC [--full] | demo-publish | control COMMAND --run-id ID\n"
       "       [--help for each]\n"
-      "Monitor a live lcerl DDS domain (common flags: --domain N, --discovery-server HOST:PORT, --log-level L).\n";
+      "Monitor a live lcerl DDS domain (common flags: --domain N, --discovery-server HOST:PORT, --security DIR, --log-level L).\n";
   if (argc < 2) return std::fprintf(stderr, "%s", usage.c_str()), 2;
   const std::string command = argv[1];
   if (command == "--help" || command == "-h" || command == "help") return std::printf("%s", usage.c_str()), 0;
