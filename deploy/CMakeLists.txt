@@ -15,6 +15,7 @@ target_link_libraries(lcerl_render PUBLIC lcerl_env_render lcerl_episode lcerl_c
   PkgConfig::LIBAV)
 
 set_source_files_properties(cli/lcerl_main.cc PROPERTIES COMPILE_DEFINITIONS "LCERL_VERSION=\"${LCERL_VERSION_STRING}\"")
-add_executable(lcerl cli/lcerl_main.cc cli/launcher.cc cli/sweep.cc cli/memg_eval_command.cc cli/eval_command.cc)
+add_executable(lcerl cli/lcerl_main.cc cli/launcher.cc cli/sweep.cc cli/memg_eval_command.cc cli/eval_command.cc
+  cli/security_command.cc)
 target_link_libraries(lcerl PRIVATE lcerl_render lcerl_report lcerl_reference lcerl_learner lcerl_episode lcerl_dds lcerl_config
   lcerl_env lcerl_nn lcerl_io lcerl_util)

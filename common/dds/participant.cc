@@ -81,6 +81,11 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
   qos.properties().properties().emplace_back(kHostProperty, HostName(), true);
   qos.properties().properties().emplace_back(kProcessProperty, self->options_.process_id, true);
   if (!options.security_dir.empty()) {
+    // Fast DDS 2.9 (Debian 12's) cannot run EDP through a secured discovery server (eProsima completed it in 2.10):
+    // the roles would never match. Refuse at start rather than hang.
+    if (!options.discovery_server.empty())
+      return Status::InvalidArgument("DDS Security with a discovery server needs Fast DDS 2.10 or newer (this is 2.9): "
+                                     "use multicast discovery, or initial peers in dds.xml_profile (docs/deploy.md)");
     const std::string identity =
         options.security_identity.empty() ? DefaultSecurityIdentity(options.role) : options.security_identity;
     auto secured = LoadSecurityIdentity(options.security_dir, identity);

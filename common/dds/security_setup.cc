@@ -37,7 +37,9 @@ std::string GovernanceXml() {
          "      <enable_join_access_control>true</enable_join_access_control>\n"
          "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
          "      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>\n"
-         "      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>\n"
+         // NONE: Fast DDS 2.9 aborts on an assertion in SecurityManager::encode_rtps_message when RTPS protection
+         // meets a discovery server. Submessages are encrypted and authenticated instead (metadata below).
+         "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
          "      <topic_access_rules>\n"
          "        <topic_rule>\n"
          "          <topic_expression>*</topic_expression>\n"
@@ -45,7 +47,7 @@ std::string GovernanceXml() {
          "          <enable_liveliness_protection>true</enable_liveliness_protection>\n"
          "          <enable_read_access_control>true</enable_read_access_control>\n"
          "          <enable_write_access_control>true</enable_write_access_control>\n"
-         "          <metadata_protection_kind>NONE</metadata_protection_kind>\n"
+         "          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>\n"
          "          <data_protection_kind>ENCRYPT</data_protection_kind>\n"
          "        </topic_rule>\n"
          "      </topic_access_rules>\n"

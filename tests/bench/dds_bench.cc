@@ -245,16 +245,35 @@ struct CommonArgs {
   int64_t domain = 150;
   int64_t reps = 3;
   bool json = false;
+  std::string security;  // DDS Security root (`lcerl security init`); empty: unsecured
+
+  void AddTo(ArgParser& parser) {
+    parser.AddInt("reps", &reps, "repetitions; the median of each figure is reported");
+    parser.AddInt("domain", &domain, "DDS domain (non-default, not shared with tests)");
+    parser.AddBool("json", &json, "one JSON object on stdout");
+    parser.AddString("security", &security, "DDS Security root: the publisher and subscribers use its identities");
+  }
+  // The subscriber children's flags: the topic's run, domain and security.
+  std::vector<std::string> SubscriberArgs(const std::string& topic, const std::string& run_id) const {
+    std::vector<std::string> args{"--topic", topic, "--run-id", run_id, "--domain", std::to_string(domain)};
+    if (!security.empty()) args.insert(args.end(), {"--security", security});
+    return args;
+  }
 };
 
 std::string UniqueRunId(const char* what) {
   return std::string("bench-") + what + "-" + std::to_string(getpid()) + "-" + std::to_string(RealtimeNs() % 1000000);
 }
 
-StatusOr<std::unique_ptr<dds::Participant>> MakeParticipant(int64_t domain, const std::string& role) {
+// identity: the security identity it writes as (each topic's writer role), when security is on.
+StatusOr<std::unique_ptr<dds::Participant>> MakeParticipant(int64_t domain, const std::string& role,
+                                                            const std::string& security = "",
+                                                            const std::string& identity = "monitor") {
   dds::ParticipantOptions options;
   options.domain = static_cast<int>(domain);
   options.role = role;
+  options.security_dir = security;
+  options.security_identity = identity;
   return dds::Participant::Create(options);
 }
 
@@ -397,15 +416,16 @@ int64_t OrderViolations(const std::vector<Record>& records) {
 }  // namespace
 
 int RunDdsSubscriber(int argc, char** argv) {
-  std::string topic, run_id;
+  std::string topic, run_id, security;
   int64_t domain = 150;
   ArgParser parser("lcerl-bench dds-sub", "(internal) subscriber child of dds-weights / dds-transitions.");
   parser.AddString("topic", &topic, "weights or transitions");
   parser.AddString("run-id", &run_id, "run id to accept");
   parser.AddInt("domain", &domain, "DDS domain");
+  parser.AddString("security", &security, "DDS Security root (reads as its monitor identity)");
   if (Status s = parser.Parse(argc, argv); !s.ok()) return UsageError("lcerl-bench dds-sub", s);
   (void)InitLogging("bench-sub", "warn");
-  auto participant = MakeParticipant(domain, "bench-sub");
+  auto participant = MakeParticipant(domain, "bench-sub", security);
   if (!participant.ok()) {
     std::printf("error %s\n", participant.status().ToString().c_str());
     return 1;
@@ -430,16 +450,14 @@ int RunDdsWeightsBench(int argc, char** argv) {
   parser.AddDouble("rate", &rate_hz, "publications per second; 0 = unpaced (as fast as Write returns)");
   parser.AddInt("samples", &samples, "publications per repetition");
   parser.AddInt("warmup", &warmup, "publications before measuring (not counted)");
-  parser.AddInt("reps", &common.reps, "repetitions; the median of each figure is reported");
-  parser.AddInt("domain", &common.domain, "DDS domain (non-default, not shared with tests)");
-  parser.AddBool("json", &common.json, "one JSON object on stdout");
+  common.AddTo(parser);
   if (auto exit_code = ParseCommandLine(parser, program, argc, argv)) return *exit_code;
   if (subscribers < 1 || samples < 1 || warmup < 0 || common.reps < 1 || rate_hz < 0)
     return UsageError(program, Status::InvalidArgument("subscribers, samples, reps >= 1; warmup, rate >= 0"));
   (void)InitLogging("bench", "warn");
 
   const std::string run_id = UniqueRunId("weights");
-  auto participant = MakeParticipant(common.domain, "bench");
+  auto participant = MakeParticipant(common.domain, "bench", common.security, "learner");
   if (!participant.ok()) return std::fprintf(stderr, "%s\n", participant.status().ToString().c_str()), 1;
   auto writer = dds::TopicWriter<msg::ActorWeights>::Create(**participant, dds::TopicId::kWeights);
   if (!writer.ok()) return std::fprintf(stderr, "%s\n", writer.status().ToString().c_str()), 1;
@@ -449,7 +467,7 @@ int RunDdsWeightsBench(int argc, char** argv) {
   {
     Subscribers subs;
     Status s = subs.Spawn(static_cast<int>(subscribers),
-                          {"--topic", "weights", "--run-id", run_id, "--domain", std::to_string(common.domain)});
+                          common.SubscriberArgs("weights", run_id));
     if (s.ok()) s = subs.WaitReady();
     if (s.ok() && !(*writer)->WaitForReaders(static_cast<int>(subscribers), std::chrono::seconds(20)))
       s = Status::Unavailable("not every subscriber matched within 20 s");
@@ -478,12 +496,13 @@ int RunDdsWeightsBench(int argc, char** argv) {
   if (common.json) {
     std::printf("{\"subscribers\": %lld, \"rate_hz\": %g, \"samples\": %lld, \"received\": %.6g, "
                 "\"received_min\": %.6g, \"p50_ms\": %.4g, \"p99_ms\": %.4g, \"msgs_per_s\": %.6g, "
-                "\"mb_per_s\": %.6g, \"payload_bytes\": %.0f, \"reps\": %lld, \"backpressure_events\": %lld}\n",
+                "\"mb_per_s\": %.6g, \"payload_bytes\": %.0f, \"reps\": %lld, \"backpressure_events\": %lld, "
+                "\"secured\": %s}\n",
                 static_cast<long long>(subscribers), rate_hz, static_cast<long long>(samples),
                 median_of(&WeightsFigures::received), median_of(&WeightsFigures::received_min),
                 median_of(&WeightsFigures::p50_ms), median_of(&WeightsFigures::p99_ms), msgs_per_s,
                 msgs_per_s * bytes / 1e6, bytes, static_cast<long long>(common.reps),
-                static_cast<long long>(backpressure));
+                static_cast<long long>(backpressure), common.security.empty() ? "false" : "true");
   } else {
     std::printf("weights (%.0f B) to %lld subscribers, %s: received %.1f of %lld per subscriber, p50 %.3f ms, "
                 "p99 %.3f ms, %.1f msg/s per subscriber (%.1f MB/s), median of %lld\n",
@@ -508,16 +527,14 @@ int RunDdsTransitionsBench(int argc, char** argv) {
   parser.AddInt("transitions", &transitions, "transitions per repetition");
   parser.AddDouble("rate", &rate_hz, "batches per second; 0 = unpaced (back-pressure only)");
   parser.AddInt("warmup", &warmup_batches, "batches before measuring (not counted)");
-  parser.AddInt("reps", &common.reps, "repetitions; the median of each figure is reported");
-  parser.AddInt("domain", &common.domain, "DDS domain (non-default, not shared with tests)");
-  parser.AddBool("json", &common.json, "one JSON object on stdout");
+  common.AddTo(parser);
   if (auto exit_code = ParseCommandLine(parser, program, argc, argv)) return *exit_code;
   if (batch < 1 || transitions < batch || warmup_batches < 0 || common.reps < 1 || rate_hz < 0)
     return UsageError(program, Status::InvalidArgument("batch >= 1, transitions >= batch, reps >= 1"));
   (void)InitLogging("bench", "warn");
 
   const std::string run_id = UniqueRunId("transitions");
-  auto participant = MakeParticipant(common.domain, "bench");
+  auto participant = MakeParticipant(common.domain, "bench", common.security, "worker");
   if (!participant.ok()) return std::fprintf(stderr, "%s\n", participant.status().ToString().c_str()), 1;
   auto writer = dds::TopicWriter<msg::TransitionBatch>::Create(**participant, dds::TopicId::kTransitions);
   if (!writer.ok()) return std::fprintf(stderr, "%s\n", writer.status().ToString().c_str()), 1;
@@ -530,7 +547,7 @@ int RunDdsTransitionsBench(int argc, char** argv) {
   int64_t order_violations = 0;
   {
     Subscribers subs;
-    Status s = subs.Spawn(1, {"--topic", "transitions", "--run-id", run_id, "--domain", std::to_string(common.domain)});
+    Status s = subs.Spawn(1, common.SubscriberArgs("transitions", run_id));
     if (s.ok()) s = subs.WaitReady();
     if (s.ok() && !(*writer)->WaitForReaders(1, std::chrono::seconds(20)))
       s = Status::Unavailable("the subscriber did not match within 20 s");
@@ -556,14 +573,14 @@ int RunDdsTransitionsBench(int argc, char** argv) {
   if (common.json) {
     std::printf("{\"batch\": %lld, \"transitions\": %lld, \"rate_hz\": %g, \"transitions_per_s\": %.6g, "
                 "\"p50_ms\": %.4g, \"p99_ms\": %.4g, \"backpressure_events\": %.6g, \"backpressure_ms\": %.4g, \"backpressure_max_ms\": %.4g, \"lost\": %.6g, "
-                "\"order_violations\": %lld, \"sample_payload_bytes\": %.0f, \"reps\": %lld}\n",
+                "\"order_violations\": %lld, \"sample_payload_bytes\": %.0f, \"reps\": %lld, \"secured\": %s}\n",
                 static_cast<long long>(batch), static_cast<long long>(batches * batch), rate_hz,
                 median_of(&TransitionFigures::transitions_per_s), median_of(&TransitionFigures::p50_ms),
                 median_of(&TransitionFigures::p99_ms), median_of(&TransitionFigures::backpressure),
                 median_of(&TransitionFigures::backpressure_ms), median_of(&TransitionFigures::backpressure_max_ms),
                 median_of(&TransitionFigures::lost),
                 static_cast<long long>(order_violations), bytes,
-                static_cast<long long>(common.reps));
+                static_cast<long long>(common.reps), common.security.empty() ? "false" : "true");
   } else {
     std::printf("transitions, batch %lld (%.0f B/sample): %.0f transitions/s, p50 %.3f ms, p99 %.3f ms, "
                 "%.0f back-pressure events, %.0f lost, %lld out of order, median of %lld\n",

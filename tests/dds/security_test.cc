@@ -173,6 +173,17 @@ TEST(SecurityChecks, ExpiredMismatchedAndMissingFilesAreRefused) {
   ExpectRefused(missing, "governance.p7s", "missing");
 }
 
+TEST(SecurityChecks, ADiscoveryServerIsRefusedWithSecurityOnFastDds29) {
+  ParticipantOptions options;
+  options.domain = 153;
+  options.role = "worker";
+  options.security_dir = SecurityRoot();
+  options.discovery_server = "127.0.0.1:11811";
+  auto participant = Participant::Create(options);
+  ASSERT_FALSE(participant.ok());
+  EXPECT_NE(participant.status().message().find("Fast DDS 2.10"), std::string::npos) << participant.status().message();
+}
+
 TEST(SecurityAccess, EachRoleWritesOnlyItsTopics) {
   const int domain = 151;
   auto worker = Join(domain, "worker");

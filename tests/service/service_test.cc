@@ -25,6 +25,8 @@
 #include "common/config/config.h"
 #include "common/dds/demo_samples.h"
 #include "common/dds/participant.h"
+#include "common/dds/security_setup.h"
+#include "common/dds/vocabulary.h"
 #include "common/dds/typed_topic.h"
 #include "common/io/checkpoint_file.h"
 #include "common/io/event_file_reader.h"
@@ -80,6 +82,7 @@ struct ServiceRun {
   // it; stop_seconds later (longer than the 3 s lease: it is declared dead and its task re-issued) it is woken.
   bool stop_one = false;
   int stop_seconds = 5;
+  std::string security_dir;  // DDS Security for every role (`lcerl security init`'s directory); empty: off
   mutable std::vector<pid_t> worker_pids;  // filled by RunService, in start order (the late joiner last)
 };
 
@@ -92,14 +95,16 @@ std::vector<std::string> RoleArgs(const ServiceRun& run, const std::string& bin)
                                 "--domain", std::to_string(run.domain), "--set", "run_id=" + RunId(run),
                                 "--set", "output_dir=" + run.out, "--log-level", "warn"};
   for (const std::string& s : run.sets) args.insert(args.end(), {"--set", s});
+  if (!run.security_dir.empty()) args.insert(args.end(), {"--security", run.security_dir});
   return args;
 }
 
 // Waits until `count` distinct workers of run_id have sent a heartbeat on lcerl/status/worker.
-bool WaitForWorkers(int domain, const std::string& run_id, size_t count) {
+bool WaitForWorkers(int domain, const std::string& run_id, size_t count, const std::string& security_dir = "") {
   lcerl::dds::ParticipantOptions options;
   options.domain = domain;
   options.role = "test";
+  options.security_dir = security_dir;  // a monitor identity
   auto participant = lcerl::dds::Participant::Create(options);
   if (!participant.ok()) return false;
   std::mutex mu;
@@ -141,7 +146,7 @@ int RunService(const ServiceRun& run) {
   }
   // The worker to be killed must be in the run before it starts, or the others may take every elite task.
   if (run.kill_one) {
-    EXPECT_TRUE(WaitForWorkers(run.domain, RunId(run), pool.size())) << "workers did not start";
+    EXPECT_TRUE(WaitForWorkers(run.domain, RunId(run), pool.size(), run.security_dir)) << "workers did not start";
   }
   Subprocess coordinator(RoleArgs(run, "lcerl-coordinator"));
   if (run.kill_one) {
@@ -490,16 +495,26 @@ TEST(ServiceWorkers, KilledWorkerTasksReissuedExactlyOnceAndLateJoinerServes) {
 // task results and state replies that answer nothing asked, a phantom worker that beats as busy but never
 // answers, and one CHECKPOINT written over and over. The run refuses them, re-issues what the phantom held, takes
 // one checkpoint, and ends with the reference runner's result bit for bit.
-TEST(ServiceInjection, SamplesOfAnotherProcessUnderTheLiveRunIdAreRefusedAndTheRunStaysExact) {
-  ServiceRun run;
-  run.domain = 188;
-  run.out = TempDir("injected");
-  run.sets = {"service.task_timeout_seconds=3"};
-  std::atomic<bool> stop{false};
-  std::atomic<uint64_t> written{0};
-  std::thread injector([&] {
+// A participant of another process, without a certificate, writing samples under a live run's id every 20 ms:
+// learner reports, task results and state replies whose ids cycle through the run's own (1-40), heartbeats of a
+// phantom worker, and a CHECKPOINT command. Everything: also transitions, weights, learner commands, tasks and
+// a STOP, which an unsecured run would obey (keeping writers out is DDS Security's job).
+class Injector {
+ public:
+  Injector(int domain, std::string run_id, bool everything = false) : everything_(everything) {
+    thread_ = std::thread([this, domain, id = std::move(run_id)] { Inject(domain, id); });
+  }
+  ~Injector() { Stop(); }
+  void Stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  uint64_t written() const { return written_.load(); }
+
+ private:
+  void Inject(int domain, const std::string& id) {
     lcerl::dds::ParticipantOptions options;
-    options.domain = run.domain;
+    options.domain = domain;
     options.role = "injector";
     auto participant = lcerl::dds::Participant::Create(options);
     ASSERT_TRUE(participant.ok()) << participant.status().ToString();
@@ -513,24 +528,51 @@ TEST(ServiceInjection, SamplesOfAnotherProcessUnderTheLiveRunIdAreRefusedAndTheR
                                                                              lcerl::dds::TopicId::kWorkerStatus);
     auto control = lcerl::dds::TopicWriter<lcerl::msg::RunControl>::Create(**participant,
                                                                            lcerl::dds::TopicId::kControl);
-    ASSERT_TRUE(reports.ok() && results.ok() && replies.ok() && phantom.ok() && control.ok());
-    const std::string id = RunId(run);
+    auto transitions = lcerl::dds::TopicWriter<lcerl::msg::TransitionBatch>::Create(**participant,
+                                                                                    lcerl::dds::TopicId::kTransitions);
+    auto weights = lcerl::dds::TopicWriter<lcerl::msg::ActorWeights>::Create(**participant,
+                                                                             lcerl::dds::TopicId::kWeights);
+    auto commands = lcerl::dds::TopicWriter<lcerl::msg::LearnerCommand>::Create(
+        **participant, lcerl::dds::TopicId::kLearnerCommands);
+    auto tasks = lcerl::dds::TopicWriter<lcerl::msg::Task>::Create(**participant, lcerl::dds::TopicId::kTasks);
+    ASSERT_TRUE(reports.ok() && results.ok() && replies.ok() && phantom.ok() && control.ok() && transitions.ok() &&
+                weights.ok() && commands.ok() && tasks.ok());
     const lcerl::msg::RunControl checkpoint = lcerl::dds::DemoRunControl(id, 0);  // CHECKPOINT, command 1, "demo"
-    for (uint64_t i = 0; !stop; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
-      // Ids cycle through the run's own: command, task and request ids 1-40 are all answered here, wrongly.
+    lcerl::msg::RunControl stop = checkpoint;
+    stop.command(std::string(lcerl::dds::control::kStop));
+    stop.command_id(2);
+    for (uint64_t i = 0; !stop_; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
+      if (everything_) {
+        (void)(*transitions)->Write(lcerl::dds::DemoTransitionBatch(id, i));
+        (void)(*weights)->Write(lcerl::dds::DemoActorWeights(id, i + 1));
+        (void)(*commands)->Write(lcerl::dds::DemoLearnerCommand(id, i % 40));
+        (void)(*tasks)->Write(lcerl::dds::DemoTask(id, i % 40));
+        (void)(*control)->Write(stop);
+      }
       (void)(*reports)->Write(lcerl::dds::DemoLearnerReport(id, i % 40));
       (void)(*results)->Write(lcerl::dds::DemoTaskResult(id, i % 40));
       (void)(*replies)->Write(lcerl::dds::DemoStateSampleReply(id, i % 40));
       (void)(*phantom)->Write(lcerl::dds::DemoWorkerStatus(id, i));
       (void)(*control)->Write(checkpoint);
-      ++written;
+      ++written_;
     }
-  });
+  }
+  const bool everything_;
+  std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> written_{0};
+  std::thread thread_;
+};
+
+TEST(ServiceInjection, SamplesOfAnotherProcessUnderTheLiveRunIdAreRefusedAndTheRunStaysExact) {
+  ServiceRun run;
+  run.domain = 188;
+  run.out = TempDir("injected");
+  run.sets = {"service.task_timeout_seconds=3"};
+  Injector injector(run.domain, RunId(run));
   const int code = RunService(run);
-  stop = true;
-  injector.join();
+  injector.Stop();
   ASSERT_EQ(code, 0);
-  EXPECT_GT(written.load(), 100u);
+  EXPECT_GT(injector.written(), 100u);
   ExpectSameAsReference(run.out);
   const std::string json = ReadFile(run.out + "/service.json");
   EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
@@ -540,6 +582,32 @@ TEST(ServiceInjection, SamplesOfAnotherProcessUnderTheLiveRunIdAreRefusedAndTheR
   EXPECT_GT(JsonInt(json, "tasks_timed_out"), 0) << "the phantom held no task: " << json;
   // The CHECKPOINT was obeyed once: one checkpoint, the first.
   EXPECT_EQ(lcerl::io::ListCheckpoints(run.out + "/checkpoints", "coordinator"), (std::vector<uint64_t>{1}));
+}
+
+// A secured run: every role with its identity from `lcerl security init`. It equals the reference run bit for bit,
+// and a participant without a certificate, writing on every topic under the live run id all through it (a STOP
+// and a CHECKPOINT included), gets nothing in: no foreign sample reached the coordinator, no phantom worker held
+// a task, no checkpoint was taken and the run went to its end.
+TEST(ServiceSecurity, SecuredLockstepRunMatchesReferenceAndAParticipantWithoutCertificateGetsNothingIn) {
+  ServiceRun run;
+  run.domain = 169;
+  run.out = TempDir("secured");
+  run.security_dir = TempDir("secured_pki");
+  ASSERT_TRUE(lcerl::dds::InitSecurityDir(run.security_dir, lcerl::dds::AllSecurityRoles()).ok());
+  run.sets = {"service.task_timeout_seconds=3"};
+  Injector injector(run.domain, RunId(run), /*everything=*/true);
+  const int code = RunService(run);
+  injector.Stop();
+  ASSERT_EQ(code, 0);
+  EXPECT_GT(injector.written(), 100u);
+  ExpectSameAsReference(run.out);
+  const std::string json = ReadFile(run.out + "/service.json");
+  EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
+  EXPECT_EQ(JsonInt(json, "foreign_samples_dropped"), 0) << json;
+  EXPECT_EQ(JsonInt(json, "results_refused"), 0) << json;
+  EXPECT_EQ(JsonInt(json, "tasks_timed_out"), 0) << json;
+  // Unsecured, this injector's STOP ends the run within its first second: the run went to its end.
+  EXPECT_TRUE(lcerl::io::ListCheckpoints(run.out + "/checkpoints", "coordinator").empty());
 }
 
 // The chaos soak's short variant (deploy/bench/chaos.sh runs the long one): four workers; one is SIGKILLed in its
@@ -650,7 +718,9 @@ class NetnsGuard {
     if (!Sh("ip link add " + veth_ + "a type veth peer name " + veth_ + "b") ||
         !Sh("ip link set " + veth_ + "b netns " + ns_) || !Sh("ip addr add " + root_ip_ + "/24 dev " + veth_ + "a") ||
         !Sh("ip link set " + veth_ + "a up") || !Sh(in + "ip addr add " + inner_ip_ + "/24 dev " + veth_ + "b") ||
-        !Sh(in + "ip link set " + veth_ + "b up") || !Sh(in + "ip link set lo up"))
+        !Sh(in + "ip link set " + veth_ + "b up") || !Sh(in + "ip link set lo up") ||
+        // Multicast discovery (SPDP) from inside leaves by the veth: the namespace has no other route.
+        !Sh(in + "ip route add 224.0.0.0/4 dev " + veth_ + "b"))
       error_ = "could not set up the veth pair";
   }
   ~NetnsGuard() {
@@ -692,22 +762,33 @@ TEST(ServiceAsync, KilledWorkerTasksReissuedAndEveryEliteAppliedExactlyOnce) {
   EXPECT_FALSE(ReadFile(run.out + "/final_actor.pb").empty());
 }
 
-TEST(ServiceMultiHost, WorkerInOtherNetworkNamespaceJoinsThroughDiscoveryServer) {
+// The walkthrough of docs/deploy.md with a network namespace as the second host: through a discovery server, or
+// secured (every role with its identity from `lcerl security init`) with multicast discovery over the veth pair,
+// since Fast DDS 2.9 cannot secure a discovery server.
+void RunWorkerInOtherNamespace(int domain, bool secured) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root to create network namespaces (ip netns add)";
-  if (access("/usr/bin/fast-discovery-server", X_OK) != 0)
+  if (!secured && access("/usr/bin/fast-discovery-server", X_OK) != 0)
     GTEST_SKIP() << "no /usr/bin/fast-discovery-server (Debian: apt-get install fastdds-tools)";
   NetnsGuard net;
   if (!net.error().empty()) GTEST_SKIP() << "cannot create network namespaces here: " << net.error();
-  const std::string server = net.root_ip() + ":" + std::to_string(12000 + getpid() % 1000);
-  Subprocess discovery({"/usr/bin/fast-discovery-server", "-i", "0", "-l", net.root_ip(), "-p",
-                        server.substr(server.find(':') + 1)});
   ServiceRun run;
-  run.domain = 182;
-  run.out = TempDir("multihost");
+  run.domain = domain;
+  run.out = TempDir("multihost" + std::to_string(domain));
   run.sets = {"dds.shm_transport=false"};
+  std::vector<std::string> discovery_flags;
+  std::unique_ptr<Subprocess> discovery;
+  if (secured) {
+    run.security_dir = TempDir("multihost_pki");
+    ASSERT_TRUE(lcerl::dds::InitSecurityDir(run.security_dir, lcerl::dds::AllSecurityRoles()).ok());
+  } else {
+    const std::string port = std::to_string(12000 + getpid() % 1000);
+    discovery = std::make_unique<Subprocess>(
+        std::vector<std::string>{"/usr/bin/fast-discovery-server", "-i", "0", "-l", net.root_ip(), "-p", port});
+    discovery_flags = {"--discovery-server", net.root_ip() + ":" + port};
+  }
   auto args = [&](const std::string& bin) {
     std::vector<std::string> a = RoleArgs(run, bin);
-    a.insert(a.end(), {"--discovery-server", server});
+    a.insert(a.end(), discovery_flags.begin(), discovery_flags.end());
     return a;
   };
   Subprocess learner(args("lcerl-learner"));
@@ -724,6 +805,10 @@ TEST(ServiceMultiHost, WorkerInOtherNetworkNamespaceJoinsThroughDiscoveryServer)
   EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 1) << json;  // the one worker, in the namespace
   EXPECT_EQ(results.find(":0"), std::string::npos) << json;
 }
+
+TEST(ServiceMultiHost, WorkerInOtherNetworkNamespaceJoinsThroughDiscoveryServer) { RunWorkerInOtherNamespace(182, false); }
+
+TEST(ServiceMultiHost, SecuredWorkerInOtherNetworkNamespaceJoinsByMulticast) { RunWorkerInOtherNamespace(154, true); }
 
 }  // namespace
 }  // namespace lcerl
