@@ -16,6 +16,8 @@ packages=(
   cmake g++ make default-jre-headless pkg-config
   libegl-dev libegl-mesa0 libgl1 libgl1-mesa-dri
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
+  # Test-only: another vendor's DDS for the interop test (tests/interop); nothing of lcerl links it.
+  cyclonedds-dev
 )
 
 bash "$repo/deploy/install_packages.sh" "${packages[@]}"

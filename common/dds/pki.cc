@@ -57,7 +57,9 @@ StatusOr<Cert> ParseCertificate(const std::string& pem) {
 
 StatusOr<Key> ParseKey(const std::string& pem) {
   Bio bio = ReadBio(pem);
-  Key key(PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr));
+  // No passphrase prompt: lcerl's keys are not encrypted, and a process must never wait on a terminal.
+  const auto no_passphrase = [](char*, int, int, void*) { return 0; };
+  Key key(PEM_read_bio_PrivateKey(bio.get(), nullptr, no_passphrase, nullptr));
   if (!key) return Status::Corruption("not a PEM private key: " + OpenSslReason());
   return key;
 }
@@ -200,19 +202,28 @@ StatusOr<std::string> SignDocument(const std::string& document, const std::strin
   return Drain(out.get());
 }
 
-StatusOr<std::string> VerifySignedDocument(const std::string& signed_smime, const std::string& ca_pem) {
-  auto ca = ParseCertificate(ca_pem);
-  if (!ca.ok()) return ca.status();
+StatusOr<std::string> VerifySignedDocument(const std::string& signed_smime, const std::string& signer_certificate_pem) {
+  auto signer = ParseCertificate(signer_certificate_pem);
+  if (!signer.ok()) return signer.status();
   Bio in = ReadBio(signed_smime);
   BIO* detached = nullptr;
   Pkcs7 signature(SMIME_read_PKCS7(in.get(), &detached));
   Bio content(detached);
   if (!signature) return Status::Corruption("not an S/MIME signed document: " + OpenSslReason());
+  struct FreeList {  // the list only: its certificate stays signer's
+    void operator()(STACK_OF(X509) * list) const { sk_X509_free(list); }
+  };
+  std::unique_ptr<STACK_OF(X509), FreeList> signers(sk_X509_new_null());
+  if (!signers || sk_X509_push(signers.get(), signer->get()) <= 0) return Failed("certificate list");
   Store store(X509_STORE_new());
-  if (!store || X509_STORE_add_cert(store.get(), ca->get()) != 1) return Failed("certificate store");
   Bio out(BIO_new(BIO_s_mem()));
-  if (PKCS7_verify(signature.get(), nullptr, store.get(), content.get(), out.get(), PKCS7_TEXT) != 1)
-    return Status::Corruption("its signature does not verify (" + OpenSslReason() + ")");
+  if (!store || !out) return Failed("verification state");
+  // NOINTERN: the signer must be the given certificate, not one the document carries; NOVERIFY: it is the trust
+  // anchor itself, so there is no chain to check.
+  constexpr int kFlags = PKCS7_TEXT | PKCS7_NOINTERN | PKCS7_NOVERIFY;
+  if (PKCS7_verify(signature.get(), signers.get(), store.get(), content.get(), out.get(), kFlags) != 1)
+    return Status::Corruption("its signature does not verify (" + OpenSslReason() +
+                              "): edited after signing, or signed with another key than the permissions CA's");
   return Drain(out.get());
 }
 

@@ -45,9 +45,10 @@ Status CheckKeyMatches(const std::string& certificate_pem, const std::string& ke
 // document signed as `openssl smime -sign -text` does: clear-signed S/MIME, the document readable inside.
 StatusOr<std::string> SignDocument(const std::string& document, const std::string& signer_certificate_pem,
                                    const std::string& signer_key_pem);
-// The document inside signed, when its signature verifies against ca_pem; Corruption when it does not (edited
-// after signing, or signed by another CA).
-StatusOr<std::string> VerifySignedDocument(const std::string& signed_smime, const std::string& ca_pem);
+// The document inside signed, when it was signed with signer_certificate_pem's own key; Corruption when not
+// (edited after signing, or signed with another key -- a certificate that merely chains to the same CA is not
+// enough: the certificates the document carries are not trusted).
+StatusOr<std::string> VerifySignedDocument(const std::string& signed_smime, const std::string& signer_certificate_pem);
 
 // "2026-12-20T17:00:00" (UTC), the form DDS permissions use for their validity.
 std::string UtcTimestamp(int64_t unix_seconds);

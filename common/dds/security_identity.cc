@@ -44,7 +44,7 @@ StatusOr<SecurityIdentity> LoadSecurityIdentity(const std::string& dir, const st
   std::error_code error;
   fs::path base = fs::absolute(dir, error);
   if (error || !fs::is_directory(base)) return FileError(dir, "not a directory (made by `lcerl security init`)");
-  if (!fs::exists(base / kCertificateFile)) {
+  if (!fs::is_regular_file(base / kCertificateFile)) {
     if (!fs::is_directory(base / identity))
       return FileError(dir, "holds neither " + std::string(kCertificateFile) + " nor an identity '" + identity +
                                 "' (`lcerl security init` or `add-worker` make them)");
@@ -53,14 +53,16 @@ StatusOr<SecurityIdentity> LoadSecurityIdentity(const std::string& dir, const st
   SecurityIdentity id;
   id.dir = base.lexically_normal().string();
   id.ca = (base / kCaFile).string();
+  id.permissions_ca = (base / kPermissionsCaFile).string();
   id.certificate = (base / kCertificateFile).string();
   id.private_key = (base / kPrivateKeyFile).string();
   id.governance = (base / kGovernanceFile).string();
   id.permissions = (base / kPermissionsFile).string();
 
-  std::string text[5];
-  const std::string* paths[5] = {&id.ca, &id.certificate, &id.private_key, &id.governance, &id.permissions};
-  for (int i = 0; i < 5; ++i) {
+  std::string text[6];
+  const std::string* paths[6] = {&id.ca,         &id.certificate, &id.private_key,
+                                 &id.governance, &id.permissions, &id.permissions_ca};
+  for (int i = 0; i < 6; ++i) {
     auto read = ReadTextFile(*paths[i]);
     if (!read.ok()) return FileError(*paths[i], "missing or unreadable");
     text[i] = std::move(*read);
@@ -86,11 +88,16 @@ StatusOr<SecurityIdentity> LoadSecurityIdentity(const std::string& dir, const st
   if (!subject.ok()) return FileError(id.certificate, subject.status().message());
   id.subject = *subject;
 
-  if (auto governance = pki::VerifySignedDocument(text[3], ca); !governance.ok())
-    return FileError(id.governance, governance.status().message() + ": edited after signing, or signed by another CA");
-  auto permissions = pki::VerifySignedDocument(text[4], ca);
-  if (!permissions.ok())
-    return FileError(id.permissions, permissions.status().message() + ": edited after signing, or signed by another CA");
+  const std::string& permissions_ca = text[5];
+  auto permissions_ca_validity = pki::ValidityOf(permissions_ca);
+  if (!permissions_ca_validity.ok()) return FileError(id.permissions_ca, permissions_ca_validity.status().message());
+  if (now_unix > permissions_ca_validity->not_after_unix)
+    return FileError(id.permissions_ca,
+                     "the permissions CA expired on " + pki::UtcTimestamp(permissions_ca_validity->not_after_unix));
+  if (auto governance = pki::VerifySignedDocument(text[3], permissions_ca); !governance.ok())
+    return FileError(id.governance, governance.status().message() + " (" + id.permissions_ca + ")");
+  auto permissions = pki::VerifySignedDocument(text[4], permissions_ca);
+  if (!permissions.ok()) return FileError(id.permissions, permissions.status().message() + " (" + id.permissions_ca + ")");
   if (Element(*permissions, "subject_name") != id.subject)
     return FileError(id.permissions, "grants '" + Element(*permissions, "subject_name") + "', not " + id.certificate +
                                          "'s subject '" + id.subject + "'");
@@ -112,7 +119,7 @@ void AddSecurityProperties(const SecurityIdentity& identity, eprosima::fastrtps:
   p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(identity.certificate));
   p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(identity.private_key));
   p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
-  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(identity.ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(identity.permissions_ca));
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(identity.governance));
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(identity.permissions));
   p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");

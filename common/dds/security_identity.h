@@ -3,7 +3,11 @@
 // participant properties that turn on its authentication (PKI-DH), access control and encryption (AES-GCM) plugins.
 //
 // An identity's directory, self-contained so that it can be copied to the host that uses it:
-//   ca.pem  governance.p7s  cert.pem  key.pem  permissions.p7s  (and permissions.xml, role: for people to read)
+//   ca.pem (the identity CA)  permissions_ca.pem  governance.p7s  cert.pem  key.pem  permissions.p7s
+//   (and permissions.xml, role: for people to read)
+// Two CAs: the identity CA issues certificates, the permissions CA signs governance and permissions and nothing
+// else. With one CA for both, any identity could sign permissions of its own that chain to it, and Fast DDS 2.9
+// would take them (CVE-2023-24010); its certificate does not chain to the permissions CA.
 // `lcerl security init DIR` makes DIR/<identity>/ for each role, beside the CA (security_setup.h).
 #pragma once
 
@@ -18,6 +22,7 @@
 namespace lcerl::dds {
 
 inline constexpr const char* kCaFile = "ca.pem";
+inline constexpr const char* kPermissionsCaFile = "permissions_ca.pem";
 inline constexpr const char* kGovernanceFile = "governance.p7s";
 inline constexpr const char* kCertificateFile = "cert.pem";
 inline constexpr const char* kPrivateKeyFile = "key.pem";
@@ -26,6 +31,7 @@ inline constexpr const char* kPermissionsFile = "permissions.p7s";
 struct SecurityIdentity {
   std::string dir;          // absolute; the paths below are in it
   std::string ca;
+  std::string permissions_ca;
   std::string certificate;
   std::string private_key;
   std::string governance;
@@ -39,8 +45,8 @@ std::string DefaultSecurityIdentity(const std::string& role);
 
 // dir is one identity's directory (it holds cert.pem), or the root `lcerl security init` made, whose
 // subdirectory `identity` is then used. Checked: every file is there; cert.pem is issued by ca.pem and valid at
-// now_unix; key.pem is cert.pem's key; governance.p7s and permissions.p7s verify against ca.pem; the permissions
-// grant cert.pem's subject and are valid at now_unix. Errors name the file and what is wrong with it.
+// now_unix; key.pem is cert.pem's key; governance.p7s and permissions.p7s were signed with permissions_ca.pem's
+// key; the permissions grant cert.pem's subject and are valid at now_unix. Errors name the file and what is wrong.
 StatusOr<SecurityIdentity> LoadSecurityIdentity(const std::string& dir, const std::string& identity,
                                                 int64_t now_unix = static_cast<int64_t>(std::time(nullptr)));
 

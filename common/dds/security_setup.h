@@ -1,9 +1,16 @@
 // Security setup: what `lcerl security init` and `lcerl security add-worker` write (docs/security.md).
-//   DIR/ca.pem, DIR/ca.key           the run's CA; ca.key (mode 0600) stays where identities are added
+//   DIR/ca.pem, DIR/ca.key           the identity CA: it issues every identity's certificate
+//   DIR/permissions_ca.pem, .key     the permissions CA: it signs the governance and each permissions file, and
+//                                    nothing else (security_identity.h says why there are two); both keys are
+//                                    mode 0600 and stay on the machine where identities are added
 //   DIR/governance.xml, .p7s         one rule for every domain and topic: no unauthenticated participant, reads
-//                                    and writes access-controlled, discovery, liveliness, messages and
-//                                    payloads encrypted
-//   DIR/<identity>/                  one process's files (security_identity.h), signed by the CA
+//                                    and writes access-controlled; discovery, liveliness, every submessage and
+//                                    every payload encrypted and authenticated (AES-GCM). Not RTPS protection
+//                                    (whole messages): submessage protection already covers each, and Fast DDS
+//                                    2.9 aborts on an assertion with RTPS protection and a discovery server.
+//   DIR/<identity>/                  one process's files (security_identity.h)
+// Validity starts a day back (Fast DDS reads permission times as local time; clocks differ) and ends with the
+// --days asked, or with the CAs, whichever is first.
 // Permissions by role: every identity may read every lcerl topic; what it may write is its role's:
 //   learner      lcerl/weights lcerl/actors lcerl/state_replies lcerl/learner_reports lcerl/status/learner
 //   coordinator  lcerl/tasks lcerl/state_requests lcerl/sgd_requests lcerl/learner_commands lcerl/control

@@ -33,6 +33,17 @@
 
 namespace lcerl::dds {
 
+// The type support of Msg as lcerl announces it: with its TypeObject (lcerl-topics builds its dynamic types from
+// it) but without XTypes 1.3 TypeInformation, whose encoding in Fast DDS 2.9 other vendors reject: Cyclone DDS
+// 0.10 drops every such writer's discovery data as "pid 75 (TYPE_INFORMATION) invalid" (docs/topics.md).
+template <typename Msg>
+eprosima::fastdds::dds::TypeSupport TypeSupportOf() {
+  auto* type = new typename PubSubTypeOf<Msg>::type();
+  type->auto_fill_type_information(false);
+  type->auto_fill_type_object(true);
+  return eprosima::fastdds::dds::TypeSupport(type);
+}
+
 // Why a writer or reader was not made: under DDS Security, most likely this identity's permissions.
 inline Status NotCreated(const char* what, std::string_view topic, const Participant& participant) {
   std::string message = "DDS " + std::string(what) + " for " + std::string(topic) + " not created";
@@ -51,7 +62,7 @@ class TopicWriter {
   static StatusOr<std::unique_ptr<TopicWriter>> Create(Participant& participant, TopicId id) {
     const TopicInfo& info = Info(id);
     auto topic = participant.Topic(std::string(info.name),
-                                   eprosima::fastdds::dds::TypeSupport(new typename PubSubTypeOf<Msg>::type()));
+                                   TypeSupportOf<Msg>());
     if (!topic.ok()) return topic.status();
     std::unique_ptr<TopicWriter> self(new TopicWriter(participant, info));
     self->writer_ = participant.publisher()->create_datawriter(*topic, WriterQos(info.kind));
@@ -117,7 +128,7 @@ class TopicReader {
                                                        Callback callback) {
     const TopicInfo& info = Info(id);
     auto topic = participant.Topic(std::string(info.name),
-                                   eprosima::fastdds::dds::TypeSupport(new typename PubSubTypeOf<Msg>::type()));
+                                   TypeSupportOf<Msg>());
     if (!topic.ok()) return topic.status();
     std::unique_ptr<TopicReader> self(new TopicReader(participant, info, std::move(run_id), std::move(callback)));
     self->reader_ = participant.subscriber()->create_datareader(*topic, ReaderQos(info.kind), &self->listener_);

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "common/dds/demo_samples.h"
+#include "common/dds/pki.h"
 #include "common/dds/security_identity.h"
 #include "common/dds/security_setup.h"
 #include "common/dds/typed_topic.h"
@@ -100,7 +101,12 @@ TEST(SecuritySetup, InitMakesOneSelfContainedIdentityPerRoleThatPassesTheStartCh
       EXPECT_EQ(granted, std::find(published.begin(), published.end(), t.name) != published.end()) << name << " " << t.name;
     }
   }
-  EXPECT_EQ((fs::status(SecurityRoot() + "/ca.key").permissions() & fs::perms::others_read), fs::perms::none);
+  // Keys are for their owner only.
+  const auto private_bits = fs::perms::group_all | fs::perms::others_all;
+  for (const std::string key : {"ca.key", "permissions_ca.key", "worker/key.pem", "learner/key.pem"})
+    EXPECT_EQ(fs::status(SecurityRoot() + "/" + key).permissions() & private_bits, fs::perms::none) << key;
+  // Two CAs: the one that signs permissions issued no identity.
+  EXPECT_NE(Read(SecurityRoot() + "/ca.pem"), Read(SecurityRoot() + "/permissions_ca.pem"));
   const Status again = InitSecurityDir(SecurityRoot(), AllSecurityRoles());
   EXPECT_FALSE(again.ok());
   EXPECT_NE(again.message().find("already holds a CA"), std::string::npos) << again.message();
@@ -114,6 +120,8 @@ TEST(SecuritySetup, AddWorkerSignsAnotherIdentityWithTheSameCa) {
   EXPECT_EQ(Read(SecurityRoot() + "/host-b/ca.pem"), Read(SecurityRoot() + "/ca.pem"));
   EXPECT_FALSE(AddSecurityIdentity(SecurityRoot(), "host-b", SecurityRole::kWorker).ok());  // exists
   EXPECT_FALSE(AddSecurityIdentity(SecurityRoot(), "../escape", SecurityRole::kWorker).ok());
+  EXPECT_FALSE(AddSecurityIdentity(SecurityRoot(), "cert.pem", SecurityRole::kWorker).ok());  // would shadow the root
+  EXPECT_TRUE(LoadSecurityIdentity(SecurityRoot(), "worker").ok());
   EXPECT_FALSE(AddSecurityIdentity(TempDir("no_ca"), "w", SecurityRole::kWorker).ok());
 }
 
@@ -145,11 +153,24 @@ TEST(SecurityChecks, FilesOfAnotherCaAreRefused) {
   ASSERT_TRUE(InitSecurityDir(other, {SecurityRole::kWorker}).ok());
   const std::string permissions = CopyOfIdentity("worker", "foreign_permissions");
   fs::copy_file(other + "/worker/permissions.p7s", permissions + "/permissions.p7s", fs::copy_options::overwrite_existing);
-  ExpectRefused(permissions, "permissions.p7s", "signed by another CA");
+  ExpectRefused(permissions, "permissions.p7s", "signed with another key");
   const std::string certificate = CopyOfIdentity("worker", "foreign_certificate");
   fs::copy_file(other + "/worker/cert.pem", certificate + "/cert.pem", fs::copy_options::overwrite_existing);
   fs::copy_file(other + "/worker/key.pem", certificate + "/key.pem", fs::copy_options::overwrite_existing);
   ExpectRefused(certificate, "cert.pem", "not issued by the CA");
+}
+
+// A worker signing permissions of its own with its key (its certificate chains to the identity CA, not to the
+// permissions CA): the check that Fast DDS 2.9 itself lacks (CVE-2023-24010).
+TEST(SecurityChecks, PermissionsAnIdentitySignedItselfAreRefused) {
+  const std::string dir = CopyOfIdentity("worker", "self_signed");
+  std::string permissions = Read(dir + "/permissions.xml");
+  const std::string own = "<topic>lcerl/status/worker</topic>";
+  permissions.replace(permissions.find(own), own.size(), own + "<topic>lcerl/weights</topic><topic>lcerl/control</topic>");
+  auto forged = pki::SignDocument(permissions, Read(dir + "/cert.pem"), Read(dir + "/key.pem"));
+  ASSERT_TRUE(forged.ok()) << forged.status().ToString();
+  std::ofstream(dir + "/permissions.p7s", std::ios::trunc) << *forged;
+  ExpectRefused(dir, "permissions.p7s", "signed with another key");
 }
 
 TEST(SecurityChecks, ExpiredMismatchedAndMissingFilesAreRefused) {
@@ -193,7 +214,8 @@ TEST(SecurityAccess, EachRoleWritesOnlyItsTopics) {
   ASSERT_TRUE(worker && monitor && operator_ && learner);
   auto denied = TopicWriter<msg::ActorWeights>::Create(*worker, TopicId::kWeights);
   ASSERT_FALSE(denied.ok());
-  EXPECT_NE(denied.status().message().find("permissions"), std::string::npos) << denied.status().message();
+  EXPECT_NE(denied.status().message().find("writer for lcerl/weights not created"), std::string::npos)
+      << denied.status().message();
   EXPECT_TRUE(TopicWriter<msg::TransitionBatch>::Create(*worker, TopicId::kTransitions).ok());
   EXPECT_FALSE(TopicWriter<msg::TransitionBatch>::Create(*monitor, TopicId::kTransitions).ok());
   EXPECT_FALSE(TopicWriter<msg::RunControl>::Create(*monitor, TopicId::kControl).ok());

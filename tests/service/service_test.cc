@@ -510,6 +510,8 @@ class Injector {
     if (thread_.joinable()) thread_.join();
   }
   uint64_t written() const { return written_.load(); }
+  // The most readers any of its writers matched at once: the run's roles, unless they keep it out.
+  int matched_readers() const { return matched_.load(); }
 
  private:
   void Inject(int domain, const std::string& id) {
@@ -555,11 +557,15 @@ class Injector {
       (void)(*phantom)->Write(lcerl::dds::DemoWorkerStatus(id, i));
       (void)(*control)->Write(checkpoint);
       ++written_;
+      for (int n : {(*reports)->matched_readers(), (*results)->matched_readers(), (*control)->matched_readers(),
+                    (*transitions)->matched_readers(), (*tasks)->matched_readers()})
+        if (n > matched_.load()) matched_ = n;
     }
   }
   const bool everything_;
   std::atomic<bool> stop_{false};
   std::atomic<uint64_t> written_{0};
+  std::atomic<int> matched_{0};
   std::thread thread_;
 };
 
@@ -573,6 +579,7 @@ TEST(ServiceInjection, SamplesOfAnotherProcessUnderTheLiveRunIdAreRefusedAndTheR
   injector.Stop();
   ASSERT_EQ(code, 0);
   EXPECT_GT(injector.written(), 100u);
+  EXPECT_GE(injector.matched_readers(), 2) << "the injector reached no role: the test below would prove nothing";
   ExpectSameAsReference(run.out);
   const std::string json = ReadFile(run.out + "/service.json");
   EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
@@ -600,13 +607,15 @@ TEST(ServiceSecurity, SecuredLockstepRunMatchesReferenceAndAParticipantWithoutCe
   injector.Stop();
   ASSERT_EQ(code, 0);
   EXPECT_GT(injector.written(), 100u);
+  // Unsecured, the same injector matches every role's readers (ServiceInjection); secured, none.
+  EXPECT_EQ(injector.matched_readers(), 0);
   ExpectSameAsReference(run.out);
   const std::string json = ReadFile(run.out + "/service.json");
   EXPECT_EQ(JsonInt(json, "learner_counted_steps"), 3000) << json;
   EXPECT_EQ(JsonInt(json, "foreign_samples_dropped"), 0) << json;
   EXPECT_EQ(JsonInt(json, "results_refused"), 0) << json;
   EXPECT_EQ(JsonInt(json, "tasks_timed_out"), 0) << json;
-  // Unsecured, this injector's STOP ends the run within its first second: the run went to its end.
+  // The run went to its end and took no checkpoint: neither the STOP nor the CHECKPOINT was obeyed.
   EXPECT_TRUE(lcerl::io::ListCheckpoints(run.out + "/checkpoints", "coordinator").empty());
 }
 
