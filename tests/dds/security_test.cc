@@ -17,6 +17,7 @@
 #include "common/dds/pki.h"
 #include "common/dds/security_identity.h"
 #include "common/dds/security_setup.h"
+#include "common/dds/topic_monitor.h"
 #include "common/dds/typed_topic.h"
 #include "common/util/text.h"
 
@@ -234,6 +235,13 @@ TEST(SecurityAccess, NothingPassesBetweenSecuredParticipantsAndOneWithoutACertif
   auto worker = Join(domain, "worker");
   auto stranger = Join(domain, "");
   ASSERT_TRUE(learner && monitor && worker && stranger);
+  // Two monitors as `lcerl-topics list` runs them: one with the monitor identity, one without a certificate.
+  ParticipantOptions watch;
+  watch.domain = domain;
+  auto blind_monitor = TopicMonitor::Create(watch);
+  watch.security_dir = SecurityRoot();
+  auto secured_monitor = TopicMonitor::Create(watch);
+  ASSERT_TRUE(blind_monitor.ok() && secured_monitor.ok());
 
   std::atomic<int> monitor_weights{0}, stranger_weights{0}, learner_transitions{0};
   auto weights = TopicWriter<msg::ActorWeights>::Create(*learner, TopicId::kWeights);
@@ -263,7 +271,21 @@ TEST(SecurityAccess, NothingPassesBetweenSecuredParticipantsAndOneWithoutACertif
   EXPECT_EQ((*stranger_reader)->matched_writers(), 0);
   EXPECT_EQ((*stranger_transitions)->matched_readers(), 0);
   EXPECT_EQ(learner_transitions.load(), 1) << "the learner took a batch from the participant without a certificate";
-  EXPECT_EQ((*weights)->matched_readers(), 1);  // the monitor, not the stranger
+  EXPECT_EQ((*weights)->matched_readers(), 1);  // the monitor (the TopicMonitors only watch), not the stranger
+  // The secured monitor discovered the writers; the one without a certificate discovered no lcerl topic at all.
+  const auto writers = [](const std::vector<TopicEntry>& topics, const std::string& name) -> size_t {
+    for (const TopicEntry& t : topics)
+      if (t.name == name) return t.writers.size();
+    return 0;
+  };
+  // Discovery goes on in the background: wait for what each monitor must see, then look at what it must not.
+  EXPECT_TRUE(WaitUntil([&] { return writers((*secured_monitor)->Topics(), "lcerl/weights") == 1 &&
+                                     writers((*secured_monitor)->Topics(), "lcerl/transitions") >= 1; }, 20s));
+  EXPECT_TRUE(WaitUntil([&] { return writers((*blind_monitor)->Topics(), "lcerl/transitions") >= 1; }, 20s))
+      << "the monitor without a certificate did not even see the stranger's writer";
+  EXPECT_EQ(writers((*secured_monitor)->Topics(), "lcerl/transitions"), 1u);  // the worker's, not the stranger's
+  EXPECT_EQ(writers((*blind_monitor)->Topics(), "lcerl/weights"), 0u);
+  EXPECT_EQ(writers((*blind_monitor)->Topics(), "lcerl/transitions"), 1u);  // the stranger's own, not the worker's
 }
 
 }  // namespace
