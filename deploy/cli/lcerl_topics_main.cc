@@ -338,6 +338,12 @@ int RunControlCommand(int argc, char** argv) {
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000));
   const auto deadline = Clock::now() + wait;
   if (!(*writer)->WaitForReaders(1, wait)) return spdlog::error("no role of any run on this domain to tell"), 1;
+  // Hear the run's roles (their status, about 1 Hz) before telling them: a STOP obeyed at once leaves no status to
+  // count afterwards. Under DDS Security the readers match before the status arrives.
+  (void)dds::WaitUntil([&] {
+    std::lock_guard<std::mutex> lock(mu);
+    return !roles.empty() || g_stop;
+  }, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
   msg::RunControl m;
   m.run_id(run_id);
   m.command_id(static_cast<uint64_t>(RealtimeNs()));
