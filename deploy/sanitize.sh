@@ -30,9 +30,12 @@ if [[ $which == all || $which == address ]]; then
   dir="${LCERL_ASAN_BUILD_DIR:-$repo/build-asan}"
   units=(util_test rng_test config_test validate_test io_test cli_test nn_test learner_test rollout_worker_test
          coordinator_test reference_test run_metrics_test env_test memg_test)
-  configure_and_build "$dir" address,undefined "${units[@]}"
+  configure_and_build "$dir" address,undefined "${units[@]}" security_test
   export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   for unit in "${units[@]}"; do run_test "$dir" "$unit"; done
+  # The DDS Security files (OpenSSL: keys, certificates, S/MIME) without participants; the access tests stay out:
+  # Fast DDS 2.9 itself deletes a writer that access control refused with a mismatched operator delete.
+  run_test "$dir" security_test 'SecuritySetup.*:SecurityChecks.*'
 fi
 
 if [[ $which == all || $which == thread ]]; then
