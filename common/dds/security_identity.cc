@@ -31,6 +31,20 @@ Status FileError(const std::string& path, const std::string& what) {
   return Status::InvalidArgument("DDS Security: " + path + ": " + what);
 }
 
+// OK when now_unix lies in [not_before, not_after]; else an error naming path.
+Status CheckWindow(const std::string& path, int64_t not_before, int64_t not_after, int64_t now_unix) {
+  if (now_unix > not_after) return FileError(path, "expired on " + pki::UtcTimestamp(not_after) + " UTC");
+  if (now_unix < not_before) return FileError(path, "not valid before " + pki::UtcTimestamp(not_before) + " UTC");
+  return Status::OK();
+}
+
+// The certificate's validity window, checked at now_unix.
+Status CheckCertificateWindow(const std::string& path, const std::string& pem, int64_t now_unix) {
+  auto validity = pki::ValidityOf(pem);
+  if (!validity.ok()) return FileError(path, validity.status().message());
+  return CheckWindow(path, validity->not_before_unix, validity->not_after_unix, now_unix);
+}
+
 }  // namespace
 
 std::string DefaultSecurityIdentity(const std::string& role) {
@@ -70,16 +84,8 @@ StatusOr<SecurityIdentity> LoadSecurityIdentity(const std::string& dir, const st
   const std::string& ca = text[0];
   const std::string& certificate = text[1];
 
-  auto ca_validity = pki::ValidityOf(ca);
-  if (!ca_validity.ok()) return FileError(id.ca, ca_validity.status().message());
-  if (now_unix > ca_validity->not_after_unix)
-    return FileError(id.ca, "the CA certificate expired on " + pki::UtcTimestamp(ca_validity->not_after_unix));
-  auto validity = pki::ValidityOf(certificate);
-  if (!validity.ok()) return FileError(id.certificate, validity.status().message());
-  if (now_unix > validity->not_after_unix)
-    return FileError(id.certificate, "expired on " + pki::UtcTimestamp(validity->not_after_unix) + " UTC");
-  if (now_unix < validity->not_before_unix)
-    return FileError(id.certificate, "not valid before " + pki::UtcTimestamp(validity->not_before_unix) + " UTC");
+  if (Status s = CheckCertificateWindow(id.ca, ca, now_unix); !s.ok()) return s;
+  if (Status s = CheckCertificateWindow(id.certificate, certificate, now_unix); !s.ok()) return s;
   if (Status s = pki::CheckIssuedBy(certificate, ca); !s.ok())
     return FileError(id.certificate, "not issued by the CA of " + id.ca + " (a certificate of another security directory?)");
   if (Status s = pki::CheckKeyMatches(certificate, text[2]); !s.ok())
@@ -89,11 +95,7 @@ StatusOr<SecurityIdentity> LoadSecurityIdentity(const std::string& dir, const st
   id.subject = *subject;
 
   const std::string& permissions_ca = text[5];
-  auto permissions_ca_validity = pki::ValidityOf(permissions_ca);
-  if (!permissions_ca_validity.ok()) return FileError(id.permissions_ca, permissions_ca_validity.status().message());
-  if (now_unix > permissions_ca_validity->not_after_unix)
-    return FileError(id.permissions_ca,
-                     "the permissions CA expired on " + pki::UtcTimestamp(permissions_ca_validity->not_after_unix));
+  if (Status s = CheckCertificateWindow(id.permissions_ca, permissions_ca, now_unix); !s.ok()) return s;
   if (auto governance = pki::VerifySignedDocument(text[3], permissions_ca); !governance.ok())
     return FileError(id.governance, governance.status().message() + " (" + id.permissions_ca + ")");
   auto permissions = pki::VerifySignedDocument(text[4], permissions_ca);
@@ -104,9 +106,7 @@ StatusOr<SecurityIdentity> LoadSecurityIdentity(const std::string& dir, const st
   const int64_t not_before = ParseUtcTimestamp(Element(*permissions, "not_before"));
   const int64_t not_after = ParseUtcTimestamp(Element(*permissions, "not_after"));
   if (not_before < 0 || not_after < 0) return FileError(id.permissions, "no readable <validity>");
-  if (now_unix > not_after) return FileError(id.permissions, "expired on " + pki::UtcTimestamp(not_after) + " UTC");
-  if (now_unix < not_before)
-    return FileError(id.permissions, "not valid before " + pki::UtcTimestamp(not_before) + " UTC");
+  if (Status s = CheckWindow(id.permissions, not_before, not_after, now_unix); !s.ok()) return s;
   return id;
 }
 
