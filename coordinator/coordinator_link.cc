@@ -6,6 +6,7 @@
 
 #include "common/dds/open_endpoint.h"
 #include "common/dds/vocabulary.h"
+#include "common/util/long_wait.h"
 #include "coordinator/run_metrics.h"
 #include "coordinator/service_report.h"
 
@@ -176,7 +177,8 @@ void CoordinatorLink::DispatchLocked() {
   }
 }
 
-Status CoordinatorLink::Await(const std::function<bool()>& done) {
+Status CoordinatorLink::Await(const std::function<bool()>& done, const std::string& waiting_for) {
+  LongWait wait(role_.config().service().wait_warning_seconds());
   for (;;) {
     uint64_t seen = 0;
     {
@@ -199,6 +201,8 @@ Status CoordinatorLink::Await(const std::function<bool()>& done) {
       arrived_.wait_for(lock, std::chrono::milliseconds(50), [&] { return arrivals_ != seen; });
     }
     if (on_idle_) on_idle_();
+    if (!waiting_for.empty() && !role_.paused())
+      wait.Tick([&] { return waiting_for + role_.UnmatchedPeerHint(); });
   }
 }
 
@@ -209,12 +213,23 @@ void CoordinatorLink::Fail(const std::string& message) {
   arrived_.notify_all();
 }
 
-bool CoordinatorLink::PeersReady() const {
+std::string CoordinatorLink::PeersMissing() const {
   std::lock_guard<std::mutex> lock(mu_);
-  return commands_->matched_readers() > 0 && state_requests_->matched_readers() > 0 &&
-         sgd_requests_->matched_readers() > 0 && reports_reader_->matched_writers() > 0 &&
-         replies_reader_->matched_writers() > 0 && actors_reader_->matched_writers() > 0 && weights_ &&
-         scheduler_.has_workers();
+  std::string missing;
+  auto need = [&](bool present, const std::string& what) {
+    if (!present) missing += (missing.empty() ? "" : ", ") + what;
+  };
+  auto reader_of = [](const auto& writer) { return "the learner's reader of " + std::string(writer->info().name); };
+  auto writer_of = [](const auto& reader) { return "the learner's writer of " + std::string(reader->info().name); };
+  need(commands_->matched_readers() > 0, reader_of(commands_));
+  need(state_requests_->matched_readers() > 0, reader_of(state_requests_));
+  need(sgd_requests_->matched_readers() > 0, reader_of(sgd_requests_));
+  need(reports_reader_->matched_writers() > 0, writer_of(reports_reader_));
+  need(replies_reader_->matched_writers() > 0, writer_of(replies_reader_));
+  need(actors_reader_->matched_writers() > 0, writer_of(actors_reader_));
+  need(weights_.has_value(), "the learner's first actor on lcerl/weights");
+  need(scheduler_.has_workers(), "a worker's heartbeat on lcerl/status/worker");
+  return missing;
 }
 
 void CoordinatorLink::Submit(msg::Task task) {
@@ -231,7 +246,9 @@ bool CoordinatorLink::ResultReady(uint64_t task_id) const {
 }
 
 Status CoordinatorLink::TakeResult(uint64_t task_id, msg::TaskResult* result) {
-  if (Status s = Await([&] { return ResultReady(task_id); }); !s.ok()) return s;
+  if (Status s = Await([&] { return ResultReady(task_id); }, "the result of task " + std::to_string(task_id));
+      !s.ok())
+    return s;
   std::lock_guard<std::mutex> lock(mu_);
   *result = std::move(tasks_in_flight_[task_id].result);
   tasks_in_flight_.erase(task_id);
@@ -266,11 +283,19 @@ void CoordinatorLink::Send(const msg::SgdChildRequest& request) {
 void CoordinatorLink::Publish(const msg::CoordinatorStatus& status) { status_->WriteBestEffort(status); }
 
 bool CoordinatorLink::Control(const msg::RunControl& control, std::chrono::milliseconds timeout) {
+  // Acknowledgments come only from matched readers: a role whose reader never matched would miss the command
+  // and nobody would know. The learner and every live worker read lcerl/control.
+  const int roles = 1 + alive_workers();
+  const bool reached = control_->WaitForReaders(roles, timeout);
+  if (!reached)
+    spdlog::warn("run control {}: {} reader(s) of {} matched, not the {} role(s) of the run (the learner and {} "
+                 "live worker(s)){}", control.command(), control_->matched_readers(), control_->info().name, roles,
+                 roles - 1, role_.UnmatchedPeerHint());
   if (Status s = control_->Write(control); !s.ok()) {
     spdlog::warn("run control {}: {}", control.command(), s.ToString());
     return false;
   }
-  return control_->WaitForAcknowledgments(timeout);
+  return control_->WaitForAcknowledgments(timeout) && reached;
 }
 
 bool CoordinatorLink::ReportArrived(uint64_t command_id) const {
@@ -279,7 +304,10 @@ bool CoordinatorLink::ReportArrived(uint64_t command_id) const {
 }
 
 Status CoordinatorLink::TakeReport(uint64_t command_id, msg::LearnerReport* report) {
-  if (Status s = Await([&] { return ReportArrived(command_id); }); !s.ok()) return s;
+  if (Status s = Await([&] { return ReportArrived(command_id); },
+                       "the learner's report on command " + std::to_string(command_id));
+      !s.ok())
+    return s;
   std::lock_guard<std::mutex> lock(mu_);
   *report = std::move(reports_[command_id]);
   reports_.erase(command_id);

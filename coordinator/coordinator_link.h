@@ -46,16 +46,19 @@ class CoordinatorLink {
   // Blocks until done() holds. done() runs on the caller's thread without the link's lock, so it may call the
   // link; it is tried again at each arrival and at least every 50 ms. Between tries, lost workers' tasks are
   // re-issued, queued tasks dispatched and on_idle (SetIdleHook) called. Internal when a task failed or Fail()
-  // was called, Unavailable when the process was asked to stop.
-  Status Await(const std::function<bool()>& done);
+  // was called, Unavailable when the process was asked to stop. waiting_for (say, "the result of task 12"): a
+  // wait that lasts logs it every 30 s (LongWait) while the run is not paused.
+  Status Await(const std::function<bool()>& done, const std::string& waiting_for = "");
   // Called between two tries of every Await() (the coordinator's status heartbeat).
   void SetIdleHook(std::function<void()> on_idle) { on_idle_ = std::move(on_idle); }
   // Makes every Await() from now on return Internal(message); the first message is kept.
   void Fail(const std::string& message);
 
   // The learner matched our command, state-request and SGD-request writers and we its report, reply and actor
-  // writers; its first actor arrived; a worker has sent a heartbeat.
-  bool PeersReady() const;
+  // writers; its first actor arrived; a worker has sent a heartbeat. PeersMissing() names what has not happened
+  // yet ("" when ready): a peer that never authenticated or matched shows here.
+  bool PeersReady() const { return PeersMissing().empty(); }
+  std::string PeersMissing() const;
 
   // Queues a task (its task_id set by the caller, new in the run) for the next worker with room.
   void Submit(msg::Task task);
@@ -70,7 +73,9 @@ class CoordinatorLink {
   void Send(const msg::SgdChildRequest& request);
   // The next sample replaces it: best effort.
   void Publish(const msg::CoordinatorStatus& status);
-  // Run control (STOP at the end): written once; false when it failed or was not acknowledged within timeout.
+  // Run control (STOP at the end): written once, after waiting up to timeout for the control readers of the learner
+  // and every live worker to match; false (and a warning naming the count) when they did not, when the write
+  // failed or when it was not acknowledged within timeout.
   bool Control(const msg::RunControl& control, std::chrono::milliseconds timeout);
 
   bool ReportArrived(uint64_t command_id) const;

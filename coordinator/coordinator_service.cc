@@ -14,6 +14,7 @@
 #include "common/io/checkpoint_file.h"
 #include "common/nn/flat_params.h"
 #include "common/nn/mlp_shape.h"
+#include "common/util/long_wait.h"
 #include "common/util/test_hooks.h"
 #include "common/util/text.h"
 #include "coordinator/archive.h"
@@ -144,7 +145,14 @@ Status CoordinatorService::Impl::Run() {
   kill_at_step_ = TestHookStep("LCERL_TEST_COORDINATOR_KILL_AT_STEP");
   if (Status s = Setup(); !s.ok()) return s;
   spdlog::info("waiting for the learner and a worker");
-  if (Status s = link_->Await([&] { return link_->PeersReady(); }); !s.ok()) return s;
+  LongWait peers(config_.service().wait_warning_seconds());
+  if (Status s = link_->Await([&] {
+        const std::string missing = link_->PeersMissing();
+        peers.Tick([&] { return missing + role_.UnmatchedPeerHint(); });
+        return missing.empty();
+      });
+      !s.ok())
+    return s;
   ports_->Start();
   const int64_t interval = config_.checkpoint().interval_steps();
   ports_->counts().set_next_checkpoint_step(interval > 0 ? interval : -1);

@@ -171,10 +171,12 @@ Status ServicePorts::WriteRow(io::CurveRow row) {
 }
 
 Status ServicePorts::RlActor(uint64_t version, DriverActor* actor) {
-  if (Status s = link_->Await([&] {
-        const std::optional<uint64_t> latest = link_->LatestWeightsVersion();
-        return latest && *latest >= version;
-      });
+  if (Status s = link_->Await(
+          [&] {
+            const std::optional<uint64_t> latest = link_->LatestWeightsVersion();
+            return latest && *latest >= version;
+          },
+          "version " + std::to_string(version) + " of the RL actor on lcerl/weights");
       !s.ok())
     return s;
   const msg::ActorWeights weights = *link_->LatestWeights();
@@ -328,7 +330,9 @@ Status ServicePorts::MakeChildren(uint64_t g, const std::vector<float>& parent_p
     }
     return submitted == n;
   };
-  if (Status s = link_->Await(submit_arrived); !s.ok()) return s;
+  if (Status s = link_->Await(submit_arrived, "the learner's states and SGD children of generation " + std::to_string(g));
+      !s.ok())
+    return s;
   std::vector<uint64_t> evaluation_steps;  // every child's fitness evaluations, in the children's order
   for (size_t i = 0; i < n; ++i) {
     msg::TaskResult r;
@@ -353,7 +357,10 @@ Status ServicePorts::ClusterStates(uint64_t g, std::vector<float>* states) {
   const uint64_t id = NewRequestId();
   SendStateRequest(id, dds::state_source::kReplay, lcerl_.cluster_states(), g, streams::kClusterStates);
   msg::StateSampleReply reply;
-  if (Status s = link_->Await([&] { return link_->TakeStateReply(id, &reply); }); !s.ok()) return s;
+  if (Status s = link_->Await([&] { return link_->TakeStateReply(id, &reply); },
+                              "the learner's reply to state request " + std::to_string(id));
+      !s.ok())
+    return s;
   *states = std::move(reply.states());
   return Status::OK();
 }

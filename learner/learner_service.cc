@@ -18,6 +18,7 @@
 #include "common/dds/vocabulary.h"
 #include "common/io/checkpoint_file.h"
 #include "common/util/latency.h"
+#include "common/util/long_wait.h"
 #include "learner/cpu_affinity.h"
 #include "learner/elite_inbox.h"
 #include "learner/learner_run.h"
@@ -225,10 +226,19 @@ Status LearnerService::Impl::Run() {
 LearnerRun::Fetch LearnerService::Impl::WaitForEliteStep(uint64_t task, int64_t k, EliteInbox::Step* step) {
   std::unique_lock<std::mutex> lock(mu_);
   const auto here = [&] { return elites_->steps(task) > k || elites_->episode_ended(task); };
+  LongWait wait(config_.service().wait_warning_seconds());
   for (;;) {
     cv_.wait_for(lock, std::chrono::milliseconds(200), here);
     if (role_.stop_requested()) return LearnerRun::Fetch::kStopped;
     if (here()) break;
+    const int64_t arrived = elites_->steps(task);
+    lock.unlock();  // no DDS call under mu_: the readers' callbacks take it
+    wait.Tick([&] {
+      return fmt::format("step {} of elite task {}'s transitions ({} arrived; {} worker writer(s) of {} matched){}", k,
+                         task, arrived, transitions_->matched_writers(), transitions_->info().name,
+                         role_.UnmatchedPeerHint());
+    });
+    lock.lock();
   }
   if (elites_->steps(task) <= k) return LearnerRun::Fetch::kEnded;  // episode complete
   elites_->CopyStep(task, k, step);

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "common/episode/evaluation.h"
 #include "common/episode/task_options.h"
 #include "common/util/latency.h"
+#include "common/util/long_wait.h"
 #include "rollout_worker/episode_runner.h"
 #include "rollout_worker/generation_tasks.h"
 
@@ -57,6 +59,7 @@ class WorkerService::Impl {
   uint64_t received_ = 0;
   LatencyHistogram task_latency_;  // delivery of this worker's own tasks (each carries an actor)
   std::mutex transitions_mu_;  // sequence numbers are per writer: assign and write under one lock
+  bool warned_no_transition_reader_ = false;  // under transitions_mu_
   uint64_t next_sequence_ = 0;
   // Test hooks: LCERL_TEST_WORKER_KILL_IN_ELITE set: SIGKILL itself in its first ELITE task, once the learner
   // acknowledged the first batch, so that the re-issued task repeats transitions the learner already holds;
@@ -67,11 +70,13 @@ class WorkerService::Impl {
 namespace {
 
 // Whether a coordinator of the run is there (a writer matched on lcerl/tasks), with a log line when that changes
-// and every 30 s while none is; Leave() once none was seen for idle_exit_seconds (> 0).
+// and a warning every service.wait_warning_seconds while none is; Leave() once none was seen for
+// idle_exit_seconds (> 0).
 class CoordinatorWatch {
  public:
-  CoordinatorWatch(double idle_exit_seconds, std::string run_id)
-      : idle_exit_seconds_(idle_exit_seconds), run_id_(std::move(run_id)) {}
+  CoordinatorWatch(const config::ServiceConfig& service, std::string run_id, std::string hint)
+      : idle_exit_seconds_(service.worker_idle_exit_seconds()), warning_seconds_(service.wait_warning_seconds()),
+        run_id_(std::move(run_id)), hint_(std::move(hint)) {}
 
   bool Leave(bool coordinator_present) {
     const auto now = Clock::now();
@@ -79,6 +84,7 @@ class CoordinatorWatch {
       if (!present_) spdlog::info("coordinator of run {} found", run_id_);
       present_ = true;
       seen_ = now;
+      wait_.reset();
       return false;
     }
     if (present_) spdlog::warn("coordinator of run {} gone", run_id_);
@@ -88,18 +94,17 @@ class CoordinatorWatch {
       spdlog::warn("no coordinator of run {} for {:.0f} s (service.worker_idle_exit_seconds): leaving", run_id_, idle);
       return true;
     }
-    if (now - last_log_ >= std::chrono::seconds(30)) {
-      spdlog::info("waiting for a coordinator of run {} ({:.0f} s so far)", run_id_, idle);
-      last_log_ = now;
-    }
+    if (!wait_) wait_.emplace(warning_seconds_);
+    wait_->Tick([&] { return "a coordinator of run " + run_id_ + " (a writer of lcerl/tasks)" + hint_; });
     return false;
   }
 
  private:
-  const double idle_exit_seconds_;
-  const std::string run_id_;
+  const double idle_exit_seconds_, warning_seconds_;
+  std::optional<LongWait> wait_;  // since the coordinator was last seen (or the start)
+  const std::string run_id_, hint_;
   bool present_ = false;
-  Clock::time_point seen_ = Clock::now(), last_log_ = Clock::now();
+  Clock::time_point seen_ = Clock::now();
 };
 
 }  // namespace
@@ -155,7 +160,7 @@ Status WorkerService::Impl::Run() {
   uint64_t last_steps = 0;
   auto last = Clock::now();
   spdlog::info("worker {} ready: {} task slot(s) on {}", worker_id_, slots, config_.task().name());
-  CoordinatorWatch watch(config_.service().worker_idle_exit_seconds(), role_.run_id());
+  CoordinatorWatch watch(config_.service(), role_.run_id(), role_.UnmatchedPeerHint());
   do {
     if (watch.Leave(tasks_->matched_writers() > 0)) {
       role_.RequestStop();
@@ -293,7 +298,11 @@ void WorkerService::Impl::RunElite(const msg::Task& task, const dds::WireActor& 
     batch.publish_time_ns(RealtimeNs());
     std::lock_guard<std::mutex> lock(transitions_mu_);
     batch.sequence_number(next_sequence_++);
-    transitions_->WaitForReaders(1, std::chrono::seconds(10));
+    if (!transitions_->WaitForReaders(1, std::chrono::seconds(10)) && !warned_no_transition_reader_) {
+      warned_no_transition_reader_ = true;
+      spdlog::warn("no reader of {} matched in 10 s: task {}'s transitions go out unread{}", transitions_->info().name,
+                   task.task_id(), role_.UnmatchedPeerHint());
+    }
     if (!transitions_->WriteRetrying(batch, [this] { return role_.stop_requested(); })) stopped = true;
     if (elite_hook_signal_ != 0) {
       transitions_->WaitForAcknowledgments(std::chrono::seconds(5));

@@ -344,6 +344,8 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   check.Require(c.service().update_to_data_ratio() > 0 && c.service().update_to_data_ratio() <= 1000,
                 "service.update_to_data_ratio", "must be in (0, 1000] (TD3 updates per counted step)");
   check.Positive(c.service().task_timeout_seconds(), "service.task_timeout_seconds");
+  check.Require(c.service().wait_warning_seconds() > 0 && c.service().wait_warning_seconds() <= 86400,
+                "service.wait_warning_seconds", "must be in (0, 86400] seconds, got " + Text(c.service().wait_warning_seconds()));
   check.Require(c.service().worker_idle_exit_seconds() >= 0, "service.worker_idle_exit_seconds",
                 "must be >= 0 (0 = wait for a coordinator however long)");
 

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include "common/dds/fastdds_log.h"
 #include "common/dds/security_identity.h"
 #include "common/util/log.h"
 #include "idl/lcerlTypeObject.h"
@@ -67,6 +68,7 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const ParticipantOpti
     return Status::InvalidArgument("DDS domain " + std::to_string(options.domain) + " is outside [0, 232]");
   if (!options.shm_transport && !options.udp_transport)
     return Status::InvalidArgument("DDS: both SHM and UDP transports are off");
+  RouteFastDdsLogToSpdlog();
   std::unique_ptr<Participant> self(new Participant(options));
   if (self->options_.process_id.empty()) self->options_.process_id = DefaultProcessId();
 

@@ -37,6 +37,7 @@ std::unique_ptr<RoleProcess> RoleProcess::Start(const std::string& role, const s
       OptionsFromConfig(self->config_.dds(), role, static_cast<int>(common.domain), common.discovery_server,
                         common.security);
   options.process_id = self->process_id_;
+  self->security_dir_ = options.security_dir;
   auto participant = Participant::Create(options);
   if (!participant.ok()) return spdlog::error("{}", participant.status().message()), *exit_code = 1, nullptr;
   self->participant_ = std::move(*participant);
@@ -65,6 +66,12 @@ std::unique_ptr<RoleProcess> RoleProcess::Start(const std::string& role, const s
 RoleProcess::~RoleProcess() {
   control_.reset();  // before the participant it belongs to
   participant_.reset();
+}
+
+std::string RoleProcess::UnmatchedPeerHint() const {
+  if (security_dir_.empty()) return "";
+  return " (under DDS Security a peer whose identity or permissions are refused never matches: `lcerl security "
+         "check " + security_dir_ + "`)";
 }
 
 bool RoleProcess::SleepFor(std::chrono::milliseconds d) const {

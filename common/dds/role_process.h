@@ -32,6 +32,10 @@ class RoleProcess {
   const config::RunConfig& config() const { return config_; }
   const std::string& run_id() const { return run_id_; }
   const std::string& process_id() const { return process_id_; }
+  // DDS Security's directory (--security or dds.security_dir); empty: unsecured.
+  const std::string& security_dir() const { return security_dir_; }
+  // For a warning about a peer that never matched: under DDS Security, where to look ("" when unsecured).
+  std::string UnmatchedPeerHint() const;
   Participant& participant() { return *participant_; }
 
   bool stop_requested() const { return stop_.load(); }
@@ -45,7 +49,7 @@ class RoleProcess {
  private:
   RoleProcess() = default;
   config::RunConfig config_;
-  std::string run_id_, process_id_;
+  std::string run_id_, process_id_, security_dir_;
   std::unique_ptr<Participant> participant_;
   std::unique_ptr<TopicReader<msg::RunControl>> control_;
   CommandLedger applied_controls_;  // the RunControl commands applied; the reader's thread only

@@ -83,6 +83,7 @@ struct ServiceRun {
   bool stop_one = false;
   int stop_seconds = 5;
   std::string security_dir;  // DDS Security for every role (`lcerl security init`'s directory); empty: off
+  int deadline_seconds = 300;  // the coordinator's exit, or the test fails (below the ctest TIMEOUT of 480 s)
   mutable std::vector<pid_t> worker_pids;  // filled by RunService, in start order (the late joiner last)
 };
 
@@ -123,12 +124,12 @@ bool WaitForWorkers(int domain, const std::string& run_id, size_t count, const s
 
 // Runs coordinator, learner and workers as separate processes; returns the coordinator's exit code.
 int RunService(const ServiceRun& run) {
-  Subprocess learner(RoleArgs(run, "lcerl-learner"));
+  Subprocess learner(RoleArgs(run, "lcerl-learner"), Subprocess::Output::kParent);
   std::vector<std::unique_ptr<Subprocess>> pool;
   for (int i = 0; i < run.workers; ++i) {
     if (run.kill_one && i == 0) setenv("LCERL_TEST_WORKER_KILL_IN_ELITE", "1", 1);
     if (run.stop_one && i == 1) setenv("LCERL_TEST_WORKER_STOP_IN_ELITE", "1", 1);
-    pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker")));
+    pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker"), Subprocess::Output::kParent));
     run.worker_pids.push_back(pool.back()->pid());
     unsetenv("LCERL_TEST_WORKER_KILL_IN_ELITE");
     unsetenv("LCERL_TEST_WORKER_STOP_IN_ELITE");
@@ -148,7 +149,7 @@ int RunService(const ServiceRun& run) {
   if (run.kill_one) {
     EXPECT_TRUE(WaitForWorkers(run.domain, RunId(run), pool.size(), run.security_dir)) << "workers did not start";
   }
-  Subprocess coordinator(RoleArgs(run, "lcerl-coordinator"));
+  Subprocess coordinator(RoleArgs(run, "lcerl-coordinator"), Subprocess::Output::kParent);
   if (run.kill_one) {
     const int killed = pool[0]->Wait();
     EXPECT_EQ(killed, 128 + SIGKILL) << "the worker to be killed was not (it ran no elite task)";
@@ -156,17 +157,28 @@ int RunService(const ServiceRun& run) {
     if (killed == 128 + SIGKILL && run.late_joiner) {
       std::vector<std::string> args = RoleArgs(run, "lcerl-worker");
       args.insert(args.end(), {"--set", "service.worker_idle_exit_seconds=5"});
-      pool.push_back(std::make_unique<Subprocess>(args));  // joins the running run
+      pool.push_back(std::make_unique<Subprocess>(args, Subprocess::Output::kParent));  // joins the running run
       run.worker_pids.push_back(pool.back()->pid());
     }
   }
-  const int code = coordinator.Wait();
+  // Bounded: a run that hangs fails here, naming who did not finish (the roles' own lines are in the test's
+  // output), and the destructors stop every role.
+  const std::optional<int> code = coordinator.WaitFor(std::chrono::seconds(run.deadline_seconds));
+  if (!code) {
+    ADD_FAILURE() << "the coordinator did not finish within " << run.deadline_seconds << " s";
+    for (auto& worker : pool) kill(worker->pid(), SIGKILL);  // a stopped worker too: the waker returns
+    if (waker.joinable()) waker.join();
+    return -1;
+  }
   if (waker.joinable()) waker.join();
   // The coordinator's STOP ends the others with 0.
-  EXPECT_EQ(learner.Wait(), 0);
+  const auto stops = std::chrono::seconds(30);
+  EXPECT_EQ(learner.WaitFor(stops), std::optional<int>(0)) << "the learner did not stop with 0 within 30 s";
   // A late joiner that arrived after the run's end left by itself, 5 s after (exit 0 too).
-  for (size_t i = run.kill_one ? 1 : 0; i < pool.size(); ++i) EXPECT_EQ(pool[i]->Wait(), 0);
-  return code;
+  for (size_t i = run.kill_one ? 1 : 0; i < pool.size(); ++i)
+    EXPECT_EQ(pool[i]->WaitFor(stops), std::optional<int>(0))
+        << "worker " << pool[i]->pid() << " did not stop with 0 within 30 s";
+  return *code;
 }
 
 int RunService(int workers, int domain, const std::string& out) {
@@ -653,7 +665,7 @@ TEST(ServiceWorkers, WorkerWithoutCoordinatorLeavesAfterIdleExitSeconds) {
   run.out = TempDir("idle-exit");
   std::vector<std::string> leaving = RoleArgs(run, "lcerl-worker");
   leaving.insert(leaving.end(), {"--set", "service.worker_idle_exit_seconds=2"});
-  Subprocess waits(RoleArgs(run, "lcerl-worker"));
+  Subprocess waits(RoleArgs(run, "lcerl-worker"), Subprocess::Output::kParent);
   Subprocess leaves(leaving, /*merge_stderr=*/true);
   const auto start = std::chrono::steady_clock::now();
   bool said_why = false;
@@ -668,6 +680,32 @@ TEST(ServiceWorkers, WorkerWithoutCoordinatorLeavesAfterIdleExitSeconds) {
   EXPECT_FALSE(waits.TryWait()) << "a worker without worker_idle_exit_seconds left";
   kill(waits.pid(), SIGTERM);
   EXPECT_EQ(waits.Wait(), 0);
+}
+
+// A coordinator whose learner and workers never come says so, and names what it waits for, every
+// service.wait_warning_seconds, at warn level: a peer that never matches is not a silent hang.
+TEST(ServiceWorkers, ACoordinatorWithoutPeersNamesWhatItWaitsFor) {
+  ServiceRun run;
+  run.domain = 155;
+  run.out = TempDir("lonely");
+  std::vector<std::string> args = RoleArgs(run, "lcerl-coordinator");
+  args.insert(args.end(), {"--set", "service.wait_warning_seconds=1"});
+  Subprocess coordinator(args, /*merge_stderr=*/true);
+  std::vector<std::string> warnings;
+  while (warnings.size() < 2) {
+    auto line = coordinator.ReadLine(std::chrono::seconds(30));
+    if (!line) break;
+    if (line->find("still waiting after") != std::string::npos) warnings.push_back(*line);
+  }
+  ASSERT_EQ(warnings.size(), 2u) << "no warning about the missing peers";
+  for (const std::string& w : warnings) {
+    EXPECT_NE(w.find("the learner's reader of lcerl/learner_commands"), std::string::npos) << w;
+    EXPECT_NE(w.find("the learner's writer of lcerl/learner_reports"), std::string::npos) << w;
+    EXPECT_NE(w.find("a worker's heartbeat on lcerl/status/worker"), std::string::npos) << w;
+    EXPECT_NE(w.find(" warning "), std::string::npos) << "not at warn level: " << w;
+  }
+  kill(coordinator.pid(), SIGTERM);
+  coordinator.Wait();
 }
 
 // Item 2 of issue 6: async mode (the learner trains on whatever has arrived at update_to_data_ratio, workers
@@ -792,7 +830,8 @@ void RunWorkerInOtherNamespace(int domain, bool secured) {
   } else {
     const std::string port = std::to_string(12000 + getpid() % 1000);
     discovery = std::make_unique<Subprocess>(
-        std::vector<std::string>{"/usr/bin/fast-discovery-server", "-i", "0", "-l", net.root_ip(), "-p", port});
+        std::vector<std::string>{"/usr/bin/fast-discovery-server", "-i", "0", "-l", net.root_ip(), "-p", port},
+        Subprocess::Output::kParent);
     discovery_flags = {"--discovery-server", net.root_ip() + ":" + port};
   }
   auto args = [&](const std::string& bin) {
@@ -800,11 +839,11 @@ void RunWorkerInOtherNamespace(int domain, bool secured) {
     a.insert(a.end(), discovery_flags.begin(), discovery_flags.end());
     return a;
   };
-  Subprocess learner(args("lcerl-learner"));
+  Subprocess learner(args("lcerl-learner"), Subprocess::Output::kParent);
   std::vector<std::string> worker_args{"/usr/sbin/ip", "netns", "exec", net.ns()};
   for (const std::string& a : args("lcerl-worker")) worker_args.push_back(a);
-  Subprocess worker(worker_args);
-  Subprocess coordinator(args("lcerl-coordinator"));
+  Subprocess worker(worker_args, Subprocess::Output::kParent);
+  Subprocess coordinator(args("lcerl-coordinator"), Subprocess::Output::kParent);
   ASSERT_EQ(coordinator.Wait(), 0);
   EXPECT_EQ(learner.Wait(), 0);
   EXPECT_EQ(worker.Wait(), 0);
