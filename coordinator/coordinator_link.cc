@@ -153,8 +153,14 @@ void CoordinatorLink::OnProgress(const msg::LearnerReport& m) {
 }
 
 void CoordinatorLink::OnHeartbeat(const msg::WorkerStatus& m) {
-  const auto beat = scheduler_.OnHeartbeat({m.worker_id(), m.tasks_running(), m.tasks_done()}, Clock::now());
+  const auto beat = scheduler_.OnHeartbeat({m.worker_id(), m.tasks_running(), m.tasks_done(), m.transition_readers()},
+                                          Clock::now());
   if (beat.joined) spdlog::info("worker {} on {} joined", m.worker_id(), m.host());
+  if (beat.lost_learner)
+    spdlog::warn("worker {} on {}: its writer of lcerl/transitions lost every reader, so its elite episodes "
+                 "cannot reach the learner; it takes no new task until it has one{}", m.worker_id(), m.host(),
+                 role_.UnmatchedPeerHint());
+  if (beat.found_learner) spdlog::info("worker {} reaches the learner: it takes tasks", m.worker_id());
   worker_status_[m.worker_id()] = m;
   metrics_->Heartbeat(m);
   if (beat.requeued > 0) {
@@ -178,7 +184,7 @@ void CoordinatorLink::DispatchLocked() {
 }
 
 Status CoordinatorLink::Await(const std::function<bool()>& done, const std::string& waiting_for) {
-  LongWait wait(role_.config().service().wait_warning_seconds());
+  std::optional<LongWait> wait;  // restarted by a PAUSE: the time held is not waiting
   for (;;) {
     uint64_t seen = 0;
     {
@@ -201,8 +207,12 @@ Status CoordinatorLink::Await(const std::function<bool()>& done, const std::stri
       arrived_.wait_for(lock, std::chrono::milliseconds(50), [&] { return arrivals_ != seen; });
     }
     if (on_idle_) on_idle_();
-    if (!waiting_for.empty() && !role_.paused())
-      wait.Tick([&] { return waiting_for + role_.UnmatchedPeerHint(); });
+    if (role_.paused()) {
+      wait.reset();
+    } else if (!waiting_for.empty()) {
+      if (!wait) wait.emplace(role_.config().service().wait_warning_seconds());
+      wait->Tick([&] { return waiting_for + role_.UnmatchedPeerHint(); });
+    }
   }
 }
 
@@ -284,13 +294,14 @@ void CoordinatorLink::Publish(const msg::CoordinatorStatus& status) { status_->W
 
 bool CoordinatorLink::Control(const msg::RunControl& control, std::chrono::milliseconds timeout) {
   // Acknowledgments come only from matched readers: a role whose reader never matched would miss the command
-  // and nobody would know. The learner and every live worker read lcerl/control.
-  const int roles = 1 + alive_workers();
-  const bool reached = control_->WaitForReaders(roles, timeout);
+  // and nobody would know. Our own process's reader (RoleProcess), the learner's and every live worker's read
+  // lcerl/control (monitors may too: the count is a floor).
+  const int readers = 2 + alive_workers();
+  const bool reached = control_->WaitForReaders(readers, timeout);
   if (!reached)
-    spdlog::warn("run control {}: {} reader(s) of {} matched, not the {} role(s) of the run (the learner and {} "
-                 "live worker(s)){}", control.command(), control_->matched_readers(), control_->info().name, roles,
-                 roles - 1, role_.UnmatchedPeerHint());
+    spdlog::warn("run control {}: {} reader(s) of {} matched, fewer than this process's, the learner's and {} live "
+                 "worker(s)'{}", control.command(), control_->matched_readers(), control_->info().name,
+                 readers - 2, role_.UnmatchedPeerHint());
   if (Status s = control_->Write(control); !s.ok()) {
     spdlog::warn("run control {}: {}", control.command(), s.ToString());
     return false;

@@ -47,7 +47,7 @@ class CoordinatorLink {
   // link; it is tried again at each arrival and at least every 50 ms. Between tries, lost workers' tasks are
   // re-issued, queued tasks dispatched and on_idle (SetIdleHook) called. Internal when a task failed or Fail()
   // was called, Unavailable when the process was asked to stop. waiting_for (say, "the result of task 12"): a
-  // wait that lasts logs it every 30 s (LongWait) while the run is not paused.
+  // wait that lasts logs it every service.wait_warning_seconds (LongWait); time paused does not count.
   Status Await(const std::function<bool()>& done, const std::string& waiting_for = "");
   // Called between two tries of every Await() (the coordinator's status heartbeat).
   void SetIdleHook(std::function<void()> on_idle) { on_idle_ = std::move(on_idle); }

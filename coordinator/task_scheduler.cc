@@ -20,6 +20,12 @@ TaskScheduler::HeartbeatOutcome TaskScheduler::OnHeartbeat(const Heartbeat& beat
   if (joined || w.dead) w.joined = now;  // a revived worker's reader may be matching again
   w.last_seen = now;
   w.dead = false;
+  // A worker's first heartbeats often come before its transition writer matched: only a loss is worth a warning
+  // (the worker itself warns when it never matched, WorkerService).
+  const bool reaches = beat.transition_readers > 0;
+  outcome.lost_learner = !reaches && w.reaches_learner && !joined;
+  outcome.found_learner = reaches && !w.reaches_learner && !joined;
+  w.reaches_learner = reaches;
   const auto grace = std::chrono::duration<double>(options_.assignment_grace_seconds);
   const bool idle = beat.tasks_running == 0 && beat.tasks_done == w.last_done && w.in_flight > 0 &&
                     now - w.last_assigned > grace;
@@ -120,7 +126,8 @@ std::vector<TaskScheduler::Assignment> TaskScheduler::Dispatch(int reachable_wor
     const std::string* chosen_id = nullptr;
     int least = slots;
     for (auto& [id, w] : workers_) {
-      if (!w.dead && w.in_flight < least && now >= w.benched_until) chosen = &w, chosen_id = &id, least = w.in_flight;
+      if (!w.dead && w.reaches_learner && w.in_flight < least && now >= w.benched_until)
+        chosen = &w, chosen_id = &id, least = w.in_flight;
     }
     if (!chosen) break;
     const uint64_t task = queue_.front();

@@ -15,6 +15,8 @@
 // claims (tasks done) clears nothing.
 // A task's result is taken only from a worker it was assigned to; the first completes it, a second (a re-issued
 // task answered twice) is ignored.
+// A worker whose transition writer matched no reader takes no new task (what it holds stays with it): its elite
+// episodes would never reach the learner, which would wait for them forever.
 // Tasks go out once the caller's writer has matched as many task readers as there are live workers, or when the
 // newest worker joined longer than reachability_wait_seconds ago (a heartbeat without a task reader must not stop
 // the run; a task sent to it is caught by the rules above).
@@ -48,6 +50,9 @@ class TaskScheduler {
     std::string worker;
     uint64_t tasks_running = 0;
     uint64_t tasks_done = 0;  // since the worker started
+    // Readers its transition writer matched: 0 means its elite episodes cannot reach the learner (a DDS peer that
+    // never matched, say), and it takes no task until this is > 0.
+    uint32_t transition_readers = 1;
   };
   struct Assignment {
     uint64_t task = 0;
@@ -64,6 +69,8 @@ class TaskScheduler {
   struct HeartbeatOutcome {
     bool joined = false;  // the first heartbeat of this worker
     int requeued = 0;     // its assignments found lost and re-queued
+    // Its transition writer has just lost, or found again, every reader (never on its first heartbeat).
+    bool lost_learner = false, found_learner = false;
   };
   struct WorkerLoss {
     std::string worker;
@@ -110,6 +117,7 @@ class TaskScheduler {
     uint64_t last_done = 0;
     int idle_beats = 0;
     int strikes = 0;  // tasks lost or timed out since its last accepted result
+    bool reaches_learner = false;  // its last heartbeat's transition_readers > 0
   };
   struct Task {
     std::string worker;  // empty while queued

@@ -161,10 +161,20 @@ Status WorkerService::Impl::Run() {
   auto last = Clock::now();
   spdlog::info("worker {} ready: {} task slot(s) on {}", worker_id_, slots, config_.task().name());
   CoordinatorWatch watch(config_.service(), role_.run_id(), role_.UnmatchedPeerHint());
+  std::optional<LongWait> no_transition_reader;  // while our writer of lcerl/transitions matched none
   do {
     if (watch.Leave(tasks_->matched_writers() > 0)) {
       role_.RequestStop();
       break;
+    }
+    if (transitions_->matched_readers() > 0) {
+      no_transition_reader.reset();
+    } else {
+      if (!no_transition_reader) no_transition_reader.emplace(config_.service().wait_warning_seconds());
+      no_transition_reader->Tick([&] {
+        return "a reader of " + std::string(transitions_->info().name) +
+               " (the learner's): without one the coordinator gives this worker no task" + role_.UnmatchedPeerHint();
+      });
     }
     std::lock_guard<std::mutex> lock(mu_);
     const auto now = Clock::now();
@@ -178,6 +188,7 @@ Status WorkerService::Impl::Run() {
     heartbeat.task_latency_p50_ms(task_latency_.Percentile(0.5));
     heartbeat.task_latency_p99_ms(task_latency_.Percentile(0.99));
     heartbeat.task_latency_max_ms(task_latency_.max_ms());
+    heartbeat.transition_readers(static_cast<uint32_t>(transitions_->matched_readers()));
     last_steps = env_steps_;
     last = now;
     status_->WriteBestEffort(heartbeat);

@@ -215,6 +215,7 @@ msg::WorkerStatus DemoWorkerStatus(const std::string& run_id, uint64_t index) {
   m.tasks_running(1);
   m.tasks_done(index);
   m.env_steps_per_second(8000.0);
+  m.transition_readers(1);  // a worker whose transitions reach the learner, as far as it knows
   return m;
 }
 

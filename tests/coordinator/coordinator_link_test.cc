@@ -80,6 +80,7 @@ struct FakeWorker {
     m.host("host");
     m.tasks_running(running);
     m.tasks_done(done);
+    m.transition_readers(1);  // as a worker whose transitions reach a learner
     ASSERT_TRUE(status->Write(m).ok());
   }
   size_t count() {

@@ -36,6 +36,35 @@ TEST(TaskScheduler, NothingIsAssignedUntilEveryLiveWorkerIsReachable) {
   EXPECT_EQ(Pairs(s.Dispatch(2, t0)), (std::vector<std::pair<uint64_t, std::string>>{{1, "a"}}));
 }
 
+// A worker whose transition writer matched no reader (its elite episodes could not reach the learner) takes no
+// task; once it matched one it takes them. A loss after that is reported once.
+TEST(TaskScheduler, AWorkerWhoseTransitionsReachNoReaderTakesNoTask) {
+  TaskScheduler s(TwoPerWorker());
+  const Clock::time_point t0;
+  const auto joined = s.OnHeartbeat({"a", 0, 0, /*transition_readers=*/0}, t0);
+  EXPECT_TRUE(joined.joined);
+  EXPECT_FALSE(joined.lost_learner) << "a first heartbeat often comes before the match: not a loss";
+  EXPECT_FALSE(s.OnHeartbeat({"b", 0, 0, 1}, t0).lost_learner);
+  for (uint64_t id = 1; id <= 3; ++id) s.Submit(id);
+  EXPECT_EQ(Pairs(s.Dispatch(2, t0)), (std::vector<std::pair<uint64_t, std::string>>{{1, "b"}, {2, "b"}}))
+      << "everything goes to b, up to its slots";
+  const auto again = s.OnHeartbeat({"a", 0, 0, 0}, t0 + milliseconds(500));
+  EXPECT_FALSE(again.lost_learner);
+  EXPECT_TRUE(s.Dispatch(2, t0 + milliseconds(500)).empty()) << "task 3 waits for a worker that reaches the learner";
+  const auto found = s.OnHeartbeat({"a", 0, 0, 1}, t0 + milliseconds(1000));
+  EXPECT_TRUE(found.found_learner);
+  EXPECT_EQ(Pairs(s.Dispatch(2, t0 + milliseconds(1000))), (std::vector<std::pair<uint64_t, std::string>>{{3, "a"}}));
+  // Losing its readers keeps what it holds (its lease and task timeout still apply) but stops new tasks.
+  const auto lost = s.OnHeartbeat({"a", 1, 0, 0}, t0 + milliseconds(1500));
+  EXPECT_TRUE(lost.lost_learner);
+  EXPECT_FALSE(s.OnHeartbeat({"a", 1, 0, 0}, t0 + milliseconds(1600)).lost_learner) << "reported once";
+  EXPECT_EQ(lost.requeued, 0);
+  EXPECT_FALSE(s.Done(3));
+  s.Submit(4);
+  EXPECT_TRUE(s.OnResult(1, "b"));
+  EXPECT_EQ(Pairs(s.Dispatch(2, t0 + milliseconds(1500))), (std::vector<std::pair<uint64_t, std::string>>{{4, "b"}}));
+}
+
 TEST(TaskScheduler, QueueOrderToTheLeastLoadedWorkerUpToItsSlots) {
   TaskScheduler s(TwoPerWorker());
   const Clock::time_point t0;

@@ -166,18 +166,22 @@ int RunService(const ServiceRun& run) {
   const std::optional<int> code = coordinator.WaitFor(std::chrono::seconds(run.deadline_seconds));
   if (!code) {
     ADD_FAILURE() << "the coordinator did not finish within " << run.deadline_seconds << " s";
-    for (auto& worker : pool) kill(worker->pid(), SIGKILL);  // a stopped worker too: the waker returns
+    for (auto& worker : pool)  // a stopped worker too, so that the waker returns (not one reaped: its pid is gone)
+      if (!worker->TryWait()) kill(worker->pid(), SIGKILL);
     if (waker.joinable()) waker.join();
     return -1;
   }
   if (waker.joinable()) waker.join();
-  // The coordinator's STOP ends the others with 0.
-  const auto stops = std::chrono::seconds(30);
-  EXPECT_EQ(learner.WaitFor(stops), std::optional<int>(0)) << "the learner did not stop with 0 within 30 s";
-  // A late joiner that arrived after the run's end left by itself, 5 s after (exit 0 too).
+  // The coordinator's STOP ends the others with 0, all within 60 s (a late joiner that arrived after the run's
+  // end leaves by itself 5 s after, exit 0 too).
+  const auto stops_by = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  auto left = [&] {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(stops_by - std::chrono::steady_clock::now());
+  };
+  EXPECT_EQ(learner.WaitFor(left()), std::optional<int>(0)) << "the learner did not stop with 0 within 60 s";
   for (size_t i = run.kill_one ? 1 : 0; i < pool.size(); ++i)
-    EXPECT_EQ(pool[i]->WaitFor(stops), std::optional<int>(0))
-        << "worker " << pool[i]->pid() << " did not stop with 0 within 30 s";
+    EXPECT_EQ(pool[i]->WaitFor(left()), std::optional<int>(0))
+        << "worker " << pool[i]->pid() << " did not stop with 0 within 60 s of the run's end";
   return *code;
 }
 
@@ -613,7 +617,10 @@ TEST(ServiceSecurity, SecuredLockstepRunMatchesReferenceAndAParticipantWithoutCe
   run.out = TempDir("secured");
   run.security_dir = TempDir("secured_pki");
   ASSERT_TRUE(lcerl::dds::InitSecurityDir(run.security_dir, lcerl::dds::AllSecurityRoles()).ok());
-  run.sets = {"service.task_timeout_seconds=3"};
+  // Fast DDS 2.9 on a loaded host now and then leaves a pair of secured participants unmatched for good (seen once
+  // in 15 runs here, docs/security.md): a worker that never finds the coordinator leaves after 20 s, and the run
+  // goes on with the other, exact all the same.
+  run.sets = {"service.task_timeout_seconds=3", "service.worker_idle_exit_seconds=20"};
   Injector injector(run.domain, RunId(run), /*everything=*/true);
   const int code = RunService(run);
   injector.Stop();

@@ -51,7 +51,8 @@ TEST(LongWait, LogsWhatIsMissingOncePerPeriod) {
   }
   ASSERT_EQ(asked_at.size(), 2u);
   EXPECT_GE(asked_at[0], 0.2);
-  EXPECT_GE(asked_at[1] - asked_at[0], 0.2);
+  // At least a period apart, less what a descheduled thread may add between Tick's clock and missing()'s.
+  EXPECT_GE(asked_at[1] - asked_at[0], 0.15);
   const std::string text = log.text();
   EXPECT_EQ(Count(text, "warning still waiting after "), 2) << text;
   EXPECT_EQ(Count(text, " s for the learner's reader of lcerl/learner_commands\n"), 2) << text;
