@@ -184,7 +184,7 @@ void CoordinatorLink::DispatchLocked() {
 }
 
 Status CoordinatorLink::Await(const std::function<bool()>& done, const std::string& waiting_for) {
-  std::optional<LongWait> wait;  // restarted by a PAUSE: the time held is not waiting
+  LongWait wait(role_.config().service().wait_warning_seconds());
   for (;;) {
     uint64_t seen = 0;
     {
@@ -208,10 +208,9 @@ Status CoordinatorLink::Await(const std::function<bool()>& done, const std::stri
     }
     if (on_idle_) on_idle_();
     if (role_.paused()) {
-      wait.reset();
+      wait.Restart();  // the time held is not waiting
     } else if (!waiting_for.empty()) {
-      if (!wait) wait.emplace(role_.config().service().wait_warning_seconds());
-      wait->Tick([&] { return waiting_for + role_.UnmatchedPeerHint(); });
+      wait.Tick([&] { return waiting_for + role_.UnmatchedPeerHint(); });
     }
   }
 }

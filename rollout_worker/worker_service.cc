@@ -9,7 +9,6 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
-#include <optional>
 #include <thread>
 #include <vector>
 
@@ -75,7 +74,7 @@ namespace {
 class CoordinatorWatch {
  public:
   CoordinatorWatch(const config::ServiceConfig& service, std::string run_id, std::string hint)
-      : idle_exit_seconds_(service.worker_idle_exit_seconds()), warning_seconds_(service.wait_warning_seconds()),
+      : idle_exit_seconds_(service.worker_idle_exit_seconds()), wait_(service.wait_warning_seconds()),
         run_id_(std::move(run_id)), hint_(std::move(hint)) {}
 
   bool Leave(bool coordinator_present) {
@@ -84,7 +83,7 @@ class CoordinatorWatch {
       if (!present_) spdlog::info("coordinator of run {} found", run_id_);
       present_ = true;
       seen_ = now;
-      wait_.reset();
+      wait_.Restart();
       return false;
     }
     if (present_) spdlog::warn("coordinator of run {} gone", run_id_);
@@ -94,14 +93,13 @@ class CoordinatorWatch {
       spdlog::warn("no coordinator of run {} for {:.0f} s (service.worker_idle_exit_seconds): leaving", run_id_, idle);
       return true;
     }
-    if (!wait_) wait_.emplace(warning_seconds_);
-    wait_->Tick([&] { return "a coordinator of run " + run_id_ + " (a writer of lcerl/tasks)" + hint_; });
+    wait_.Tick([&] { return "a coordinator of run " + run_id_ + " (a writer of lcerl/tasks)" + hint_; });
     return false;
   }
 
  private:
-  const double idle_exit_seconds_, warning_seconds_;
-  std::optional<LongWait> wait_;  // since the coordinator was last seen (or the start)
+  const double idle_exit_seconds_;
+  LongWait wait_;  // since the coordinator was last seen (or the start)
   const std::string run_id_, hint_;
   bool present_ = false;
   Clock::time_point seen_ = Clock::now();
@@ -161,17 +159,17 @@ Status WorkerService::Impl::Run() {
   auto last = Clock::now();
   spdlog::info("worker {} ready: {} task slot(s) on {}", worker_id_, slots, config_.task().name());
   CoordinatorWatch watch(config_.service(), role_.run_id(), role_.UnmatchedPeerHint());
-  std::optional<LongWait> no_transition_reader;  // while our writer of lcerl/transitions matched none
+  LongWait no_transition_reader(config_.service().wait_warning_seconds());  // since lcerl/transitions had a reader
   do {
     if (watch.Leave(tasks_->matched_writers() > 0)) {
       role_.RequestStop();
       break;
     }
-    if (transitions_->matched_readers() > 0) {
-      no_transition_reader.reset();
+    const int transition_readers = transitions_->matched_readers();
+    if (transition_readers > 0) {
+      no_transition_reader.Restart();
     } else {
-      if (!no_transition_reader) no_transition_reader.emplace(config_.service().wait_warning_seconds());
-      no_transition_reader->Tick([&] {
+      no_transition_reader.Tick([&] {
         return "a reader of " + std::string(transitions_->info().name) +
                " (the learner's): without one the coordinator gives this worker no task" + role_.UnmatchedPeerHint();
       });
@@ -188,7 +186,7 @@ Status WorkerService::Impl::Run() {
     heartbeat.task_latency_p50_ms(task_latency_.Percentile(0.5));
     heartbeat.task_latency_p99_ms(task_latency_.Percentile(0.99));
     heartbeat.task_latency_max_ms(task_latency_.max_ms());
-    heartbeat.transition_readers(static_cast<uint32_t>(transitions_->matched_readers()));
+    heartbeat.transition_readers(static_cast<uint32_t>(transition_readers));
     last_steps = env_steps_;
     last = now;
     status_->WriteBestEffort(heartbeat);

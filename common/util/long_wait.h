@@ -20,11 +20,16 @@ class LongWait {
   // Call on every try of the wait. When a period has passed since the start (or the last warning), logs
   // "still waiting after N s for <missing()>"; missing() is only called then.
   void Tick(const std::function<std::string()>& missing);
+  // The wait starts again now (what it waited for came, or the time from here on is not waiting: a PAUSE).
+  void Restart() {
+    start_ = Clock::now();
+    next_ = start_ + period_;
+  }
   double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
  private:
   const Clock::duration period_;
-  const Clock::time_point start_ = Clock::now();
+  Clock::time_point start_ = Clock::now();
   Clock::time_point next_ = start_ + period_;
 };
 

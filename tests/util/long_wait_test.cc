@@ -58,6 +58,16 @@ TEST(LongWait, LogsWhatIsMissingOncePerPeriod) {
   EXPECT_EQ(Count(text, " s for the learner's reader of lcerl/learner_commands\n"), 2) << text;
 }
 
+TEST(LongWait, RestartPutsTheNextWarningAPeriodAway) {
+  CapturedLog log;
+  LongWait wait(1.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  wait.Restart();  // what it waited for came
+  wait.Tick([] { return std::string("anything"); });
+  EXPECT_EQ(log.text(), "") << "a warning right after Restart()";
+  EXPECT_LT(wait.seconds(), 1.0);
+}
+
 TEST(LongWait, AWaitShorterThanAPeriodSaysNothing) {
   CapturedLog log;
   LongWait wait(30);
