@@ -151,8 +151,10 @@ int RunService(const ServiceRun& run) {
   }
   Subprocess coordinator(RoleArgs(run, "lcerl-coordinator"), Subprocess::Output::kParent);
   if (run.kill_one) {
-    const int killed = pool[0]->Wait();
-    EXPECT_EQ(killed, 128 + SIGKILL) << "the worker to be killed was not (it ran no elite task)";
+    // Bounded: a worker that never matched its peers (its own warnings say so above) never runs an elite task.
+    const int killed = pool[0]->WaitFor(std::chrono::seconds(run.deadline_seconds)).value_or(-1);
+    EXPECT_EQ(killed, 128 + SIGKILL) << "the worker to be killed was not (it ran no elite task within "
+                                     << run.deadline_seconds << " s)";
     // A late joiner only makes sense while the run goes on: after a clean exit the run is over.
     if (killed == 128 + SIGKILL && run.late_joiner) {
       std::vector<std::string> args = RoleArgs(run, "lcerl-worker");
