@@ -40,6 +40,13 @@ class WorkerService::Impl {
   msg::TaskResult Execute(const msg::Task& task, env::Env& env);
   void RunElite(const msg::Task& task, const dds::WireActor& actor, env::Env& env, msg::TaskResult* result);
   void OnTask(const msg::Task& task);
+  // The writers and the task reader on role_.participant(); Close before the participant goes.
+  Status OpenEndpoints();
+  void CloseEndpoints();
+  // The peers this worker lacks, named ("" when it has every one it needs).
+  std::string MissingPeers() const;
+  // Leaves the domain and joins it again (RoleProcess::Rejoin) if no task is held; false if one is (try later).
+  StatusOr<bool> RejoinIfIdle(const std::string& missing, double seconds);
 
   dds::RoleProcess& role_;
   const config::RunConfig& config_;
@@ -54,6 +61,7 @@ class WorkerService::Impl {
   std::deque<msg::Task> queue_;  // bounded: the coordinator assigns at most tasks_per_worker at a time
   size_t queue_limit_ = 1;
   int running_ = 0;
+  bool rejoining_ = false;  // the endpoints are being made again: no task starts
   uint64_t done_ = 0, env_steps_ = 0, dropped_ = 0;
   uint64_t received_ = 0;
   LatencyHistogram task_latency_;  // delivery of this worker's own tasks (each carries an actor)
@@ -105,6 +113,30 @@ class CoordinatorWatch {
   Clock::time_point seen_ = Clock::now();
 };
 
+// When a worker that lacks a peer rejoins the domain: service.rejoin_seconds after it last had every peer, then
+// twice as long after each rejoin that did not help, at most kMaxRejoinSeconds; 0 = never.
+class RejoinSchedule {
+ public:
+  static constexpr double kMaxRejoinSeconds = 300;
+  explicit RejoinSchedule(double rejoin_seconds) : first_(rejoin_seconds), next_(rejoin_seconds) {}
+
+  void Connected() {
+    since_ = Clock::now();
+    next_ = first_;
+  }
+  bool Due() const { return first_ > 0 && waited_seconds() >= next_; }
+  void Rejoined() {
+    since_ = Clock::now();
+    next_ = std::min(2 * next_, std::max(first_, kMaxRejoinSeconds));
+  }
+  double waited_seconds() const { return std::chrono::duration<double>(Clock::now() - since_).count(); }
+
+ private:
+  const double first_;
+  double next_;
+  Clock::time_point since_ = Clock::now();
+};
+
 }  // namespace
 
 WorkerService::WorkerService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
@@ -130,22 +162,9 @@ Status WorkerService::Impl::Run() {
   else if (std::getenv("LCERL_TEST_WORKER_STOP_IN_ELITE") != nullptr) elite_hook_signal_ = SIGSTOP;
   const int slots = std::max(1, config_.service().tasks_per_worker());
   queue_limit_ = static_cast<size_t>(4 * slots);
-  auto& part = role_.participant();
-  auto results = dds::TopicWriter<msg::TaskResult>::Create(part, dds::TopicId::kTaskResults);
-  if (!results.ok()) return results.status();
-  results_ = std::move(*results);
-  auto transitions = dds::TopicWriter<msg::TransitionBatch>::Create(part, dds::TopicId::kTransitions);
-  if (!transitions.ok()) return transitions.status();
-  transitions_ = std::move(*transitions);
-  auto status = dds::TopicWriter<msg::WorkerStatus>::Create(part, dds::TopicId::kWorkerStatus);
-  if (!status.ok()) return status.status();
-  status_ = std::move(*status);
   // Checked before the threads start so that a bad task name fails the process at once.
   if (auto probe = env::MakeEnv(config_.task().name(), episode::TaskOptionsFromConfig(config_.task())); !probe.ok()) return probe.status();
-  auto tasks = dds::TopicReader<msg::Task>::Create(part, dds::TopicId::kTasks, role_.run_id(),
-                                                    [this](const msg::Task& t) { OnTask(t); });
-  if (!tasks.ok()) return tasks.status();
-  tasks_ = std::move(*tasks);
+  if (Status s = OpenEndpoints(); !s.ok()) return s;
 
   std::vector<std::thread> threads;
   for (int i = 0; i < slots; ++i) threads.emplace_back([this] { TaskLoop(); });
@@ -160,7 +179,21 @@ Status WorkerService::Impl::Run() {
   spdlog::info("worker {} ready: {} task slot(s) on {}", worker_id_, slots, config_.task().name());
   CoordinatorWatch watch(config_.service(), role_.run_id(), role_.UnmatchedPeerHint());
   LongWait no_transition_reader(config_.service().wait_warning_seconds());  // since lcerl/transitions had a reader
+  RejoinSchedule rejoin(config_.service().rejoin_seconds());
   do {
+    if (const std::string missing = MissingPeers(); missing.empty()) {
+      rejoin.Connected();
+    } else if (rejoin.Due()) {
+      auto rejoined = RejoinIfIdle(missing, rejoin.waited_seconds());
+      if (!rejoined.ok()) {
+        role_.RequestStop();
+        cv_.notify_all();
+        for (auto& t : threads) t.join();
+        CloseEndpoints();
+        return rejoined.status();
+      }
+      if (*rejoined) rejoin.Rejoined();
+    }
     if (watch.Leave(tasks_->matched_writers() > 0)) {
       role_.RequestStop();
       break;
@@ -193,9 +226,66 @@ Status WorkerService::Impl::Run() {
   } while (role_.SleepFor(std::chrono::milliseconds(500)));
   cv_.notify_all();
   for (auto& t : threads) t.join();
-  tasks_.reset();
+  CloseEndpoints();
   spdlog::info("stopped after {} tasks", done_);
   return Status::OK();
+}
+
+Status WorkerService::Impl::OpenEndpoints() {
+  auto& part = role_.participant();
+  auto results = dds::TopicWriter<msg::TaskResult>::Create(part, dds::TopicId::kTaskResults);
+  if (!results.ok()) return results.status();
+  results_ = std::move(*results);
+  auto transitions = dds::TopicWriter<msg::TransitionBatch>::Create(part, dds::TopicId::kTransitions);
+  if (!transitions.ok()) return transitions.status();
+  transitions_ = std::move(*transitions);
+  auto status = dds::TopicWriter<msg::WorkerStatus>::Create(part, dds::TopicId::kWorkerStatus);
+  if (!status.ok()) return status.status();
+  status_ = std::move(*status);
+  // The task reader last: a task that arrives finds every writer its answer needs.
+  auto tasks = dds::TopicReader<msg::Task>::Create(part, dds::TopicId::kTasks, role_.run_id(),
+                                                    [this](const msg::Task& t) { OnTask(t); });
+  if (!tasks.ok()) return tasks.status();
+  tasks_ = std::move(*tasks);
+  return Status::OK();
+}
+
+void WorkerService::Impl::CloseEndpoints() {
+  tasks_.reset();  // first: no task arrives once the writers are gone
+  status_.reset();
+  transitions_.reset();
+  results_.reset();
+}
+
+std::string WorkerService::Impl::MissingPeers() const {
+  std::vector<std::string> missing;
+  if (tasks_->matched_writers() == 0) missing.push_back("the coordinator's task writer");
+  if (results_->matched_readers() == 0) missing.push_back("a result reader");
+  if (status_->matched_readers() == 0) missing.push_back("a heartbeat reader");
+  if (transitions_->matched_readers() == 0) missing.push_back("the learner's transition reader");
+  std::string text;
+  for (size_t i = 0; i < missing.size(); ++i) text += (i == 0 ? "" : ", ") + missing[i];
+  return text;
+}
+
+StatusOr<bool> WorkerService::Impl::RejoinIfIdle(const std::string& missing, double seconds) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (running_ > 0 || !queue_.empty()) return false;  // a task holds the writers; its end is a better time
+    rejoining_ = true;
+  }
+  spdlog::warn("unmatched for {:.0f} s: {}; leaving the domain and joining it again with a new participant "
+               "(service.rejoin_seconds; rejoin {}){}", seconds, missing, role_.rejoins() + 1, role_.UnmatchedPeerHint());
+  CloseEndpoints();
+  Status s = role_.Rejoin();
+  if (s.ok()) s = OpenEndpoints();
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    rejoining_ = false;
+  }
+  cv_.notify_all();
+  if (!s.ok()) return Status::Unavailable("rejoining the domain: " + s.message());
+  return true;
 }
 
 void WorkerService::Impl::TaskLoop() {
@@ -206,9 +296,10 @@ void WorkerService::Impl::TaskLoop() {
     msg::Task task;
     {
       std::unique_lock<std::mutex> lock(mu_);
-      cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty() || role_.stop_requested(); });
+      cv_.wait_for(lock, std::chrono::milliseconds(100),
+                   [&] { return (!queue_.empty() && !rejoining_) || role_.stop_requested(); });
       if (role_.stop_requested()) return;
-      if (queue_.empty()) continue;
+      if (queue_.empty() || rejoining_) continue;
       task = std::move(queue_.front());
       queue_.pop_front();
       ++running_;

@@ -5,6 +5,9 @@
 // task gives the same result on any worker. Heartbeat on lcerl/status/worker twice a second (the coordinator's
 // liveliness signal; tasks_running counts tasks held, running or queued, from which the coordinator notices tasks
 // that never arrived). Malformed or foreign tasks are dropped by the reader; a task that fails is answered ok=false.
+// A worker that holds no task and has lacked a peer (the coordinator's task writer, a result or heartbeat reader,
+// the learner's transition reader) for service.rejoin_seconds rejoins the domain with a new participant
+// (RoleProcess::Rejoin), then waits twice as long before the next try, at most 300 s, until every peer is there.
 // Test hooks: with LCERL_TEST_WORKER_KILL_IN_ELITE in the environment the worker SIGKILLs itself in its first
 // ELITE task once the learner acknowledged the first transition batch (tests/service, worker death); with
 // LCERL_TEST_WORKER_STOP_IN_ELITE it SIGSTOPs itself there, once (a worker frozen while it holds a task).

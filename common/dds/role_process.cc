@@ -9,6 +9,7 @@
 #include "common/config/config_flags.h"
 #include "common/dds/vocabulary.h"
 #include "common/util/log.h"
+#include "common/util/test_hooks.h"
 
 namespace lcerl::dds {
 
@@ -38,29 +39,45 @@ std::unique_ptr<RoleProcess> RoleProcess::Start(const std::string& role, const s
                         common.security);
   options.process_id = self->process_id_;
   self->security_dir_ = options.security_dir;
-  auto participant = Participant::Create(options);
-  if (!participant.ok()) return spdlog::error("{}", participant.status().message()), *exit_code = 1, nullptr;
-  self->participant_ = std::move(*participant);
-
-  RoleProcess* raw = self.get();
-  auto control = TopicReader<msg::RunControl>::Create(
-      *self->participant_, TopicId::kControl, self->run_id_, [raw](const msg::RunControl& m) {
-        // An issuer writes a command again when a new reader matches (lcerl-topics control): apply it once.
-        if (!raw->applied_controls_.FirstTime(m.issuer(), m.command_id())) return;
-        spdlog::info("run control {} from {}", m.command(), m.issuer());
-        if (m.command() == control::kStop) stop_ = true;
-        else if (m.command() == control::kPause) raw->paused_ = true;
-        else if (m.command() == control::kResume) raw->paused_ = false;
-        else if (m.command() == control::kCheckpoint) ++raw->checkpoint_requests_;
-      });
-  if (!control.ok()) return spdlog::error("{}", control.status().message()), *exit_code = 1, nullptr;
-  self->control_ = std::move(*control);
+  self->options_ = options;
+  ParticipantOptions first = options;
+  if (const int64_t domain = TestHookStep("LCERL_TEST_FIRST_JOIN_DOMAIN"); domain >= 0) {
+    first.domain = static_cast<int>(domain);
+    spdlog::warn("test hook: the first participant joins domain {}, not the run's {}", first.domain, options.domain);
+  }
+  if (Status s = self->Join(first); !s.ok()) return spdlog::error("{}", s.message()), *exit_code = 1, nullptr;
   std::signal(SIGINT, [](int) { stop_ = true; });
   std::signal(SIGTERM, [](int) { stop_ = true; });
   spdlog::info("joined run {} on domain {} ({}{})", self->run_id_, options.domain,
                options.discovery_server.empty() ? "multicast discovery" : "discovery server " + options.discovery_server,
                options.security_dir.empty() ? "" : "; DDS Security from " + options.security_dir);
   return self;
+}
+
+Status RoleProcess::Join(const ParticipantOptions& options) {
+  auto participant = Participant::Create(options);
+  if (!participant.ok()) return participant.status();
+  participant_ = std::move(*participant);
+  auto control = TopicReader<msg::RunControl>::Create(
+      *participant_, TopicId::kControl, run_id_, [this](const msg::RunControl& m) {
+        // An issuer writes a command again when a new reader matches (lcerl-topics control): apply it once.
+        if (!applied_controls_.FirstTime(m.issuer(), m.command_id())) return;
+        spdlog::info("run control {} from {}", m.command(), m.issuer());
+        if (m.command() == control::kStop) stop_ = true;
+        else if (m.command() == control::kPause) paused_ = true;
+        else if (m.command() == control::kResume) paused_ = false;
+        else if (m.command() == control::kCheckpoint) ++checkpoint_requests_;
+      });
+  if (!control.ok()) return control.status();
+  control_ = std::move(*control);
+  return Status::OK();
+}
+
+Status RoleProcess::Rejoin() {
+  control_.reset();  // before the participant it belongs to
+  participant_.reset();
+  ++rejoins_;
+  return Join(options_);
 }
 
 RoleProcess::~RoleProcess() {

@@ -37,6 +37,14 @@ class RoleProcess {
   // For a warning about a peer that never matched: under DDS Security, where to look ("" when unsecured).
   std::string UnmatchedPeerHint() const;
   Participant& participant() { return *participant_; }
+  // Leaves the domain and joins it again with a new participant (a new GUID: discovery starts afresh with every
+  // peer), for a role that lacked a peer too long (service.rejoin_seconds). The caller destroys every reader and
+  // writer it made from participant() before, and makes them again after; lcerl/control is made again here, and
+  // the commands already applied stay applied. Call it from one thread, with no DDS callback of the caller's
+  // running. Test hook: with LCERL_TEST_FIRST_JOIN_DOMAIN=D the process's first participant joins domain D
+  // instead, where it finds no peer of its run, and a Rejoin() joins the run's own.
+  Status Rejoin();
+  int rejoins() const { return rejoins_; }
 
   bool stop_requested() const { return stop_.load(); }
   // The role ends itself as on STOP (e.g. a worker that found no coordinator of its run for too long).
@@ -48,8 +56,12 @@ class RoleProcess {
 
  private:
   RoleProcess() = default;
+  // Creates the participant and the lcerl/control reader on it.
+  Status Join(const ParticipantOptions& options);
   config::RunConfig config_;
   std::string run_id_, process_id_, security_dir_;
+  ParticipantOptions options_;
+  int rejoins_ = 0;
   std::unique_ptr<Participant> participant_;
   std::unique_ptr<TopicReader<msg::RunControl>> control_;
   CommandLedger applied_controls_;  // the RunControl commands applied; the reader's thread only

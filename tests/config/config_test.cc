@@ -122,6 +122,8 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   ExpectError(LoadRunConfig("", {"service.task_timeout_seconds=inf"}), {"service.task_timeout_seconds"});
   ExpectError(LoadRunConfig("", {"service.wait_warning_seconds=0"}), {"service.wait_warning_seconds", "(0, 86400]"});
   ExpectError(LoadRunConfig("", {"service.wait_warning_seconds=inf"}), {"service.wait_warning_seconds"});
+  ExpectError(LoadRunConfig("", {"service.rejoin_seconds=-1"}), {"service.rejoin_seconds", "[0, 86400]", "-1"});
+  ExpectError(LoadRunConfig("", {"service.rejoin_seconds=nan"}), {"service.rejoin_seconds"});
   ExpectError(LoadRunConfig("", {"lcerl.nope=1"}), {"lcerl.nope", "no field 'nope'"});
   ExpectError(LoadRunConfig("", {"seed=-1"}), {"seed", "negative"});
   ExpectError(LoadRunConfig("", {"dds.discovery_server=localhost"}), {"dds.discovery_server", "HOST:PORT"});

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <condition_variable>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <set>
@@ -100,7 +101,9 @@ std::vector<std::string> RoleArgs(const ServiceRun& run, const std::string& bin)
   return args;
 }
 
-// Waits until `count` distinct workers of run_id have sent a heartbeat on lcerl/status/worker.
+// Waits until `count` distinct workers of run_id have sent a heartbeat on lcerl/status/worker that says their
+// transitions reach a reader (the learner's: started first). A worker that matched no peer rejoins the domain
+// after service.rejoin_seconds (15 s) and is counted then.
 bool WaitForWorkers(int domain, const std::string& run_id, size_t count, const std::string& security_dir = "") {
   lcerl::dds::ParticipantOptions options;
   options.domain = domain;
@@ -113,7 +116,7 @@ bool WaitForWorkers(int domain, const std::string& run_id, size_t count, const s
   auto reader = lcerl::dds::TopicReader<lcerl::msg::WorkerStatus>::Create(
       **participant, lcerl::dds::TopicId::kWorkerStatus, run_id, [&](const lcerl::msg::WorkerStatus& m) {
         std::lock_guard<std::mutex> lock(mu);
-        seen.insert(m.worker_id());
+        if (m.transition_readers() > 0) seen.insert(m.worker_id());
       });
   if (!reader.ok()) return false;
   return lcerl::dds::WaitUntil([&] {
@@ -689,6 +692,43 @@ TEST(ServiceWorkers, WorkerWithoutCoordinatorLeavesAfterIdleExitSeconds) {
   EXPECT_FALSE(waits.TryWait()) << "a worker without worker_idle_exit_seconds left";
   kill(waits.pid(), SIGTERM);
   EXPECT_EQ(waits.Wait(), 0);
+}
+
+// A worker whose participant matched none of its run's peers (seen under Fast DDS 2.9, secured and not; here
+// made certain by LCERL_TEST_FIRST_JOIN_DOMAIN, which puts its first participant on a domain of its own) leaves
+// the domain and joins it again after service.rejoin_seconds. It is the run's only worker, so the run completes
+// only if the rejoined participant serves: it ends with the reference runner's result.
+TEST(ServiceWorkers, AWorkerThatMatchedNoPeerRejoinsWithANewParticipantAndServes) {
+  ServiceRun run;
+  run.domain = 156;
+  run.out = TempDir("rejoin");
+  run.sets = {"service.rejoin_seconds=2"};
+  Subprocess learner(RoleArgs(run, "lcerl-learner"), Subprocess::Output::kParent);
+  setenv("LCERL_TEST_FIRST_JOIN_DOMAIN", "159", 1);
+  Subprocess worker(RoleArgs(run, "lcerl-worker"), Subprocess::Output::kPipeWithStderr);
+  unsetenv("LCERL_TEST_FIRST_JOIN_DOMAIN");
+  Subprocess coordinator(RoleArgs(run, "lcerl-coordinator"), Subprocess::Output::kParent);
+  bool on_other_domain = false, rejoined = false;
+  // Until the worker's STOP closes its output, for at most 180 s (then the checks below fail).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
+  while (auto line = worker.ReadLine(std::chrono::duration_cast<std::chrono::milliseconds>(
+             deadline - std::chrono::steady_clock::now()))) {
+    std::cout << *line << "\n";
+    if (line->find("test hook: the first participant joins domain 159") != std::string::npos) on_other_domain = true;
+    if (line->find("joining it again with a new participant") != std::string::npos) {
+      EXPECT_NE(line->find("the coordinator's task writer"), std::string::npos) << *line;
+      EXPECT_NE(line->find("the learner's transition reader"), std::string::npos) << *line;
+      rejoined = true;
+    }
+  }
+  EXPECT_TRUE(on_other_domain) << "the test hook did not act: this test would not test a rejoin";
+  EXPECT_TRUE(rejoined) << "the worker said nothing of a rejoin";
+  ASSERT_EQ(coordinator.WaitFor(std::chrono::seconds(120)), std::optional<int>(0));
+  EXPECT_EQ(worker.WaitFor(std::chrono::seconds(30)), std::optional<int>(0));
+  EXPECT_EQ(learner.WaitFor(std::chrono::seconds(30)), std::optional<int>(0));
+  ExpectSameAsReference(run.out);
+  const std::string results = WorkerResults(ReadFile(run.out + "/service.json"));
+  EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 1) << results;
 }
 
 // A coordinator whose learner and workers never come says so, and names what it waits for, every
