@@ -35,12 +35,17 @@ TaskScheduler::HeartbeatOutcome TaskScheduler::OnHeartbeat(const Heartbeat& beat
     outcome.requeued = Requeue(beat.worker);
     counters_.assignments_lost += static_cast<uint64_t>(outcome.requeued);
     w.idle_beats = 0;
-    Strike(w, now);
+    if (outcome.requeued > 0) Strike(w, now);  // none: it held only tasks answered by others, and dropped them
   }
   return outcome;
 }
 
 bool TaskScheduler::OnResult(uint64_t task, const std::string& from) {
+  if (auto w = workers_.find(from); w != workers_.end() && w->second.still_running.erase(task) > 0) {
+    // Its late answer to a task another worker answered first: the slot that task held is free now.
+    if (w->second.in_flight > 0) --w->second.in_flight;
+    return false;
+  }
   auto it = tasks_.find(task);
   if (it == tasks_.end() || it->second.done) return false;
   const std::vector<std::string>& assignees = it->second.assignees;
@@ -53,7 +58,10 @@ bool TaskScheduler::OnResult(uint64_t task, const std::string& from) {
     // Answered while queued again (re-issued after a lease, a lost assignment or a timeout): it goes out no more.
     queue_.erase(std::remove(queue_.begin(), queue_.end(), task), queue_.end());
   } else if (auto w = workers_.find(it->second.worker); w != workers_.end() && w->second.in_flight > 0) {
-    --w->second.in_flight;
+    // The worker it went to last still runs it when another answered first (a re-issued task answered by its
+    // earlier worker): its slot stays taken until it answers too, or is found idle, or dies.
+    if (it->second.worker == from) --w->second.in_flight;
+    else w->second.still_running.insert(task);
   }
   if (auto w = workers_.find(from); w != workers_.end()) {
     ++w->second.results;
@@ -175,6 +183,7 @@ int TaskScheduler::Requeue(const std::string& worker) {
     ++n;
   }
   workers_[worker].in_flight = 0;
+  workers_[worker].still_running.clear();
   return n;
 }
 

@@ -14,7 +14,8 @@
 // strikes counts such losses since its last accepted result. A result is the only proof of work: what a heartbeat
 // claims (tasks done) clears nothing.
 // A task's result is taken only from a worker it was assigned to; the first completes it, a second (a re-issued
-// task answered twice) is ignored.
+// task answered twice) is ignored. A worker still running a task that another answered first keeps that slot
+// taken until it answers as well (or is found idle, or dies): it gets no task it could not start.
 // A worker whose transition writer matched no reader takes no new task (what it holds stays with it): its elite
 // episodes would never reach the learner, which would wait for them forever.
 // Tasks go out once the caller's writer has matched as many task readers as there are live workers, or when the
@@ -29,6 +30,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -118,6 +120,8 @@ class TaskScheduler {
     int idle_beats = 0;
     int strikes = 0;  // tasks lost or timed out since its last accepted result
     bool reaches_learner = false;  // its last heartbeat's transition_readers > 0
+    // Tasks assigned to it that another worker answered first: each holds a slot until it answers too.
+    std::set<uint64_t> still_running;
   };
   struct Task {
     std::string worker;  // empty while queued

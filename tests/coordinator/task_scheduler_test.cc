@@ -96,6 +96,57 @@ TEST(TaskScheduler, ASecondResultAndAResultForAnUnknownTaskAreIgnored) {
   EXPECT_FALSE(s.OnResult(7, "a")) << "forgotten: its result was taken";
 }
 
+// A task re-issued from a dead worker and then answered by that worker (woken) first is done, but the worker it
+// went to next still runs it: that worker's slot stays taken until it answers too, so it is not given a task it
+// could not start; a worker that drops such a task (idle while holding it) frees the slot and is not benched.
+TEST(TaskScheduler, AWorkerStillRunningATaskAnsweredByAnotherKeepsItsSlotUntilItAnswers) {
+  TaskScheduler::Options o;
+  o.tasks_per_worker = 1;
+  o.lease_seconds = 3;
+  o.assignment_grace_seconds = 1;
+  TaskScheduler s(o);
+  const Clock::time_point t0;
+  s.OnHeartbeat({"a", 0, 0}, t0);
+  s.OnHeartbeat({"b", 0, 0}, t0);
+  s.Submit(1);
+  ASSERT_EQ(Pairs(s.Dispatch(2, t0)), (std::vector<std::pair<uint64_t, std::string>>{{1, "a"}}));
+  const auto t1 = t0 + milliseconds(3000);
+  s.OnHeartbeat({"b", 0, 0}, t1);
+  ASSERT_EQ(s.ExpireLeases(t1).size(), 1u) << "a (stopped) is dead";
+  ASSERT_EQ(Pairs(s.Dispatch(1, t1)), (std::vector<std::pair<uint64_t, std::string>>{{1, "b"}}));
+  // a wakes and answers first; then it is gone for good.
+  s.OnHeartbeat({"a", 1, 0}, t1 + milliseconds(100));
+  EXPECT_TRUE(s.OnResult(1, "a"));
+  s.OnHeartbeat({"b", 1, 0}, t1 + milliseconds(3200));
+  ASSERT_EQ(s.ExpireLeases(t1 + milliseconds(3200)).size(), 1u);
+  s.Submit(2);
+  EXPECT_TRUE(s.Dispatch(1, t1 + milliseconds(3200)).empty()) << "b still runs task 1: task 2 would only queue";
+  EXPECT_FALSE(s.OnResult(1, "b")) << "done already: b's answer is not taken";
+  EXPECT_EQ(Pairs(s.Dispatch(1, t1 + milliseconds(3300))), (std::vector<std::pair<uint64_t, std::string>>{{2, "b"}}));
+  EXPECT_TRUE(s.OnResult(2, "b"));
+
+  // The same, but b drops the task it still held (its heartbeats say it holds nothing, finished nothing).
+  const auto t2 = t1 + milliseconds(10000);
+  s.OnHeartbeat({"a", 0, 1}, t2);
+  s.OnHeartbeat({"b", 0, 2}, t2);
+  s.Submit(3);
+  ASSERT_EQ(Pairs(s.Dispatch(2, t2)), (std::vector<std::pair<uint64_t, std::string>>{{3, "a"}}));
+  s.OnHeartbeat({"b", 0, 2}, t2 + milliseconds(3000));
+  ASSERT_EQ(s.ExpireLeases(t2 + milliseconds(3000)).size(), 1u);
+  ASSERT_EQ(Pairs(s.Dispatch(1, t2 + milliseconds(3000))), (std::vector<std::pair<uint64_t, std::string>>{{3, "b"}}));
+  s.OnHeartbeat({"a", 0, 1}, t2 + milliseconds(3100));
+  EXPECT_TRUE(s.OnResult(3, "a"));
+  s.Submit(4);
+  EXPECT_EQ(Pairs(s.Dispatch(2, t2 + milliseconds(3100))), (std::vector<std::pair<uint64_t, std::string>>{{4, "a"}}));
+  const uint64_t lost_before = s.counters().assignments_lost;
+  s.OnHeartbeat({"b", 0, 2}, t2 + milliseconds(4500));
+  s.OnHeartbeat({"b", 0, 2}, t2 + milliseconds(5000));
+  EXPECT_EQ(s.counters().assignments_lost, lost_before) << "nothing of b's was lost: task 3 is done";
+  EXPECT_FALSE(s.Benched("b", t2 + milliseconds(5000))) << "dropping a task answered by another is no fault";
+  s.Submit(5);
+  EXPECT_EQ(Pairs(s.Dispatch(2, t2 + milliseconds(5000))), (std::vector<std::pair<uint64_t, std::string>>{{5, "b"}}));
+}
+
 TEST(TaskScheduler, ASilentWorkerDiesAtItsLeaseAndItsTasksGoToTheFrontOfTheQueueOldestFirst) {
   TaskScheduler s(TwoPerWorker());
   const Clock::time_point t0;
