@@ -36,6 +36,7 @@ TaskScheduler::Options SchedulerOptions(const config::ServiceConfig& service) {
   o.tasks_per_worker = service.tasks_per_worker();
   o.lease_seconds = service.worker_lease_seconds();
   o.task_timeout_seconds = service.task_timeout_seconds();
+  o.reachability_wait_seconds = service.reachability_wait_seconds();
   return o;
 }
 

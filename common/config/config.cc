@@ -348,6 +348,9 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
                 "service.wait_warning_seconds", "must be in (0, 86400] seconds, got " + Text(c.service().wait_warning_seconds()));
   check.Require(c.service().worker_idle_exit_seconds() >= 0, "service.worker_idle_exit_seconds",
                 "must be >= 0 (0 = wait for a coordinator however long)");
+  check.Require(c.service().reachability_wait_seconds() >= 0 && c.service().reachability_wait_seconds() <= 3600,
+                "service.reachability_wait_seconds",
+                "must be in [0, 3600] seconds, got " + Text(c.service().reachability_wait_seconds()));
   check.Require(c.service().rejoin_seconds() >= 0 && c.service().rejoin_seconds() <= 86400, "service.rejoin_seconds",
                 "must be in [0, 86400] seconds (0 = never rejoin), got " + Text(c.service().rejoin_seconds()));
 
