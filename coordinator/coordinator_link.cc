@@ -130,7 +130,7 @@ void CoordinatorLink::OnSgdChild(const msg::ActorWeights& m) {
 
 void CoordinatorLink::OnResult(const msg::TaskResult& m) {
   // Not ours, a re-issued task's second answer, or from a worker the task never went to (counted by the scheduler).
-  if (!scheduler_.OnResult(m.task_id(), m.worker_id())) return;
+  if (!scheduler_.OnResult(m.task_id(), m.worker_id(), Clock::now())) return;
   if (!m.ok() && failure_.empty())
     failure_ = "task " + std::to_string(m.task_id()) + " failed on " + m.worker_id() + ": " + m.error();
   tasks_in_flight_[m.task_id()].result = m;

@@ -40,7 +40,7 @@ TaskScheduler::HeartbeatOutcome TaskScheduler::OnHeartbeat(const Heartbeat& beat
   return outcome;
 }
 
-bool TaskScheduler::OnResult(uint64_t task, const std::string& from) {
+bool TaskScheduler::OnResult(uint64_t task, const std::string& from, Clock::time_point now) {
   if (auto w = workers_.find(from); w != workers_.end() && w->second.still_running.erase(task) > 0) {
     // Its late answer to a task another worker answered first: the slot that task held is free now.
     if (w->second.in_flight > 0) --w->second.in_flight;
@@ -61,7 +61,7 @@ bool TaskScheduler::OnResult(uint64_t task, const std::string& from) {
     // The worker it went to last still runs it when another answered first (a re-issued task answered by its
     // earlier worker): its slot stays taken until it answers too, or is found idle, or dies.
     if (it->second.worker == from) --w->second.in_flight;
-    else w->second.still_running.insert(task);
+    else w->second.still_running.emplace(task, now);
   }
   if (auto w = workers_.find(from); w != workers_.end()) {
     ++w->second.results;
@@ -75,6 +75,16 @@ std::vector<TaskScheduler::WorkerLoss> TaskScheduler::ExpireTasks(Clock::time_po
   std::vector<WorkerLoss> lost;
   if (options_.task_timeout_seconds <= 0) return lost;
   const auto timeout = std::chrono::duration<double>(options_.task_timeout_seconds);
+  for (auto& [id, w] : workers_) {  // a copy another answered that this worker never got: its slot, without a strike
+    for (auto it = w.still_running.begin(); it != w.still_running.end();) {
+      if (now - it->second < timeout) {
+        ++it;
+        continue;
+      }
+      it = w.still_running.erase(it);
+      if (w.in_flight > 0) --w.in_flight;
+    }
+  }
   for (auto it = tasks_.rbegin(); it != tasks_.rend(); ++it) {  // pushed to the front newest first, as in Requeue
     Task& t = it->second;
     if (t.done || t.worker.empty() || now - t.assigned < timeout) continue;

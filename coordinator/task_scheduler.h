@@ -15,7 +15,8 @@
 // claims (tasks done) clears nothing.
 // A task's result is taken only from a worker it was assigned to; the first completes it, a second (a re-issued
 // task answered twice) is ignored. A worker still running a task that another answered first keeps that slot
-// taken until it answers as well (or is found idle, or dies): it gets no task it could not start.
+// taken until it answers as well (or is found idle, or dies, or task_timeout_seconds pass): it gets no task it
+// could not start.
 // A worker whose transition writer matched no reader takes no new task (what it holds stays with it): its elite
 // episodes would never reach the learner, which would wait for them forever.
 // Tasks go out once the caller's writer has matched as many task readers as there are live workers, or when the
@@ -30,7 +31,6 @@
 #include <cstdint>
 #include <deque>
 #include <map>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -86,7 +86,7 @@ class TaskScheduler {
   HeartbeatOutcome OnHeartbeat(const Heartbeat& beat, Clock::time_point now);
   // A result for task from worker `from`. True when it completes the task; false for an unknown task, one already
   // done, or one never assigned to `from` (counted in results_refused).
-  bool OnResult(uint64_t task, const std::string& from);
+  bool OnResult(uint64_t task, const std::string& from, Clock::time_point now);
   // Marks the workers silent for the lease as dead and re-queues their tasks.
   std::vector<WorkerLoss> ExpireLeases(Clock::time_point now);
   // Re-queues the tasks unanswered for task_timeout_seconds and benches their workers; returns them by worker.
@@ -120,8 +120,9 @@ class TaskScheduler {
     int idle_beats = 0;
     int strikes = 0;  // tasks lost or timed out since its last accepted result
     bool reaches_learner = false;  // its last heartbeat's transition_readers > 0
-    // Tasks assigned to it that another worker answered first: each holds a slot until it answers too.
-    std::set<uint64_t> still_running;
+    // Tasks assigned to it that another worker answered first, with when: each holds a slot until it answers too,
+    // it is found idle, it dies, or task_timeout_seconds have passed (a copy that never reached it).
+    std::map<uint64_t, Clock::time_point> still_running;
   };
   struct Task {
     std::string worker;  // empty while queued

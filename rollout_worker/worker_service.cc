@@ -21,6 +21,7 @@
 #include "common/util/long_wait.h"
 #include "rollout_worker/episode_runner.h"
 #include "rollout_worker/generation_tasks.h"
+#include "rollout_worker/rejoin_schedule.h"
 
 namespace lcerl::rollout_worker {
 namespace {
@@ -113,30 +114,6 @@ class CoordinatorWatch {
   Clock::time_point seen_ = Clock::now();
 };
 
-// When a worker that lacks a peer rejoins the domain: service.rejoin_seconds after it last had every peer, then
-// twice as long after each rejoin that did not help, at most kMaxRejoinSeconds; 0 = never.
-class RejoinSchedule {
- public:
-  static constexpr double kMaxRejoinSeconds = 300;
-  explicit RejoinSchedule(double rejoin_seconds) : first_(rejoin_seconds), next_(rejoin_seconds) {}
-
-  void Connected() {
-    since_ = Clock::now();
-    next_ = first_;
-  }
-  bool Due() const { return first_ > 0 && waited_seconds() >= next_; }
-  void Rejoined() {
-    since_ = Clock::now();
-    next_ = std::min(2 * next_, std::max(first_, kMaxRejoinSeconds));
-  }
-  double waited_seconds() const { return std::chrono::duration<double>(Clock::now() - since_).count(); }
-
- private:
-  const double first_;
-  double next_;
-  Clock::time_point since_ = Clock::now();
-};
-
 }  // namespace
 
 WorkerService::WorkerService(dds::RoleProcess& role) : impl_(std::make_unique<Impl>(role)) {}
@@ -179,20 +156,19 @@ Status WorkerService::Impl::Run() {
   spdlog::info("worker {} ready: {} task slot(s) on {}", worker_id_, slots, config_.task().name());
   CoordinatorWatch watch(config_.service(), role_.run_id(), role_.UnmatchedPeerHint());
   LongWait no_transition_reader(config_.service().wait_warning_seconds());  // since lcerl/transitions had a reader
-  RejoinSchedule rejoin(config_.service().rejoin_seconds());
+  RejoinSchedule rejoin(config_.service().rejoin_seconds(), Clock::now());
   do {
     if (const std::string missing = MissingPeers(); missing.empty()) {
-      rejoin.Connected();
-    } else if (rejoin.Due()) {
-      auto rejoined = RejoinIfIdle(missing, rejoin.waited_seconds());
-      if (!rejoined.ok()) {
-        role_.RequestStop();
+      rejoin.Connected(Clock::now());
+    } else if (rejoin.Due(Clock::now())) {
+      auto rejoined = RejoinIfIdle(missing, rejoin.WaitedSeconds(Clock::now()));
+      if (!rejoined.ok()) {  // the stop was requested before any task thread could use the missing endpoints
         cv_.notify_all();
         for (auto& t : threads) t.join();
         CloseEndpoints();
         return rejoined.status();
       }
-      if (*rejoined) rejoin.Rejoined();
+      if (*rejoined) rejoin.Rejoined(Clock::now());
     }
     if (watch.Leave(tasks_->matched_writers() > 0)) {
       role_.RequestStop();
@@ -275,12 +251,17 @@ StatusOr<bool> WorkerService::Impl::RejoinIfIdle(const std::string& missing, dou
     rejoining_ = true;
   }
   spdlog::warn("unmatched for {:.0f} s: {}; leaving the domain and joining it again with a new participant "
-               "(service.rejoin_seconds; rejoin {}){}", seconds, missing, role_.rejoins() + 1, role_.UnmatchedPeerHint());
+               "(service.rejoin_seconds; rejoin {}){}",
+               seconds, missing, role_.rejoins() + 1, role_.UnmatchedPeerHint());
+  // The last task's result and transitions may still be on their way: deleting a writer does not wait for them.
+  results_->WaitForAcknowledgments(std::chrono::seconds(2));
+  transitions_->WaitForAcknowledgments(std::chrono::seconds(2));
   CloseEndpoints();
   Status s = role_.Rejoin();
   if (s.ok()) s = OpenEndpoints();
   {
     std::lock_guard<std::mutex> lock(mu_);
+    if (!s.ok()) role_.RequestStop();  // before a task thread may go on: some endpoints are missing
     rejoining_ = false;
   }
   cv_.notify_all();

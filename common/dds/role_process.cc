@@ -48,7 +48,7 @@ std::unique_ptr<RoleProcess> RoleProcess::Start(const std::string& role, const s
   if (Status s = self->Join(first); !s.ok()) return spdlog::error("{}", s.message()), *exit_code = 1, nullptr;
   std::signal(SIGINT, [](int) { stop_ = true; });
   std::signal(SIGTERM, [](int) { stop_ = true; });
-  spdlog::info("joined run {} on domain {} ({}{})", self->run_id_, options.domain,
+  spdlog::info("joined run {} on domain {} ({}{})", self->run_id_, first.domain,
                options.discovery_server.empty() ? "multicast discovery" : "discovery server " + options.discovery_server,
                options.security_dir.empty() ? "" : "; DDS Security from " + options.security_dir);
   return self;

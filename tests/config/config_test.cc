@@ -126,6 +126,8 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   ExpectError(LoadRunConfig("", {"service.rejoin_seconds=nan"}), {"service.rejoin_seconds"});
   ExpectError(LoadRunConfig("", {"service.reachability_wait_seconds=3601"}),
               {"service.reachability_wait_seconds", "[0, 3600]", "3601"});
+  ExpectError(LoadRunConfig("", {"service.reachability_wait_seconds=-1"}), {"service.reachability_wait_seconds", "-1"});
+  ExpectError(LoadRunConfig("", {"service.reachability_wait_seconds=nan"}), {"service.reachability_wait_seconds"});
   ExpectError(LoadRunConfig("", {"lcerl.nope=1"}), {"lcerl.nope", "no field 'nope'"});
   ExpectError(LoadRunConfig("", {"seed=-1"}), {"seed", "negative"});
   ExpectError(LoadRunConfig("", {"dds.discovery_server=localhost"}), {"dds.discovery_server", "HOST:PORT"});

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace lcerl::coordinator {
 namespace {
 
@@ -61,7 +63,7 @@ TEST(TaskScheduler, AWorkerWhoseTransitionsReachNoReaderTakesNoTask) {
   EXPECT_EQ(lost.requeued, 0);
   EXPECT_FALSE(s.Done(3));
   s.Submit(4);
-  EXPECT_TRUE(s.OnResult(1, "b"));
+  EXPECT_TRUE(s.OnResult(1, "b", t0));
   EXPECT_EQ(Pairs(s.Dispatch(2, t0 + milliseconds(1500))), (std::vector<std::pair<uint64_t, std::string>>{{4, "b"}}));
 }
 
@@ -74,7 +76,7 @@ TEST(TaskScheduler, QueueOrderToTheLeastLoadedWorkerUpToItsSlots) {
   EXPECT_EQ(Pairs(s.Dispatch(2, t0)),
             (std::vector<std::pair<uint64_t, std::string>>{{1, "a"}, {2, "b"}, {3, "a"}, {4, "b"}}));
   EXPECT_EQ(s.queued(), 1u) << "both workers full";
-  EXPECT_TRUE(s.OnResult(2, "b"));
+  EXPECT_TRUE(s.OnResult(2, "b", t0));
   EXPECT_TRUE(s.Done(2));
   EXPECT_FALSE(s.Done(1));
   EXPECT_EQ(Pairs(s.Dispatch(2, t0)), (std::vector<std::pair<uint64_t, std::string>>{{5, "b"}}));
@@ -87,13 +89,13 @@ TEST(TaskScheduler, ASecondResultAndAResultForAnUnknownTaskAreIgnored) {
   s.OnHeartbeat({"a", 0, 0}, t0);
   s.Submit(7);
   s.Dispatch(1, t0);
-  EXPECT_TRUE(s.OnResult(7, "a"));
-  EXPECT_FALSE(s.OnResult(7, "a"));
-  EXPECT_FALSE(s.OnResult(8, "a"));
+  EXPECT_TRUE(s.OnResult(7, "a", t0));
+  EXPECT_FALSE(s.OnResult(7, "a", t0));
+  EXPECT_FALSE(s.OnResult(8, "a", t0));
   EXPECT_EQ(s.ResultsPerWorker().at("a"), 1u);
   s.Forget(7);
   EXPECT_FALSE(s.Done(7));
-  EXPECT_FALSE(s.OnResult(7, "a")) << "forgotten: its result was taken";
+  EXPECT_FALSE(s.OnResult(7, "a", t0)) << "forgotten: its result was taken";
 }
 
 // A task re-issued from a dead worker and then answered by that worker (woken) first is done, but the worker it
@@ -116,14 +118,14 @@ TEST(TaskScheduler, AWorkerStillRunningATaskAnsweredByAnotherKeepsItsSlotUntilIt
   ASSERT_EQ(Pairs(s.Dispatch(1, t1)), (std::vector<std::pair<uint64_t, std::string>>{{1, "b"}}));
   // a wakes and answers first; then it is gone for good.
   s.OnHeartbeat({"a", 1, 0}, t1 + milliseconds(100));
-  EXPECT_TRUE(s.OnResult(1, "a"));
+  EXPECT_TRUE(s.OnResult(1, "a", t1 + milliseconds(100)));
   s.OnHeartbeat({"b", 1, 0}, t1 + milliseconds(3200));
   ASSERT_EQ(s.ExpireLeases(t1 + milliseconds(3200)).size(), 1u);
   s.Submit(2);
   EXPECT_TRUE(s.Dispatch(1, t1 + milliseconds(3200)).empty()) << "b still runs task 1: task 2 would only queue";
-  EXPECT_FALSE(s.OnResult(1, "b")) << "done already: b's answer is not taken";
+  EXPECT_FALSE(s.OnResult(1, "b", t0)) << "done already: b's answer is not taken";
   EXPECT_EQ(Pairs(s.Dispatch(1, t1 + milliseconds(3300))), (std::vector<std::pair<uint64_t, std::string>>{{2, "b"}}));
-  EXPECT_TRUE(s.OnResult(2, "b"));
+  EXPECT_TRUE(s.OnResult(2, "b", t0));
 
   // The same, but b drops the task it still held (its heartbeats say it holds nothing, finished nothing).
   const auto t2 = t1 + milliseconds(10000);
@@ -135,7 +137,7 @@ TEST(TaskScheduler, AWorkerStillRunningATaskAnsweredByAnotherKeepsItsSlotUntilIt
   ASSERT_EQ(s.ExpireLeases(t2 + milliseconds(3000)).size(), 1u);
   ASSERT_EQ(Pairs(s.Dispatch(1, t2 + milliseconds(3000))), (std::vector<std::pair<uint64_t, std::string>>{{3, "b"}}));
   s.OnHeartbeat({"a", 0, 1}, t2 + milliseconds(3100));
-  EXPECT_TRUE(s.OnResult(3, "a"));
+  EXPECT_TRUE(s.OnResult(3, "a", t2 + milliseconds(3100)));
   s.Submit(4);
   EXPECT_EQ(Pairs(s.Dispatch(2, t2 + milliseconds(3100))), (std::vector<std::pair<uint64_t, std::string>>{{4, "a"}}));
   const uint64_t lost_before = s.counters().assignments_lost;
@@ -145,6 +147,35 @@ TEST(TaskScheduler, AWorkerStillRunningATaskAnsweredByAnotherKeepsItsSlotUntilIt
   EXPECT_FALSE(s.Benched("b", t2 + milliseconds(5000))) << "dropping a task answered by another is no fault";
   s.Submit(5);
   EXPECT_EQ(Pairs(s.Dispatch(2, t2 + milliseconds(5000))), (std::vector<std::pair<uint64_t, std::string>>{{5, "b"}}));
+  EXPECT_TRUE(s.OnResult(5, "b", t2 + milliseconds(5000)));
+  EXPECT_TRUE(s.OnResult(4, "a", t2 + milliseconds(5000)));
+
+  // And once more, but b keeps beating as busy and never answers (the copy that reached it is lost in it): the
+  // slot is free task_timeout_seconds (60 s) after a's answer, without a strike.
+  const auto t3 = t2 + milliseconds(10000);
+  s.OnHeartbeat({"a", 0, 2}, t3);
+  s.OnHeartbeat({"b", 0, 3}, t3);
+  s.Submit(6);
+  ASSERT_EQ(Pairs(s.Dispatch(2, t3)), (std::vector<std::pair<uint64_t, std::string>>{{6, "a"}}));
+  s.OnHeartbeat({"b", 0, 3}, t3 + milliseconds(3000));
+  ASSERT_EQ(s.ExpireLeases(t3 + milliseconds(3000)).size(), 1u);
+  ASSERT_EQ(Pairs(s.Dispatch(1, t3 + milliseconds(3000))), (std::vector<std::pair<uint64_t, std::string>>{{6, "b"}}));
+  s.OnHeartbeat({"a", 0, 2}, t3 + milliseconds(3100));
+  EXPECT_TRUE(s.OnResult(6, "a", t3 + milliseconds(3100)));
+  for (int k = 1; k <= 120; ++k) {
+    const auto now = t3 + milliseconds(3100 + 500 * k);
+    s.OnHeartbeat({"b", 1, 3}, now);
+    s.OnHeartbeat({"a", 0, 3}, now);
+    s.ExpireLeases(now);
+    s.ExpireTasks(now);
+  }
+  const auto late = t3 + milliseconds(3100 + 500 * 120);
+  s.Submit(7);
+  s.Submit(8);
+  const auto assigned = Pairs(s.Dispatch(2, late));
+  EXPECT_NE(std::find(assigned.begin(), assigned.end(), std::pair<uint64_t, std::string>{8, "b"}), assigned.end())
+      << "b's slot is free again 60 s after the task it held was answered by a (7 goes to a)";
+  EXPECT_FALSE(s.Benched("b", late));
 }
 
 TEST(TaskScheduler, ASilentWorkerDiesAtItsLeaseAndItsTasksGoToTheFrontOfTheQueueOldestFirst) {
@@ -154,7 +185,7 @@ TEST(TaskScheduler, ASilentWorkerDiesAtItsLeaseAndItsTasksGoToTheFrontOfTheQueue
   s.OnHeartbeat({"b", 0, 0}, t0);
   for (uint64_t id = 1; id <= 5; ++id) s.Submit(id);
   s.Dispatch(2, t0);  // a: 1, 3; b: 2, 4; queued: 5
-  EXPECT_TRUE(s.OnResult(3, "a"));
+  EXPECT_TRUE(s.OnResult(3, "a", t0));
   const auto t1 = t0 + milliseconds(2900);
   s.OnHeartbeat({"b", 2, 0}, t1);
   EXPECT_TRUE(s.ExpireLeases(t1).empty()) << "a's lease (3 s) has not run out";
@@ -167,7 +198,7 @@ TEST(TaskScheduler, ASilentWorkerDiesAtItsLeaseAndItsTasksGoToTheFrontOfTheQueue
   EXPECT_EQ(s.counters().workers_lost, 1u);
   EXPECT_EQ(s.counters().tasks_reissued, 1u);
   EXPECT_TRUE(s.ExpireLeases(t2 + milliseconds(10)).empty()) << "dead once";
-  EXPECT_TRUE(s.OnResult(2, "b"));
+  EXPECT_TRUE(s.OnResult(2, "b", t0));
   EXPECT_EQ(Pairs(s.Dispatch(1, t2)), (std::vector<std::pair<uint64_t, std::string>>{{1, "b"}}))
       << "the re-issued task before the queued one, under its id";
   // a comes back: alive again, and takes the queued task once it is reachable.
@@ -176,8 +207,8 @@ TEST(TaskScheduler, ASilentWorkerDiesAtItsLeaseAndItsTasksGoToTheFrontOfTheQueue
   EXPECT_TRUE(s.Dispatch(1, t2).empty());
   EXPECT_EQ(Pairs(s.Dispatch(2, t2)), (std::vector<std::pair<uint64_t, std::string>>{{5, "a"}}));
   // The dead worker's late answer to its old task still counts once.
-  EXPECT_TRUE(s.OnResult(1, "a"));
-  EXPECT_FALSE(s.OnResult(1, "b"));
+  EXPECT_TRUE(s.OnResult(1, "a", t0));
+  EXPECT_FALSE(s.OnResult(1, "b", t0));
 }
 
 TEST(TaskScheduler, AssignmentsALiveWorkerNeverGotAreReissuedAfterTwoIdleHeartbeats) {
@@ -216,11 +247,11 @@ TEST(TaskScheduler, ATaskUnansweredPastTheTimeoutGoesToAnotherWorkerAndItsWorker
   s.Submit(2);
   s.Submit(3);
   EXPECT_EQ(Pairs(s.Dispatch(2, t0)), (std::vector<std::pair<uint64_t, std::string>>{{1, "a"}, {2, "b"}}));
-  EXPECT_TRUE(s.OnResult(2, "b"));
+  EXPECT_TRUE(s.OnResult(2, "b", t0));
   EXPECT_EQ(Pairs(s.Dispatch(2, t0)), (std::vector<std::pair<uint64_t, std::string>>{{3, "b"}}));
   for (int beat = 1; beat <= 9; ++beat) s.OnHeartbeat({"a", 1, static_cast<uint64_t>(beat)}, t0 + std::chrono::seconds(beat));
   EXPECT_TRUE(s.ExpireTasks(t0 + milliseconds(9999)).empty());
-  EXPECT_TRUE(s.OnResult(3, "b"));
+  EXPECT_TRUE(s.OnResult(3, "b", t0));
   const auto t1 = t0 + std::chrono::seconds(10);
   s.OnHeartbeat({"a", 1, 10}, t1);
   const auto late = s.ExpireTasks(t1);
@@ -245,7 +276,7 @@ TEST(TaskScheduler, ATaskUnansweredPastTheTimeoutGoesToAnotherWorkerAndItsWorker
   EXPECT_FALSE(s.Benched("a", t3 + std::chrono::seconds(6)));
   // An accepted result is what clears a worker: a's late answer to task 1 counts (the task went to it once),
   // though task 1 is queued again; it is not sent out a third time.
-  EXPECT_TRUE(s.OnResult(1, "a"));
+  EXPECT_TRUE(s.OnResult(1, "a", t0));
   EXPECT_FALSE(s.Benched("a", t3));
   EXPECT_EQ(Pairs(s.Dispatch(2, t3)), (std::vector<std::pair<uint64_t, std::string>>{{4, "a"}}));
   EXPECT_EQ(s.queued(), 0u);
@@ -257,10 +288,10 @@ TEST(TaskScheduler, AResultFromAWorkerTheTaskNeverWentToIsRefused) {
   s.OnHeartbeat({"a", 0, 0}, t0);
   s.Submit(1);
   s.Dispatch(1, t0);
-  EXPECT_FALSE(s.OnResult(1, "demo"));
+  EXPECT_FALSE(s.OnResult(1, "demo", t0));
   EXPECT_FALSE(s.Done(1));
   EXPECT_EQ(s.counters().results_refused, 1u);
-  EXPECT_TRUE(s.OnResult(1, "a"));
+  EXPECT_TRUE(s.OnResult(1, "a", t0));
   EXPECT_EQ(s.counters().results_refused, 1u);
 }
 
@@ -281,7 +312,7 @@ TEST(TaskScheduler, AWorkerWithoutATaskReaderHoldsTasksBackOnlyForTheReachabilit
   // a's assignment is lost after two idle beats past the grace; it is benched and b takes the task.
   s.OnHeartbeat({"a", 0, 0}, t2 + std::chrono::seconds(2));
   EXPECT_EQ(s.OnHeartbeat({"a", 0, 0}, t2 + std::chrono::seconds(3)).requeued, 1);
-  EXPECT_TRUE(s.OnResult(2, "b"));
+  EXPECT_TRUE(s.OnResult(2, "b", t0));
   EXPECT_EQ(Pairs(s.Dispatch(1, t2 + std::chrono::seconds(3))),
             (std::vector<std::pair<uint64_t, std::string>>{{1, "b"}}));
 }
@@ -296,7 +327,7 @@ TEST(TaskScheduler, ABusyOrFinishingWorkerIsNotSuspected) {
   // Running something, or having finished something since the last beat: the assignments arrived.
   for (int beat = 1; beat <= 4; ++beat)
     EXPECT_EQ(s.OnHeartbeat({"a", 1, 0}, t0 + std::chrono::seconds(beat)).requeued, 0);
-  EXPECT_TRUE(s.OnResult(1, "a"));
+  EXPECT_TRUE(s.OnResult(1, "a", t0));
   EXPECT_EQ(s.OnHeartbeat({"a", 0, 1}, t0 + std::chrono::seconds(5)).requeued, 0);
   EXPECT_EQ(s.OnHeartbeat({"a", 1, 1}, t0 + std::chrono::seconds(6)).requeued, 0);
   EXPECT_EQ(s.counters().assignments_lost, 0u);

@@ -1,1 +1,1 @@
-lcerl_add_test(rollout_worker_test SOURCES dopm_test.cc LIBS lcerl_rollout_worker)
+lcerl_add_test(rollout_worker_test SOURCES dopm_test.cc rejoin_schedule_test.cc LIBS lcerl_rollout_worker)

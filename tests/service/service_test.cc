@@ -715,7 +715,7 @@ TEST(ServiceWorkers, AWorkerThatMatchedNoPeerRejoinsWithANewParticipantAndServes
              deadline - std::chrono::steady_clock::now()))) {
     std::cout << *line << "\n";
     if (line->find("test hook: the first participant joins domain 159") != std::string::npos) on_other_domain = true;
-    if (line->find("joining it again with a new participant") != std::string::npos) {
+    if (!rejoined && line->find("joining it again with a new participant") != std::string::npos) {
       EXPECT_NE(line->find("the coordinator's task writer"), std::string::npos) << *line;
       EXPECT_NE(line->find("the learner's transition reader"), std::string::npos) << *line;
       rejoined = true;
