@@ -63,6 +63,9 @@ class WorkerService::Impl {
   size_t queue_limit_ = 1;
   int running_ = 0;
   bool rejoining_ = false;  // the endpoints are being made again: no task starts
+  // Rejoined while the coordinator knew this worker: no heartbeat until the new task reader matched its writer,
+  // or the coordinator (its lease not yet run out) could send a task to a reader not yet there. Main thread only.
+  bool hold_heartbeats_ = false;
   uint64_t done_ = 0, env_steps_ = 0, dropped_ = 0;
   uint64_t received_ = 0;
   LatencyHistogram task_latency_;  // delivery of this worker's own tasks (each carries an actor)
@@ -198,6 +201,8 @@ Status WorkerService::Impl::Run() {
     heartbeat.transition_readers(static_cast<uint32_t>(transition_readers));
     last_steps = env_steps_;
     last = now;
+    if (hold_heartbeats_ && tasks_->matched_writers() == 0) continue;  // (the loop's condition still sleeps)
+    hold_heartbeats_ = false;
     status_->WriteBestEffort(heartbeat);
   } while (role_.SleepFor(std::chrono::milliseconds(500)));
   cv_.notify_all();
@@ -253,6 +258,7 @@ StatusOr<bool> WorkerService::Impl::RejoinIfIdle(const std::string& missing, dou
   spdlog::warn("unmatched for {:.0f} s: {}; leaving the domain and joining it again with a new participant "
                "(service.rejoin_seconds; rejoin {}){}",
                seconds, missing, role_.rejoins() + 1, role_.UnmatchedPeerHint());
+  hold_heartbeats_ = tasks_->matched_writers() > 0 && status_->matched_readers() > 0;
   // The last task's result and transitions may still be on their way: deleting a writer does not wait for them.
   results_->WaitForAcknowledgments(std::chrono::seconds(2));
   transitions_->WaitForAcknowledgments(std::chrono::seconds(2));

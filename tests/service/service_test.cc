@@ -161,7 +161,8 @@ int RunService(const ServiceRun& run) {
     // A late joiner only makes sense while the run goes on: after a clean exit the run is over.
     if (killed == 128 + SIGKILL && run.late_joiner) {
       std::vector<std::string> args = RoleArgs(run, "lcerl-worker");
-      args.insert(args.end(), {"--set", "service.worker_idle_exit_seconds=5"});
+      // 20 s, not less: on a loaded host a new worker was seen to find the coordinator only after more than 5 s.
+      args.insert(args.end(), {"--set", "service.worker_idle_exit_seconds=20"});
       pool.push_back(std::make_unique<Subprocess>(args, Subprocess::Output::kParent));  // joins the running run
       run.worker_pids.push_back(pool.back()->pid());
     }
@@ -178,7 +179,7 @@ int RunService(const ServiceRun& run) {
   }
   if (waker.joinable()) waker.join();
   // The coordinator's STOP ends the others with 0, all within 60 s (a late joiner that arrived after the run's
-  // end leaves by itself 5 s after, exit 0 too).
+  // end leaves by itself 20 s after, exit 0 too).
   const auto stops_by = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   auto left = [&] {
     return std::chrono::duration_cast<std::chrono::milliseconds>(stops_by - std::chrono::steady_clock::now());
