@@ -128,16 +128,22 @@ TEST(TaskScheduler, AWorkerStillRunningATaskAnsweredByAnotherKeepsItsSlotUntilIt
   EXPECT_TRUE(s.OnResult(2, "b", t0));
 
   // The same, but b drops the task it still held (its heartbeats say it holds nothing, finished nothing).
+  // Task `task` goes to a at t; a falls silent, so it is re-issued to b at t + 3 s; a wakes and answers first at
+  // t + 3.1 s. a_done, b_done: their heartbeats' tasks_done.
+  auto reissued_to_b_answered_by_a = [&](uint64_t task, Clock::time_point t, uint64_t a_done, uint64_t b_done) {
+    s.OnHeartbeat({"a", 0, a_done}, t);
+    s.OnHeartbeat({"b", 0, b_done}, t);
+    s.Submit(task);
+    ASSERT_EQ(Pairs(s.Dispatch(2, t)), (std::vector<std::pair<uint64_t, std::string>>{{task, "a"}}));
+    s.OnHeartbeat({"b", 0, b_done}, t + milliseconds(3000));
+    ASSERT_EQ(s.ExpireLeases(t + milliseconds(3000)).size(), 1u);
+    ASSERT_EQ(Pairs(s.Dispatch(1, t + milliseconds(3000))),
+              (std::vector<std::pair<uint64_t, std::string>>{{task, "b"}}));
+    s.OnHeartbeat({"a", 0, a_done}, t + milliseconds(3100));
+    EXPECT_TRUE(s.OnResult(task, "a", t + milliseconds(3100)));
+  };
   const auto t2 = t1 + milliseconds(10000);
-  s.OnHeartbeat({"a", 0, 1}, t2);
-  s.OnHeartbeat({"b", 0, 2}, t2);
-  s.Submit(3);
-  ASSERT_EQ(Pairs(s.Dispatch(2, t2)), (std::vector<std::pair<uint64_t, std::string>>{{3, "a"}}));
-  s.OnHeartbeat({"b", 0, 2}, t2 + milliseconds(3000));
-  ASSERT_EQ(s.ExpireLeases(t2 + milliseconds(3000)).size(), 1u);
-  ASSERT_EQ(Pairs(s.Dispatch(1, t2 + milliseconds(3000))), (std::vector<std::pair<uint64_t, std::string>>{{3, "b"}}));
-  s.OnHeartbeat({"a", 0, 1}, t2 + milliseconds(3100));
-  EXPECT_TRUE(s.OnResult(3, "a", t2 + milliseconds(3100)));
+  reissued_to_b_answered_by_a(3, t2, 1, 2);
   s.Submit(4);
   EXPECT_EQ(Pairs(s.Dispatch(2, t2 + milliseconds(3100))), (std::vector<std::pair<uint64_t, std::string>>{{4, "a"}}));
   const uint64_t lost_before = s.counters().assignments_lost;
@@ -153,15 +159,7 @@ TEST(TaskScheduler, AWorkerStillRunningATaskAnsweredByAnotherKeepsItsSlotUntilIt
   // And once more, but b keeps beating as busy and never answers (the copy that reached it is lost in it): the
   // slot is free task_timeout_seconds (60 s) after a's answer, without a strike.
   const auto t3 = t2 + milliseconds(10000);
-  s.OnHeartbeat({"a", 0, 2}, t3);
-  s.OnHeartbeat({"b", 0, 3}, t3);
-  s.Submit(6);
-  ASSERT_EQ(Pairs(s.Dispatch(2, t3)), (std::vector<std::pair<uint64_t, std::string>>{{6, "a"}}));
-  s.OnHeartbeat({"b", 0, 3}, t3 + milliseconds(3000));
-  ASSERT_EQ(s.ExpireLeases(t3 + milliseconds(3000)).size(), 1u);
-  ASSERT_EQ(Pairs(s.Dispatch(1, t3 + milliseconds(3000))), (std::vector<std::pair<uint64_t, std::string>>{{6, "b"}}));
-  s.OnHeartbeat({"a", 0, 2}, t3 + milliseconds(3100));
-  EXPECT_TRUE(s.OnResult(6, "a", t3 + milliseconds(3100)));
+  reissued_to_b_answered_by_a(6, t3, 2, 3);
   for (int k = 1; k <= 120; ++k) {
     const auto now = t3 + milliseconds(3100 + 500 * k);
     s.OnHeartbeat({"b", 1, 3}, now);
