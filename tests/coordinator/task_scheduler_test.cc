@@ -102,10 +102,8 @@ TEST(TaskScheduler, ASecondResultAndAResultForAnUnknownTaskAreIgnored) {
 // went to next still runs it: that worker's slot stays taken until it answers too, so it is not given a task it
 // could not start; a worker that drops such a task (idle while holding it) frees the slot and is not benched.
 TEST(TaskScheduler, AWorkerStillRunningATaskAnsweredByAnotherKeepsItsSlotUntilItAnswers) {
-  TaskScheduler::Options o;
+  TaskScheduler::Options o = TwoPerWorker();  // its lease (3 s) and grace, with one slot
   o.tasks_per_worker = 1;
-  o.lease_seconds = 3;
-  o.assignment_grace_seconds = 1;
   TaskScheduler s(o);
   const Clock::time_point t0;
   s.OnHeartbeat({"a", 0, 0}, t0);
