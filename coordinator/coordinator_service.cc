@@ -84,12 +84,16 @@ class CoordinatorService::Impl {
 
  private:
   Status Setup();
-  // Lockstep, between two RL episodes: a checkpoint when one is due; the test hook's SIGKILL.
+  // Between two RL episodes (async: two turns of Algorithm 1's loop): a checkpoint when one is due; the test
+  // hook's SIGKILL.
   Status BetweenEpisodes();
-  // Lockstep checkpoints: due at every checkpoint.interval_steps and on a CHECKPOINT request; Checkpoint() takes
-  // one (a failed write is logged and the run goes on); Resume() finds the newest usable one and restores it.
+  // Checkpoints: due at every checkpoint.interval_steps and on a CHECKPOINT request; Checkpoint() takes one (a
+  // failed write is logged and the run goes on; async: the learner stops for it at the end of an RL episode,
+  // and goes on after); SaveState() writes both roles' parts once the learner wrote its own; Resume() finds the
+  // newest usable one and restores it.
   bool CheckpointDue();
   Status Checkpoint();
+  void SaveState(uint64_t sequence, const msg::LearnerReport& report);
   Status Resume();
   std::string CheckpointDir() const { return config_.output_dir() + "/checkpoints"; }
   void PublishStatus(bool now = false);  // at most once a second unless now
@@ -157,12 +161,8 @@ Status CoordinatorService::Impl::Run() {
   ports_->Start();
   const int64_t interval = config_.checkpoint().interval_steps();
   ports_->counts().set_next_checkpoint_step(interval > 0 ? interval : -1);
-  if (options_.resume) {
-    if (async) return Status::InvalidArgument("--resume: checkpoints are taken in lockstep mode only");
+  if (options_.resume)
     if (Status s = Resume(); !s.ok()) return s;
-  } else if (async && interval > 0) {
-    spdlog::info("async mode takes no checkpoints (checkpoint.interval_steps is for lockstep runs)");
-  }
   spdlog::info("run {}: {} counted steps, EA from j = {} ({})", role_.run_id(), config_.budget().counted_steps(),
                driver_->gate().late_start_step(), async ? "async" : "lockstep");
   // Async: the learner trains on whatever has arrived while generations run back to back once the gate is open;
@@ -256,18 +256,33 @@ bool CoordinatorService::Impl::CheckpointDue() {
 
 Status CoordinatorService::Impl::Checkpoint() {
   // Quiescent point: the rows still waiting for a best-archive measurement are completed first, so the
-  // checkpoint holds no task in flight.
+  // checkpoint holds no task in flight. Async: the elites sent are all applied first, too.
+  const bool async = config_.service().mode() == config::ASYNC;
   if (Status s = ports_->FlushCurve(); !s.ok()) return s;
+  if (async)
+    if (Status s = ports_->AwaitElitesApplied(); !s.ok()) return s;
   ServiceCounts& counts = ports_->counts();
   counts.set_checkpoint_requests_seen(role_.checkpoint_requests());
-  const int64_t interval = config_.checkpoint().interval_steps();
-  if (interval > 0) counts.set_next_checkpoint_step((ports_->counted() / interval + 1) * interval);
   const uint64_t sequence = ++checkpoint_sequence_;
   msg::LearnerReport report;
   if (Status s = ports_->Command(dds::learner_command::kCheckpoint, {}, &report, sequence); !s.ok()) return s;
+  if (async) {
+    // The learner ended RUN_ASYNC at an RL episode's end to take the checkpoint: its last rows, then the rows
+    // they make due, before the state is saved; RUN_ASYNC again after.
+    if (Status s = ports_->EndAsyncSegment(); !s.ok()) return s;
+    if (Status s = ports_->FlushCurve(); !s.ok()) return s;
+  }
+  const int64_t interval = config_.checkpoint().interval_steps();
+  if (interval > 0) counts.set_next_checkpoint_step((ports_->counted() / interval + 1) * interval);
+  SaveState(sequence, report);
+  if (async) ports_->StartAsync();
+  return Status::OK();
+}
+
+void CoordinatorService::Impl::SaveState(uint64_t sequence, const msg::LearnerReport& report) {
   if (!report.error().empty()) {
     spdlog::error("checkpoint {} not taken: the learner failed: {}", sequence, report.error());
-    return Status::OK();
+    return;
   }
   CoordinatorState state;
   driver_->SaveTo(state.mutable_driver());
@@ -282,11 +297,10 @@ Status CoordinatorService::Impl::Checkpoint() {
   if (s.ok()) s = io::SaveCheckpoint(id, state, {}, /*keep=*/2);
   if (!s.ok()) {
     spdlog::error("checkpoint {} not taken: {}", sequence, s.ToString());
-    return Status::OK();
+    return;
   }
   spdlog::info("checkpoint {} at j = {}, generation {}: {}", sequence, ports_->counted(), driver_->generation(),
                io::CheckpointPath(id.dir, kRole, sequence));
-  return Status::OK();
 }
 
 Status CoordinatorService::Impl::Resume() {

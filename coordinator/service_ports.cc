@@ -30,9 +30,35 @@ Status ServicePorts::CreateRunFiles() {
   return Status::OK();
 }
 
-void ServicePorts::StartAsync() { run_async_command_ = SendCommand(dds::learner_command::kRunAsync, {}); }
+void ServicePorts::StartAsync() {
+  if (!async_ended_) run_async_command_ = SendCommand(dds::learner_command::kRunAsync, {});
+}
+
+Status ServicePorts::EndAsyncSegment() {
+  msg::LearnerReport report;
+  if (Status s = link_->TakeReport(run_async_command_, &report); !s.ok()) return s;
+  run_async_command_ = 0;
+  TakeProgress();  // progress written before the segment's report
+  counts_.set_counted_steps(static_cast<int64_t>(report.counted_steps()));
+  counts_.set_rl_actor_version(report.actor_version());
+  AddRows(report);
+  if (!report.error().empty()) return Status::Internal("the learner failed RUN_ASYNC: " + report.error());
+  async_ended_ = counted() >= budget_;
+  return curve_.Flush(false);
+}
+
+Status ServicePorts::AwaitElitesApplied() {
+  // At the budget the learner applies no more: the rest are not counted, by either side.
+  return link_->Await([&] {
+    DrainProgress();
+    return elite_ledger_.AllApplied() || progress_.counted_steps() >= static_cast<uint64_t>(budget_);
+  });
+}
 
 Status ServicePorts::SaveTo(CoordinatorState* state) {
+  // Async: nothing may be in flight (AwaitElitesApplied, EndAsyncSegment): a resumed run would not wait for it.
+  if (async_ && (run_async_command_ != 0 || (!elite_ledger_.AllApplied() && counted() < budget_)))
+    return Status::Internal("async checkpoint with the learner still running or elites not yet applied");
   *state->mutable_counts() = counts_;
   *state->mutable_curve() = curve_.state();
   for (int size : shape_.sizes) state->add_actor_layer_sizes(size);
@@ -191,10 +217,10 @@ Status ServicePorts::RlActor(uint64_t version, DriverActor* actor) {
 }
 
 bool ServicePorts::TrainingDone() const {
-  return async_ ? link_->ReportArrived(run_async_command_) : counted() >= budget_;
+  return async_ ? async_ended_ || link_->ReportArrived(run_async_command_) : counted() >= budget_;
 }
 
-Status ServicePorts::BetweenEpisodes(const LcerlDriver&) { return async_ ? Status::OK() : between_episodes_(); }
+Status ServicePorts::BetweenEpisodes(const LcerlDriver&) { return between_episodes_(); }
 
 Status ServicePorts::RlPhase() {
   if (async_) {
@@ -369,16 +395,10 @@ Status ServicePorts::ClusterStates(uint64_t g, std::vector<float>* states) {
 Status ServicePorts::RunElites(uint64_t g, const std::vector<DriverActor>& elites,
                                            std::vector<EliteEpisode>* episodes) {
   const int n = lcerl_.population_size();
-  if (async_) {
-    // Bounded lag: this generation's elites wait until the learner applied the previous generation's (or
-    // reached the budget); meanwhile it trains on those, and this generation's children ran on the workers.
-    if (Status s = link_->Await([&] {
-          DrainProgress();
-          return elite_ledger_.AllApplied() || progress_.counted_steps() >= static_cast<uint64_t>(budget_);
-        });
-        !s.ok())
-      return s;
-  }
+  // Async, the bounded lag: this generation's elites wait until the learner applied the previous generation's
+  // (or reached the budget); meanwhile it trains on those, and this generation's children ran on the workers.
+  if (async_)
+    if (Status s = AwaitElitesApplied(); !s.ok()) return s;
   std::vector<uint64_t> elite_tasks;
   for (size_t e = 0; e < elites.size(); ++e) {
     msg::Task t;
@@ -444,15 +464,8 @@ Status ServicePorts::LockstepElites(const std::vector<uint64_t>& elite_tasks,
 }
 
 Status ServicePorts::EndTraining() {
-  if (async_) {
-    msg::LearnerReport report;
-    if (Status s = link_->TakeReport(run_async_command_, &report); !s.ok()) return s;
-    TakeProgress();  // progress written before the final report
-    counts_.set_counted_steps(static_cast<int64_t>(report.counted_steps()));
-    counts_.set_rl_actor_version(report.actor_version());
-    AddRows(report);
-    if (Status s = curve_.Flush(false); !s.ok()) return s;
-  }
+  if (async_ && !async_ended_)
+    if (Status s = EndAsyncSegment(); !s.ok()) return s;
   phase_ = "final-eval";
   msg::LearnerReport report;
   if (Status s = Command(dds::learner_command::kFinish, {}, &report); !s.ok()) return s;

@@ -36,7 +36,7 @@ class ServiceMetrics;
 
 class ServicePorts : public LcerlPorts, public CurveRows::Ports {
  public:
-  // between_episodes runs at the top of every loop iteration in lockstep mode (checkpoints, a test's kill hook).
+  // between_episodes runs at the top of every loop iteration (checkpoints, a test's kill hook).
   ServicePorts(dds::RoleProcess& role, CoordinatorLink* link, ServiceMetrics* metrics,
                std::function<Status()> between_episodes);
   // The driver these ports serve (for the generation number in commands and logs); set before it runs.
@@ -46,8 +46,13 @@ class ServicePorts : public LcerlPorts, public CurveRows::Ports {
   Status CreateRunFiles();
   // The clock of wall_seconds starts (after the peers were found).
   void Start() { start_ = Clock::now(); }
-  // Async: RUN_ASYNC, after which the learner trains until the budget on its own.
+  // Async: RUN_ASYNC, after which the learner trains until the budget on its own (nothing once it got there).
   void StartAsync();
+  // Async checkpoints: AwaitElitesApplied() waits until the learner applied every elite sent (or reached the
+  // budget); once a command is sent, the learner yields RUN_ASYNC to it at the end of its RL episode, and
+  // EndAsyncSegment() takes RUN_ASYNC's answer (j, the rows, the progress before it). StartAsync() then goes on.
+  Status AwaitElitesApplied();
+  Status EndAsyncSegment();
 
   // A learner command and its answer (which sets j and the RL actor's version); waits while paused.
   Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report,
@@ -148,8 +153,10 @@ class ServicePorts : public LcerlPorts, public CurveRows::Ports {
   std::string phase_ = "idle";
   Clock::time_point start_ = Clock::now();
   std::optional<io::RecordFile> curve_file_, generations_file_;
-  // Async mode: the RUN_ASYNC command, answered by the learner's final report when it reached the budget.
+  // Async mode: the RUN_ASYNC command running (0: none), answered when the learner reached the budget or yielded
+  // to a checkpoint; whether an answer said the budget is reached.
   uint64_t run_async_command_ = 0;
+  bool async_ended_ = false;
   msg::LearnerReport final_report_;
   // Async mode: the learner's progress not yet written (measurements, j); elite tasks submitted and not yet
   // applied by the learner (the lag bound: at most one generation's).

@@ -206,7 +206,8 @@ void LearnerRun::Finish(msg::LearnerReport* report) {
 
 void LearnerRun::RunAsync(msg::LearnerReport* report,
                           const std::function<void(msg::LearnerReport*)>& between_steps,
-                          const std::function<void(msg::LearnerReport*)>& after_episode) {
+                          const std::function<void(msg::LearnerReport*)>& after_episode,
+                          const std::function<bool()>& yield) {
   while (counted_ < budget_ && !hooks_.stopping() && trainer_->health().ok()) {
     episode::RunEpisode(
         *rl_env_, trainer_->rl_reset_rng(),
@@ -219,7 +220,10 @@ void LearnerRun::RunAsync(msg::LearnerReport* report,
           return counted_ < budget_ && !hooks_.stopping() && trainer_->health().ok();
         });
     after_episode(report);
+    if (yield()) break;
   }
+  if (side_) side_->Drain();
+  TakeSideEvals(report);
 }
 
 void LearnerRun::ApplyArrived(const EliteInbox::Step& step, msg::LearnerReport* report) {

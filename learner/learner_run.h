@@ -7,8 +7,9 @@
 //                  source blocks), one update each, until each episode's end or the budget.
 //   CountFitness   EVERY_STEP: j advanced by each fitness evaluation's steps in turn.
 //   Finish         the curve's row at the budget, if it is not written yet.
-//   RunAsync       async mode: RL episodes until the budget, updates at service.update_to_data_ratio, the
-//                  service's work (arrived elites, requests, progress) between two steps.
+//   RunAsync       async mode: RL episodes until the budget (or, at an episode's end, until the service asks it
+//                  to yield to a command), updates at service.update_to_data_ratio, the service's work (arrived
+//                  elites, requests, progress) between two steps.
 // A curve measurement is taken at the exact step j reaches each multiple of eval.interval_steps (and the budget);
 // its row goes into the report passed in (with a side thread: later, through TakeSideEvals()).
 // Thread safety: one thread calls it. With a side thread (async, service.side_thread), SGD children and
@@ -68,9 +69,11 @@ class LearnerRun {
   void Finish(msg::LearnerReport* report);
 
   // Async: RL episodes until the budget or stopping(); after each step between_steps(report) (the service's
-  // arrived elites, requests, progress and pause), after each episode after_episode(report).
+  // arrived elites, requests, progress and pause), after each episode after_episode(report). Returns early, at
+  // an episode's end, when yield() says so (a checkpoint is asked for); the side thread's work is then finished
+  // and its rows are in report, so that nothing measured is only in flight.
   void RunAsync(msg::LearnerReport* report, const std::function<void(msg::LearnerReport*)>& between_steps,
-                const std::function<void(msg::LearnerReport*)>& after_episode);
+                const std::function<void(msg::LearnerReport*)>& after_episode, const std::function<bool()>& yield);
   // Async: one arrived elite transition stored (its updates follow the ratio) and the rows it makes due.
   void ApplyArrived(const EliteInbox::Step& step, msg::LearnerReport* report);
   // Side-thread rows finished since the last call, into report.

@@ -58,6 +58,8 @@ class LearnerService::Impl {
   // into report), the queued requests, a progress report, and PAUSE held.
   void BetweenAsyncSteps(int limit, msg::LearnerReport* report);
   void ServeRequests();  // answers queued SGD-child and state-sample requests; commands stay queued
+  // Whether a command after `id` waits in the inbox (async: the coordinator wants RUN_ASYNC to yield to it).
+  bool CommandQueuedAfter(uint64_t id);
   // Sends report's measurements and completed tasks as a progress report (command_id 0), then clears them;
   // with nothing to send, only when forced (after each RL episode: the coordinator's j and gate).
   void SendProgress(msg::LearnerReport* report, bool force = false);
@@ -286,6 +288,14 @@ void LearnerService::Impl::ServeRequests() {
   }
 }
 
+bool LearnerService::Impl::CommandQueuedAfter(uint64_t id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return std::any_of(inbox_.begin(), inbox_.end(), [id](const Request& r) {
+    const auto* c = std::get_if<msg::LearnerCommand>(&r);
+    return c != nullptr && c->command_id() > id;
+  });
+}
+
 void LearnerService::Impl::SendProgress(msg::LearnerReport* report, bool force) {
   run_->TakeSideEvals(report);
   if (!force && report->eval_steps().empty() && report->completed_task_ids().empty()) return;
@@ -334,7 +344,8 @@ void LearnerService::Impl::Execute(const msg::LearnerCommand& c) {
           [&](msg::LearnerReport* r) {
             PublishActor();  // the coordinator's next parent
             SendProgress(r, /*force=*/true);
-          });
+          },
+          [&] { return CommandQueuedAfter(c.command_id()); });
     } else if (kind == dds::learner_command::kFinish) {
       run_->Finish(&report);
       PublishStatus(/*now=*/true);  // the state at the budget reaches monitors and the metrics

@@ -64,7 +64,7 @@ Status Spawn(Child& child, const std::string& binary, const std::vector<std::str
   for (std::string& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
   // Its own process group: a terminal's Ctrl-C reaches only the launcher, which decides how the children stop
-  // (a checkpoint first, in lockstep mode).
+  // (a checkpoint first).
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
   posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
@@ -277,7 +277,6 @@ Outcome Launch(const LaunchOptions& options, std::string* failure) {
   auto last_time = start;
   int64_t last_counted = 0;
   std::vector<std::string> failed;
-  const bool lockstep = config.service().mode() == config::LOCKSTEP;
   const std::string checkpoint_dir = options.out_dir + "/checkpoints";
   auto control = dds::TopicWriter<msg::RunControl>::Create(**participant, dds::TopicId::kControl);
   bool checkpoint_asked = false;
@@ -287,9 +286,9 @@ Outcome Launch(const LaunchOptions& options, std::string* failure) {
     PumpOutput(children, 100);
     ReapExited(children);
     if (g_interrupts > 0) {
-      // Lockstep: a checkpoint first (the coordinator takes it after the current RL episode or generation), so
-      // that `lcerl train --resume` loses nothing; a second signal, or a minute without it, stops at once.
-      if (lockstep && !checkpoint_asked && g_interrupts == 1 && control.ok()) {
+      // A checkpoint first (the coordinator takes it after the current RL episode or generation), so that
+      // `lcerl train --resume` loses nothing; a second signal, or a minute without it, stops at once.
+      if (!checkpoint_asked && g_interrupts == 1 && control.ok()) {
         checkpoint_asked = true;
         checkpoint_deadline = Clock::now() + std::chrono::seconds(60);
         const std::vector<uint64_t> seen = io::ListCheckpoints(checkpoint_dir, "coordinator");

@@ -139,10 +139,6 @@ int Train(int argc, char** argv) {
   // A resume continues under the runner whose checkpoints the run directory holds.
   const std::string checkpoint_dir = out_dir + "/checkpoints";
   const bool reference_checkpoints = !resume.empty() && !io::ListCheckpoints(checkpoint_dir, "reference").empty();
-  if (!resume.empty() && lcerl && !reference_checkpoints && config->service().mode() == config::ASYNC)
-    return UsageError("lcerl train", Status::InvalidArgument(
-                                         resume + " is an async service run, and async runs do not resume yet "
-                                         "(lockstep service runs and reference-runner runs do)"));
   if (!resume.empty() && lcerl && !reference_checkpoints && io::ListCheckpoints(checkpoint_dir, "coordinator").empty())
     return UsageError("lcerl train", Status::NotFound(checkpoint_dir + ": no checkpoint: " + resume + " cannot be "
                                                       "continued (--overwrite starts it afresh)"));

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <functional>
@@ -15,6 +17,8 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "common/io/checkpoint_file.h"
 #include "coordinator/coordinator_state.pb.h"
@@ -66,12 +70,13 @@ void ExpectSameAsUninterrupted(const std::string& out) {
 // `lcerl train` of the tiny config with a checkpoint every checkpoint_interval counted steps, the given role killing
 // itself at j = kill_at. Returns the launcher's exit code and its merged output.
 int RunKilled(const std::string& out, const char* hook, int kill_at, int domain, std::string* output,
-              int checkpoint_interval = 1000) {
+              int checkpoint_interval = 1000, const std::vector<std::string>& sets = {}) {
   setenv(hook, std::to_string(kill_at).c_str(), 1);
-  Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--set",
-                    "checkpoint.interval_steps=" + std::to_string(checkpoint_interval),
-                    "--out", out, "--domain", std::to_string(domain), "--log-level", "info"},
-                   /*merge_stderr=*/true);
+  std::vector<std::string> args = {BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--set",
+                                   "checkpoint.interval_steps=" + std::to_string(checkpoint_interval),
+                                   "--out", out, "--domain", std::to_string(domain), "--log-level", "info"};
+  for (const std::string& set : sets) args.insert(args.end(), {"--set", set});
+  Subprocess train(args, /*merge_stderr=*/true);
   unsetenv(hook);
   for (auto line = train.ReadLine(120s); line; line = train.ReadLine(120s)) *output += *line + "\n";
   return train.Wait();
@@ -311,7 +316,7 @@ TEST(ResumeTest, ResumeRefusesADirectoryWithoutARunAndANewRunRefusesToOverwrite)
   EXPECT_EQ(again.Wait(), 2);
   EXPECT_NE(text.find("--overwrite"), std::string::npos) << text;
 
-  // An async service run has no checkpoints to continue from: a usage error that says so, not a failed run.
+  // A run that took no checkpoint (here an async one) cannot be continued: a usage error that says so.
   const std::string async_run = TempDir("async");
   {
     std::ofstream(async_run + "/config.pbtxt") << "algorithm: LCERL\nservice { mode: ASYNC }\n";
@@ -320,7 +325,97 @@ TEST(ResumeTest, ResumeRefusesADirectoryWithoutARunAndANewRunRefusesToOverwrite)
   text.clear();
   for (auto line = async_resume.ReadLine(30s); line; line = async_resume.ReadLine(30s)) text += *line + "\n";
   EXPECT_EQ(async_resume.Wait(), 2);
-  EXPECT_NE(text.find("async service run"), std::string::npos) << text;
+  EXPECT_NE(text.find("no checkpoint"), std::string::npos) << text;
+}
+
+// The first cell of every data line of a CSV file (curve.csv's step), or the value after "key": of every line
+// of a JSON-lines file, as numbers in file order.
+std::vector<int64_t> CurveSteps(const std::string& path) {
+  std::istringstream in(ReadFile(path));
+  std::vector<int64_t> steps;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) steps.push_back(std::stoll(line.substr(0, line.find(','))));
+  return steps;
+}
+std::vector<int64_t> JsonLinesInts(const std::string& path, const std::string& key) {
+  std::istringstream in(ReadFile(path));
+  std::vector<int64_t> values;
+  for (std::string line; std::getline(in, line);) values.push_back(testing::JsonInt(line, key));
+  return values;
+}
+
+// An async run is not bit-exact by nature (what the learner has trained on when a generation starts depends on
+// timing), so a resumed one is checked for what it keeps: j and the updates come out exactly as in an
+// uninterrupted async run (one update per counted step after the warm-up: nothing applied twice, nothing
+// lost), every elite transition expected was applied once, and the curve and the generations hold each step and
+// each generation once, in order.
+void ExpectAsyncRunComplete(const std::string& out, const std::string& second, int64_t budget = 3000) {
+  EXPECT_NE(second.find("resumed from checkpoint"), std::string::npos) << second;
+  const std::string json = ReadFile(out + "/service.json");
+  EXPECT_EQ(testing::JsonInt(json, "learner_counted_steps"), budget) << json;
+  EXPECT_EQ(testing::JsonInt(json, "learner_updates"), budget - 1000 + 1) << json;  // from j = 1,000 on
+  EXPECT_GT(testing::JsonInt(json, "elite_transitions_applied"), 0) << json;
+  EXPECT_EQ(testing::JsonInt(json, "elite_transitions_applied"), testing::JsonInt(json, "elite_transitions_expected"))
+      << json;
+  std::vector<int64_t> rows;
+  for (int64_t j = 0; j <= budget; j += 1000) rows.push_back(j);
+  EXPECT_EQ(CurveSteps(out + "/curve.csv"), rows);
+  const std::vector<int64_t> generations = JsonLinesInts(out + "/generations.jsonl", "generation");
+  ASSERT_GE(generations.size(), 1u);
+  for (size_t g = 0; g < generations.size(); ++g) EXPECT_EQ(generations[g], static_cast<int64_t>(g));
+  const std::vector<int64_t> starts = JsonLinesInts(out + "/generations.jsonl", "counted_steps");
+  EXPECT_TRUE(std::is_sorted(starts.begin(), starts.end()));
+  EXPECT_EQ(RepeatedEvalRows(out, "coordinator"), "");
+  EXPECT_FALSE(ReadFile(out + "/final_actor.pb").empty());
+}
+
+TEST(ResumeTest, KilledAsyncLearnerResumesWithNothingLostOrAppliedTwice) {
+  const std::string out = TempDir("async_learner");
+  std::string first, second;
+  // The side thread on: its measurements in flight at the checkpoint must not be lost either.
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2500, 203, &first, 1000,
+                      {"service.mode=ASYNC", "service.side_thread=SIDE_THREAD_ON"}),
+            0)
+      << first;
+  EXPECT_NE(first.find("learner (exit 137)"), std::string::npos) << first;
+  ASSERT_NE(first.find("checkpoint 1 at j = "), std::string::npos) << first;
+  ASSERT_EQ(Resume(out, 203, &second), 0) << second;
+  ExpectAsyncRunComplete(out, second);
+}
+
+TEST(ResumeTest, KilledAsyncCoordinatorResumesWithNothingLostOrAppliedTwice) {
+  const std::string out = TempDir("async_coordinator");
+  std::string first, second;
+  // Early (j reaches the budget within a few generations): at the first turn of the loop after generation 0.
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_COORDINATOR_KILL_AT_STEP", 1100, 204, &first, 1000, {"service.mode=ASYNC"}),
+            0)
+      << first;
+  EXPECT_NE(first.find("coordinator (exit 137)"), std::string::npos) << first;
+  ASSERT_EQ(Resume(out, 204, &second), 0) << second;
+  ExpectAsyncRunComplete(out, second);
+}
+
+// What a user does: Ctrl-C of an async `lcerl train` (the launcher asks for a checkpoint first), then --resume.
+TEST(ResumeTest, InterruptedAsyncRunResumesWhereItStopped) {
+  const std::string out = TempDir("async_interrupted");
+  Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--set", "service.mode=ASYNC", "--set",
+                    "budget.counted_steps=6000", "--out", out, "--domain", "205", "--log-level", "info"},
+                   /*merge_stderr=*/true);
+  std::string first;
+  for (auto line = train.ReadLine(120s); line; line = train.ReadLine(120s)) {
+    first += *line + "\n";
+    if (line->find("generation 0 done") != std::string::npos) break;
+  }
+  ASSERT_NE(first.find("generation 0 done"), std::string::npos) << first;
+  kill(train.pid(), SIGINT);
+  for (auto line = train.ReadLine(120s); line; line = train.ReadLine(120s)) first += *line + "\n";
+  ASSERT_EQ(train.Wait(), 130) << first;
+  ASSERT_NE(first.find("checkpoint 1 written: resume with lcerl train --resume"), std::string::npos) << first;
+  std::string second;
+  ASSERT_EQ(Resume(out, 205, &second), 0) << second;
+  EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
+  ExpectAsyncRunComplete(out, second, 6000);
 }
 
 }  // namespace

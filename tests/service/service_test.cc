@@ -43,6 +43,7 @@ using testing::BinPath;
 using testing::SourcePath;
 using testing::Subprocess;
 using testing::CurveWithoutWallTime;
+using testing::JsonInt;
 using testing::ReadFile;
 
 std::string TempDir(const std::string& name) {
@@ -197,13 +198,6 @@ int RunService(int workers, int domain, const std::string& out) {
   run.domain = domain;
   run.out = out;
   return RunService(run);
-}
-
-// An integer field of the flat service.json the coordinator writes; -1 if missing.
-int64_t JsonInt(const std::string& json, const std::string& key) {
-  const size_t at = json.find("\"" + key + "\":");
-  if (at == std::string::npos) return -1;
-  return std::stoll(json.substr(at + key.size() + 3));
 }
 
 // The inside of service.json's "worker_results" object: "<worker id>":<results accepted>, one per worker seen.

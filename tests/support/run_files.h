@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -34,6 +35,13 @@ inline std::string CurveWithoutWallTime(const std::string& path) {
     out += "\n";
   }
   return out;
+}
+
+// An integer field of a flat JSON object (service.json, output.json); -1 if missing.
+inline int64_t JsonInt(const std::string& json, const std::string& key) {
+  const size_t at = json.find("\"" + key + "\":");
+  if (at == std::string::npos) return -1;
+  return std::stoll(json.substr(at + key.size() + 3));
 }
 
 // <tmp>/lcerl-<suite>-<name>-<pid>, emptied and created.
