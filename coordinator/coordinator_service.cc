@@ -188,12 +188,13 @@ Status CoordinatorService::Impl::Run() {
 }
 
 Status CoordinatorService::Impl::BetweenEpisodes() {
-  if (CheckpointDue())
-    if (Status s = Checkpoint(); !s.ok()) return s;
+  // The kill first: a resumed run then always has work to redo since its checkpoint.
   if (kill_at_step_ >= 0 && ports_->counted() >= kill_at_step_) {
     spdlog::warn("test hook: killing this coordinator at j = {}", ports_->counted());
     std::raise(SIGKILL);
   }
+  if (CheckpointDue())
+    if (Status s = Checkpoint(); !s.ok()) return s;
   return Status::OK();
 }
 
@@ -269,7 +270,7 @@ Status CoordinatorService::Impl::Checkpoint() {
   if (async) {
     // The learner ended RUN_ASYNC at an RL episode's end to take the checkpoint: its last rows, then the rows
     // they make due, before the state is saved; RUN_ASYNC again after.
-    if (Status s = ports_->EndAsyncSegment(); !s.ok()) return s;
+    if (Status s = ports_->EndAsyncSegment(/*yield_asked=*/true); !s.ok()) return s;
     if (Status s = ports_->FlushCurve(); !s.ok()) return s;
   }
   const int64_t interval = config_.checkpoint().interval_steps();
@@ -340,6 +341,8 @@ Status CoordinatorService::Impl::Resume() {
     if (Status r = driver_->RestoreFrom(state.driver(), actor_size); !r.ok()) return r.WithContext(path);
     link_->RestoreCounters({state.tasks_reissued(), state.workers_lost(), state.assignments_lost(),
                             state.tasks_timed_out(), state.results_refused()});
+    // Requests are counted per process: the checkpoint's count is another process's.
+    ports_->counts().set_checkpoint_requests_seen(role_.checkpoint_requests());
     checkpoint_sequence_ = *it;
     metrics_.Open(config_.output_dir(), config_.service().worker_lease_seconds(), state.counts().counted_steps());
     spdlog::info("resumed from checkpoint {}: j = {}, generation {}, archive {}", *it, ports_->counted(),

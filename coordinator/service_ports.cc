@@ -34,7 +34,7 @@ void ServicePorts::StartAsync() {
   if (!async_ended_) run_async_command_ = SendCommand(dds::learner_command::kRunAsync, {});
 }
 
-Status ServicePorts::EndAsyncSegment() {
+Status ServicePorts::EndAsyncSegment(bool yield_asked) {
   msg::LearnerReport report;
   if (Status s = link_->TakeReport(run_async_command_, &report); !s.ok()) return s;
   run_async_command_ = 0;
@@ -44,15 +44,22 @@ Status ServicePorts::EndAsyncSegment() {
   AddRows(report);
   if (!report.error().empty()) return Status::Internal("the learner failed RUN_ASYNC: " + report.error());
   async_ended_ = counted() >= budget_;
+  if (!async_ended_ && !yield_asked)
+    return Status::Internal("the learner ended RUN_ASYNC at j = " + std::to_string(counted()) +
+                            ", before the budget of " + std::to_string(budget_) + ", unasked");
   return curve_.Flush(false);
 }
 
 Status ServicePorts::AwaitElitesApplied() {
-  // At the budget the learner applies no more: the rest are not counted, by either side.
-  return link_->Await([&] {
-    DrainProgress();
-    return elite_ledger_.AllApplied() || progress_.counted_steps() >= static_cast<uint64_t>(budget_);
-  });
+  // At the budget the learner applies no more: the rest are not counted, by either side. A RUN_ASYNC answered
+  // (the budget, or the learner failed) ends the wait too: the caller takes it next and says why.
+  return link_->Await(
+      [&] {
+        DrainProgress();
+        return elite_ledger_.AllApplied() || progress_.counted_steps() >= static_cast<uint64_t>(budget_) ||
+               link_->ReportArrived(run_async_command_);
+      },
+      "the learner's transitions of the elites sent (it applies them as they arrive)");
 }
 
 Status ServicePorts::SaveTo(CoordinatorState* state) {
@@ -465,7 +472,7 @@ Status ServicePorts::LockstepElites(const std::vector<uint64_t>& elite_tasks,
 
 Status ServicePorts::EndTraining() {
   if (async_ && !async_ended_)
-    if (Status s = EndAsyncSegment(); !s.ok()) return s;
+    if (Status s = EndAsyncSegment(/*yield_asked=*/false); !s.ok()) return s;
   phase_ = "final-eval";
   msg::LearnerReport report;
   if (Status s = Command(dds::learner_command::kFinish, {}, &report); !s.ok()) return s;

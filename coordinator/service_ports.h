@@ -49,10 +49,11 @@ class ServicePorts : public LcerlPorts, public CurveRows::Ports {
   // Async: RUN_ASYNC, after which the learner trains until the budget on its own (nothing once it got there).
   void StartAsync();
   // Async checkpoints: AwaitElitesApplied() waits until the learner applied every elite sent (or reached the
-  // budget); once a command is sent, the learner yields RUN_ASYNC to it at the end of its RL episode, and
-  // EndAsyncSegment() takes RUN_ASYNC's answer (j, the rows, the progress before it). StartAsync() then goes on.
+  // budget, or answered RUN_ASYNC); once a command is sent, the learner yields RUN_ASYNC to it at the end of its
+  // RL episode, and EndAsyncSegment(true) takes RUN_ASYNC's answer (j, the rows, the progress before it).
+  // StartAsync() then goes on. An answer below the budget when no command was sent is an error (Internal).
   Status AwaitElitesApplied();
-  Status EndAsyncSegment();
+  Status EndAsyncSegment(bool yield_asked);
 
   // A learner command and its answer (which sets j and the RL actor's version); waits while paused.
   Status Command(std::string_view kind, const std::vector<uint64_t>& elites, msg::LearnerReport* report,

@@ -1,7 +1,8 @@
-# lcerl_learner: TD3/DDPG, the replay buffer, evaluation, and the embedded (single-process) trainer.
+# lcerl_learner: TD3/DDPG and SAC, the replay buffer, evaluation, and the embedded (single-process) trainer.
 lcerl_protoc(LCERL_LEARNER_PROTO learner_state.proto)  # learner/learner_state.pb.h
 lcerl_library(lcerl_learner
-  replay_buffer.cc two_lane_executor.cc td3_losses.cc td3.cc embedded_trainer.cc trainer_config.cc
+  replay_buffer.cc two_lane_executor.cc network_state.cc trained_critic.cc td3_losses.cc td3.cc sac_losses.cc sac.cc
+  embedded_trainer.cc trainer_config.cc
   personal_buffer.cc state_sampling.cc sgd_mutation.cc rl_trainer.cc side_thread.cc cpu_affinity.cc ${LCERL_LEARNER_PROTO})
 target_link_libraries(lcerl_learner PUBLIC lcerl_episode lcerl_nn lcerl_env lcerl_config lcerl_io lcerl_rng lcerl_util Threads::Threads)
 

@@ -38,6 +38,14 @@ Status ValidateOptions(const TrainerOptions& o) {
   if (o.td3.batch_size <= 0) return Status::InvalidArgument("td3.batch_size must be positive");
   if (o.td3.policy_delay <= 0) return Status::InvalidArgument("td3.policy_delay must be positive");
   if (o.td3.threads < 1 || o.td3.threads > 2) return Status::InvalidArgument("threads must be 1 or 2");
+  if (o.algorithm == Algorithm::kSac && o.sac.batch_size <= 0)
+    return Status::InvalidArgument("sac batch_size must be positive");
+  if (o.algorithm == Algorithm::kSac && (o.sac.threads < 1 || o.sac.threads > 2))
+    return Status::InvalidArgument("threads must be 1 or 2");
+  if (o.algorithm == Algorithm::kSac && !(o.sac.initial_alpha > 0 && o.sac.alpha_lr > 0))
+    return Status::InvalidArgument("sac initial_alpha and alpha_lr must be positive");
+  if (o.algorithm == Algorithm::kSac && !(o.sac.log_std_min < o.sac.log_std_max))
+    return Status::InvalidArgument("sac log_std_min must be below log_std_max");
   return Status::OK();
 }
 
@@ -119,12 +127,11 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   auto trainer_or = RlTrainer::Create(options, spec, /*personal_buffer_capacity=*/0);
   if (!trainer_or.ok()) return trainer_or.status();
   RlTrainer& trainer = **trainer_or;
-  const Td3& td3 = trainer.td3();
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return Status::IOError(out_dir + ": cannot create directory: " + ec.message());
-  const Policy greedy = [&trainer](const float* obs, float* action) { trainer.td3().Act(obs, action); };
+  const Policy greedy = [&trainer](const float* obs, float* action) { trainer.GreedyAction(obs, action); };
   const uint64_t eval_seed = options.seed + options.eval_seed_offset;
   const std::string checkpoint_dir = out_dir + "/checkpoints";
   Progress progress;
@@ -173,11 +180,13 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     std::vector<io::Scalar> scalars = io::EvalScalars(point);
     // Only once this process has updated (a resumed run's first row would show the figures' zero start).
     if (updates_here > 0)
-      io::AppendLearnerScalars(td3.updates(), trainer.last_critic_loss(), trainer.last_mean_q(), &scalars);
+      io::AppendLearnerScalars(trainer.updates(), trainer.last_critic_loss(), trainer.last_mean_q(), &scalars);
     if (Status s = (*metrics)->Write(counted, scalars); !s.ok()) spdlog::warn("{}", s.ToString());
   };
 
-  const char* algorithm = options.algorithm == Algorithm::kTd3 ? "TD3" : "DDPG";
+  const char* algorithm = options.algorithm == Algorithm::kTd3    ? "TD3"
+                          : options.algorithm == Algorithm::kDdpg ? "DDPG"
+                                                                  : "SAC";
   int64_t counted = progress.counted, episodes = progress.episodes;
   double last_episode_return = progress.last_episode_return;
   Clock::time_point last_progress = Clock::now();
@@ -250,9 +259,10 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
   }
   if (Status closed = curve->Close(); !closed.ok()) return closed;
 
-  if (Status saved = nn::SaveActor(out_dir + "/final_actor.pb", td3.actor_shape(), td3.actor().data()); !saved.ok()) {
-    return saved;
-  }
+  nn::MlpShape actor_shape;
+  std::vector<float> actor;
+  trainer.FinalActor(&actor_shape, &actor);
+  if (Status saved = nn::SaveActor(out_dir + "/final_actor.pb", actor_shape, actor.data()); !saved.ok()) return saved;
   const double wall = seconds_since_start();
   spdlog::info("{} {} seed {}: done, {} steps in {}, final eval {:.1f} +- {:.1f}", algorithm, spec.name, options.seed, options.total_steps,
                FormatDuration(wall), last_eval.return_mean, last_eval.return_std);
@@ -260,8 +270,8 @@ Status TrainEmbedded(const TrainerOptions& options, const std::string& out_dir, 
     result->final_eval = last_eval;
     result->wall_seconds = wall;
     result->counted_steps = options.total_steps;
-    result->final_actor = td3.actor();
-    result->actor_shape = td3.actor_shape();
+    result->final_actor = std::move(actor);
+    result->actor_shape = actor_shape;
   }
   return Status::OK();
 }

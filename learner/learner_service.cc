@@ -58,7 +58,7 @@ class LearnerService::Impl {
   // into report), the queued requests, a progress report, and PAUSE held.
   void BetweenAsyncSteps(int limit, msg::LearnerReport* report);
   void ServeRequests();  // answers queued SGD-child and state-sample requests; commands stay queued
-  // Whether a command after `id` waits in the inbox (async: the coordinator wants RUN_ASYNC to yield to it).
+  // Whether command id + 1 waits in the inbox (async: the coordinator wants RUN_ASYNC to yield to it).
   bool CommandQueuedAfter(uint64_t id);
   // Sends report's measurements and completed tasks as a progress report (command_id 0), then clears them;
   // with nothing to send, only when forced (after each RL episode: the coordinator's j and gate).
@@ -292,7 +292,7 @@ bool LearnerService::Impl::CommandQueuedAfter(uint64_t id) {
   std::lock_guard<std::mutex> lock(mu_);
   return std::any_of(inbox_.begin(), inbox_.end(), [id](const Request& r) {
     const auto* c = std::get_if<msg::LearnerCommand>(&r);
-    return c != nullptr && c->command_id() > id;
+    return c != nullptr && c->command_id() == id + 1;
   });
 }
 

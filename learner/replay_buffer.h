@@ -31,6 +31,15 @@ struct BatchDestination {
   float* terminated = nullptr;  // contiguous, 1 or 0
 };
 
+// The layout the learners sample a batch into (td3.h, sac.h): row r's [obs | act] at input + r * (obs_dim +
+// act_dim), its next_obs in the obs columns of next_input's row r (same stride: the learner writes the next
+// actions beside them), reward and terminated contiguous.
+inline BatchDestination CriticInputLayout(float* input, float* next_input, int obs_dim, int act_dim, float* reward,
+                                          float* terminated) {
+  const int stride = obs_dim + act_dim;
+  return {input, stride, input + obs_dim, stride, reward, next_input, stride, terminated};
+}
+
 class ReplayBuffer {
  public:
   ReplayBuffer(int64_t capacity, int obs_dim, int act_dim);

@@ -37,7 +37,16 @@ StatusOr<std::unique_ptr<RlTrainer>> RlTrainer::Create(const TrainerOptions& opt
     td3.noise_clip = ddpg.noise_clip;
     td3.policy_delay = ddpg.policy_delay;
   }
-  self->td3_ = std::make_unique<Td3>(td3);
+  if (options.algorithm == Algorithm::kSac) {
+    SacOptions sac = options.sac;
+    sac.obs_dim = spec.obs_dim;
+    sac.act_dim = spec.action_dim;
+    sac.max_action = static_cast<float>(max_action);
+    sac.seed = options.seed;
+    self->sac_ = std::make_unique<Sac>(sac);
+  } else {
+    self->td3_ = std::make_unique<Td3>(td3);
+  }
   // Never more slots than the budget can fill.
   self->replay_ = std::make_unique<ReplayBuffer>(
       std::min(options.replay_capacity, std::max<int64_t>(options.total_steps, 1)), spec.obs_dim, spec.action_dim);
@@ -57,11 +66,26 @@ void RlTrainer::RlAction(int64_t counted_steps, const float* obs, float* action)
     }
     return;
   }
+  if (sac_) return sac_->SampleAction(obs, exploration_rng_, action);  // within the bounds by its tanh
   td3_->Act(obs, action);
   for (int i = 0; i < spec_.action_dim; ++i) {
     const double noisy = action[i] + exploration_rng_.Normal(0.0, exploration_std_);
     action[i] = static_cast<float>(std::clamp(noisy, spec_.action_low[i], spec_.action_high[i]));
   }
+}
+
+void RlTrainer::GreedyAction(const float* obs, float* action) {
+  if (sac_) sac_->Act(obs, action);
+  else td3_->Act(obs, action);
+}
+
+void RlTrainer::FinalActor(nn::MlpShape* shape, std::vector<float>* params) const {
+  if (td3_) {
+    *shape = td3_->actor_shape();
+    *params = td3_->actor();
+    return;
+  }
+  sac_->DeterministicActor(shape, params);
 }
 
 void RlTrainer::Train(const float* obs, const float* action, float reward, const float* next_obs, bool terminated,
@@ -79,6 +103,7 @@ void RlTrainer::Store(const float* obs, const float* action, float reward, const
 
 void RlTrainer::Update() {
   if (!health_.ok()) return;
+  if (sac_) return UpdateSac();
   const auto start = std::chrono::steady_clock::now();
   const Td3UpdateStats stats = td3_->Update(*replay_);
   update_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -94,8 +119,23 @@ void RlTrainer::Update() {
   }
 }
 
+void RlTrainer::UpdateSac() {
+  const auto start = std::chrono::steady_clock::now();
+  const SacUpdateStats stats = sac_->Update(*replay_);
+  update_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  last_critic_loss_ = stats.critic_loss;
+  last_mean_q_ = -stats.actor_loss;
+  if (!std::isfinite(stats.critic_loss) || !std::isfinite(stats.actor_loss) || !std::isfinite(stats.alpha)) {
+    health_ = Status::Diverged("SAC update " + std::to_string(sac_->updates()) + ": critic loss " +
+                               NumberText(stats.critic_loss) + ", actor loss " + NumberText(stats.actor_loss) +
+                               ", alpha " + NumberText(stats.alpha) + " (replay buffer " +
+                               std::to_string(replay_->size()) + " transitions)");
+  }
+}
+
 void RlTrainer::SaveTo(TrainerState* state, std::vector<io::CheckpointBlob>* blobs) const {
-  td3_->SaveTo(state->mutable_td3());
+  if (sac_) sac_->SaveTo(state->mutable_sac());
+  else td3_->SaveTo(state->mutable_td3());
   replay_->SaveTo(state->mutable_replay(), blobs);
   personal_->SaveTo(state->mutable_personal());
   io::RngToProto(rl_reset_rng_, state->mutable_rl_reset_rng());
@@ -108,7 +148,9 @@ void RlTrainer::SaveTo(TrainerState* state, std::vector<io::CheckpointBlob>* blo
 }
 
 Status RlTrainer::RestoreFrom(const TrainerState& state, const io::CheckpointContents& contents) {
-  if (Status s = td3_->RestoreFrom(state.td3()); !s.ok()) return s;
+  if (sac_ && !state.has_sac()) return Status::InvalidArgument("a checkpoint of a TD3 trainer, this one is SAC");
+  if (td3_ && !state.has_td3()) return Status::InvalidArgument("a checkpoint of a SAC trainer, this one is TD3");
+  if (Status s = sac_ ? sac_->RestoreFrom(state.sac()) : td3_->RestoreFrom(state.td3()); !s.ok()) return s;
   if (Status s = replay_->RestoreFrom(state.replay(), contents); !s.ok()) return s;
   if (Status s = personal_->RestoreFrom(state.personal()); !s.ok()) return s;
   for (auto [proto, rng] : {std::pair{&state.rl_reset_rng(), &rl_reset_rng_},

@@ -2,9 +2,10 @@
 // so that both train identically: TD3 (paper IV), the shared replay buffer D, the RL actor's personal buffer P,
 // the RL actor's action rule (lines 4-6: uniform random before start_steps, else clip(pi(s) + N(0, (0.1 max_a)^2)))
 // and the "store, then one update after the warm-up" rule of lines 7 and 31. The embedded TD3/DDPG baseline trains
-// through it too, so a baseline and an LCERL run of one seed draw the same numbers until the EA starts. Every draw
-// comes from the run's named streams ("random-actions", "exploration", "rl-episode-reset"; TD3's own). Counting
-// steps is the caller's: it passes j in. Not thread-safe: one thread drives an RlTrainer.
+// through it too, so a baseline and an LCERL run of one seed draw the same numbers until the EA starts; and so
+// does the SAC baseline (learner/sac.h), whose actions after the warm-up are its policy's own samples. Every draw
+// comes from the run's named streams ("random-actions", "exploration", "rl-episode-reset"; the learner's own).
+// Counting steps is the caller's: it passes j in. Not thread-safe: one thread drives an RlTrainer.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include "common/util/status.h"
 #include "learner/personal_buffer.h"
 #include "learner/replay_buffer.h"
+#include "learner/sac.h"
 #include "learner/sgd_mutation.h"
 #include "learner/td3.h"
 #include "learner/trainer_options.h"
@@ -35,6 +37,8 @@ class RlTrainer {
 
   // The RL actor's action for obs when j = counted_steps steps have been counted before this one.
   void RlAction(int64_t counted_steps, const float* obs, float* action);
+  // The noise-free action (evaluation): TD3's pi(s), SAC's max_action tanh(mean).
+  void GreedyAction(const float* obs, float* action);
 
   // Stores one transition in D (and, for the RL actor's own steps, its state in P); then, with j = counted_after
   // (j after counting this step), one TD3 update once j >= start_steps.
@@ -47,7 +51,9 @@ class RlTrainer {
   void Update();
 
   // What the updates did, for status and metrics: the latest update's critic loss, the latest actor update's
-  // mean Q1(s, pi(s)) (= -actor loss), and the wall time spent inside Update() so far.
+  // mean Q1(s, pi(s)) (= -actor loss; SAC: the soft value mean(min Q - alpha log pi), also -actor loss), and the
+  // wall time spent inside Update() so far; the number of updates.
+  int64_t updates() const { return td3_ ? td3_->updates() : sac_->updates(); }
   double last_critic_loss() const { return last_critic_loss_; }
   double last_mean_q() const { return last_mean_q_; }
   double update_seconds() const { return update_seconds_; }
@@ -58,11 +64,17 @@ class RlTrainer {
   // Transitions stored in D so far (RL, elite and baseline steps; never fitness steps, which EVERY_STEP counts in j).
   int64_t stored_transitions() const { return stored_transitions_; }
 
-  // Checkpoints: TD3, D (its arrays as blobs pointing into it), P, the RL actor's streams and the figures above.
+  // The actor to save as final_actor.pb (common/nn/actor_file.h): TD3's, or SAC's deterministic policy as a
+  // max_action tanh network (the mean half of its head).
+  void FinalActor(nn::MlpShape* shape, std::vector<float>* params) const;
+
+  // Checkpoints: TD3 or SAC, D (its arrays as blobs pointing into it), P, the RL actor's streams and the figures
+  // above.
   // RestoreFrom takes a state saved by a trainer of the same config; InvalidArgument or Corruption otherwise.
   void SaveTo(TrainerState* state, std::vector<io::CheckpointBlob>* blobs) const;
   Status RestoreFrom(const TrainerState& state, const io::CheckpointContents& contents);
 
+  // TD3 (and DDPG, LCERL) trainers only.
   Td3& td3() { return *td3_; }
   const ReplayBuffer& replay() const { return *replay_; }
   const PersonalBuffer& personal() const { return *personal_; }
@@ -71,8 +83,10 @@ class RlTrainer {
 
  private:
   RlTrainer() = default;
+  void UpdateSac();
   env::TaskSpec spec_;
-  std::unique_ptr<Td3> td3_;
+  std::unique_ptr<Td3> td3_;  // exactly one of the two
+  std::unique_ptr<Sac> sac_;
   std::unique_ptr<ReplayBuffer> replay_;
   std::unique_ptr<PersonalBuffer> personal_;
   int64_t start_steps_ = 0;

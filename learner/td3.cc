@@ -6,9 +6,8 @@
 #include "common/nn/flat_params.h"
 #include "common/nn/init.h"
 #include "common/nn/polyak.h"
-#include "common/util/finite.h"
-#include "common/util/text.h"
 #include "learner/learner_state.pb.h"
+#include "learner/network_state.h"
 #include "learner/td3_losses.h"
 
 namespace lcerl::learner {
@@ -53,15 +52,7 @@ Td3::Td3(const Td3Options& options)
   actor_target_ = actor_;
   actor_adam_ = std::make_unique<nn::Adam>(actor_.size(), nn::AdamOptions{.lr = options_.actor_lr});
   critics_.resize(options_.num_critics);
-  for (Critic& c : critics_) {
-    c.params.resize(nn::ParamCount(critic_shape_));
-    nn::InitPyTorchDefault(critic_shape_, init, c.params.data());
-    c.target = c.params;
-    c.grad.resize(c.params.size());
-    c.adam = std::make_unique<nn::Adam>(c.params.size(), nn::AdamOptions{.lr = options_.critic_lr});
-    c.mlp = std::make_unique<nn::Mlp<float>>(critic_shape_, batch);
-    c.d_q.resize(batch);
-  }
+  for (TrainedCritic& c : critics_) c.Init(critic_shape_, batch, options_.critic_lr, init);
   const int lane_rows = batch - batch / 2;
   for (Lane& lane : lanes_) {
     lane.actor_mlp = std::make_unique<nn::Mlp<float>>(actor_shape_, lane_rows);
@@ -104,13 +95,7 @@ void Td3::TargetsForRows(int lane_index, int first_row, int rows) {
                    y_.data() + first_row);
 }
 
-void Td3::CriticStep(int k) {
-  Critic& c = critics_[k];
-  const int batch = options_.batch_size;
-  c.loss = CriticLossGrad(*c.mlp, c.params.data(), batch_input_.data(), input_stride_, y_.data(), batch, batch,
-                          c.grad.data(), c.d_q.data());
-  c.adam->Step(c.params.data(), c.grad.data());
-}
+void Td3::CriticStep(int k) { critics_[k].Step(batch_input_.data(), input_stride_, y_.data(), options_.batch_size); }
 
 void Td3::ActorHalf(int lane_index) {
   Lane& lane = lanes_[lane_index];
@@ -129,22 +114,15 @@ void Td3::ApplyActorAndTargets(int lane_index) {
     actor_adam_->Step(actor_.data(), lanes_[0].actor_grad.data(), lanes_[1].actor_grad.data());
     nn::SoftUpdate(actor_.data(), actor_target_.data(), static_cast<int64_t>(actor_.size()), tau);
   } else {
-    for (Critic& c : critics_) nn::SoftUpdate(c.params.data(), c.target.data(), c.params.size(), tau);
+    for (TrainedCritic& c : critics_) nn::SoftUpdate(c.params.data(), c.target.data(), c.params.size(), tau);
   }
 }
 
 Td3UpdateStats Td3::Update(const ReplayBuffer& buffer) {
   const int batch = options_.batch_size;
-  BatchDestination to;
-  to.obs = batch_input_.data();
-  to.obs_stride = input_stride_;
-  to.act = batch_input_.data() + options_.obs_dim;
-  to.act_stride = input_stride_;
-  to.reward = reward_.data();
-  to.next_obs = target_input_.data();
-  to.next_obs_stride = input_stride_;
-  to.terminated = terminated_.data();
-  buffer.SampleInto(sample_rng_, batch, to);
+  buffer.SampleInto(sample_rng_, batch,
+                    CriticInputLayout(batch_input_.data(), target_input_.data(), options_.obs_dim, options_.act_dim,
+                                      reward_.data(), terminated_.data()));
 
   auto targets = [this, batch](int lane) {
     const int first = First(lane, batch), rows = Count(lane, batch);
@@ -162,7 +140,7 @@ Td3UpdateStats Td3::Update(const ReplayBuffer& buffer) {
   executor_.Run(critic_steps);
 
   Td3UpdateStats stats;
-  for (const Critic& c : critics_) stats.critic_loss += c.loss;
+  for (const TrainedCritic& c : critics_) stats.critic_loss += c.loss;
   ++updates_;
   if (updates_ % options_.policy_delay == 0) {
     auto actor_halves = [this](int lane) { ActorHalf(lane); };
@@ -195,49 +173,13 @@ void Td3::Act(const float* obs, float* action) {
   std::memcpy(action, out, sizeof(float) * options_.act_dim);
 }
 
-namespace {
-
-void SaveAdam(const nn::Adam& adam, io::AdamMoments* out) {
-  out->mutable_m()->Assign(adam.first_moment().begin(), adam.first_moment().end());
-  out->mutable_v()->Assign(adam.second_moment().begin(), adam.second_moment().end());
-  out->set_steps(adam.steps());
-}
-
-// A checkpoint's CRC says its bytes are the ones written, not that they make sense.
-Status RestoreAdam(const io::AdamMoments& in, const std::string& what, nn::Adam* adam) {
-  if (int64_t i = FirstNonFinite(in.m().data(), in.m().size()); i >= 0)
-    return Status::Corruption(what + ": first moment " + std::to_string(i) + " is " + NumberText(in.m(i)));
-  if (int64_t i = FirstNonFinite(in.v().data(), in.v().size(), /*non_negative=*/true); i >= 0)
-    return Status::Corruption(what + ": second moment " + std::to_string(i) + " is " + NumberText(in.v(i)));
-  Status s = adam->Restore(std::vector<float>(in.m().begin(), in.m().end()),
-                           std::vector<float>(in.v().begin(), in.v().end()), in.steps());
-  return s.ok() ? s : Status::InvalidArgument(what + ": " + s.message());
-}
-
-Status RestoreParams(const google::protobuf::RepeatedField<float>& in, const std::string& what,
-                     std::vector<float>* params) {
-  if (static_cast<size_t>(in.size()) != params->size())
-    return Status::InvalidArgument(what + ": " + std::to_string(in.size()) + " values, this network has " +
-                                   std::to_string(params->size()));
-  if (int64_t i = FirstNonFinite(in.data(), in.size()); i >= 0)
-    return Status::Corruption(what + ": parameter " + std::to_string(i) + " is " + NumberText(in[i]));
-  params->assign(in.begin(), in.end());
-  return Status::OK();
-}
-
-}  // namespace
 
 void Td3::SaveTo(Td3State* state) const {
   state->Clear();
   state->mutable_actor()->Assign(actor_.begin(), actor_.end());
   state->mutable_actor_target()->Assign(actor_target_.begin(), actor_target_.end());
   SaveAdam(*actor_adam_, state->mutable_actor_adam());
-  for (const Critic& c : critics_) {
-    CriticState* out = state->add_critics();
-    out->mutable_params()->Assign(c.params.begin(), c.params.end());
-    out->mutable_target()->Assign(c.target.begin(), c.target.end());
-    SaveAdam(*c.adam, out->mutable_adam());
-  }
+  for (const TrainedCritic& c : critics_) c.SaveTo(state->add_critics());
   io::RngToProto(sample_rng_, state->mutable_sample_rng());
   for (const Rng& r : noise_rng_) io::RngToProto(r, state->add_noise_rng());
   state->set_updates(updates_);
@@ -250,12 +192,8 @@ Status Td3::RestoreFrom(const Td3State& state) {
   if (Status s = RestoreParams(state.actor(), "actor", &actor_); !s.ok()) return s;
   if (Status s = RestoreParams(state.actor_target(), "actor target", &actor_target_); !s.ok()) return s;
   if (Status s = RestoreAdam(state.actor_adam(), "actor Adam", actor_adam_.get()); !s.ok()) return s;
-  for (size_t k = 0; k < critics_.size(); ++k) {
-    const std::string name = "critic " + std::to_string(k + 1);
-    if (Status s = RestoreParams(state.critics(k).params(), name, &critics_[k].params); !s.ok()) return s;
-    if (Status s = RestoreParams(state.critics(k).target(), name + " target", &critics_[k].target); !s.ok()) return s;
-    if (Status s = RestoreAdam(state.critics(k).adam(), name + " Adam", critics_[k].adam.get()); !s.ok()) return s;
-  }
+  for (size_t k = 0; k < critics_.size(); ++k)
+    if (Status s = critics_[k].RestoreFrom(state.critics(k), "critic " + std::to_string(k + 1)); !s.ok()) return s;
   if (Status s = io::RestoreRng(state.sample_rng(), &sample_rng_); !s.ok()) return s;
   for (int lane = 0; lane < 2; ++lane)
     if (Status s = io::RestoreRng(state.noise_rng(lane), &noise_rng_[lane]); !s.ok()) return s;

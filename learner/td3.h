@@ -18,6 +18,7 @@
 #include "common/rng/rng.h"
 #include "common/util/status.h"
 #include "learner/replay_buffer.h"
+#include "learner/trained_critic.h"
 #include "learner/two_lane_executor.h"
 
 namespace lcerl::learner {
@@ -88,13 +89,6 @@ class Td3 {
   const std::vector<float>& critic_target(int k) const { return critics_[k].target; }
 
  private:
-  struct Critic {
-    std::vector<float> params, target, grad;
-    std::unique_ptr<nn::Adam> adam;
-    std::unique_ptr<nn::Mlp<float>> mlp;  // the training forward/backward of this critic (its own lane)
-    std::vector<float> d_q;
-    double loss = 0;
-  };
   // Per-lane workspaces for the batch-half phases.
   struct Lane {
     std::unique_ptr<nn::Mlp<float>> actor_mlp, critic_mlp;
@@ -112,7 +106,7 @@ class Td3 {
   int input_stride_;  // obs_dim + act_dim: one critic input row
   std::vector<float> actor_, actor_target_;
   std::unique_ptr<nn::Adam> actor_adam_;
-  std::vector<Critic> critics_;
+  std::vector<TrainedCritic> critics_;
   Lane lanes_[2];
   std::unique_ptr<nn::Mlp<float>> act_mlp_;  // single-sample inference
   // Batch storage, sampled straight into the networks' input layout.

@@ -11,7 +11,9 @@ TrainerOptions TrainerOptionsFromConfig(const lcerl::config::RunConfig& config) 
   o.task = task.name();
   o.task_options = episode::TaskOptionsFromConfig(task);
 
-  o.algorithm = config.algorithm() == config::DDPG ? Algorithm::kDdpg : Algorithm::kTd3;
+  o.algorithm = config.algorithm() == config::DDPG  ? Algorithm::kDdpg
+                : config.algorithm() == config::SAC ? Algorithm::kSac
+                                                    : Algorithm::kTd3;
   o.seed = config.seed();
   o.total_steps = config.budget().counted_steps();
   o.eval_interval = config.eval().interval_steps();
@@ -32,6 +34,21 @@ TrainerOptions TrainerOptionsFromConfig(const lcerl::config::RunConfig& config) 
   o.td3.noise_clip = static_cast<float>(td3.noise_clip());
   o.td3.policy_delay = td3.policy_delay();
   o.td3.threads = td3.threads();
+  // SAC: the off-policy learner's shared fields, then its own (lcerl_config.proto, SacConfig).
+  const config::SacConfig& sac = config.sac();
+  o.sac.hidden = o.td3.hidden;
+  o.sac.actor_lr = o.td3.actor_lr;
+  o.sac.critic_lr = o.td3.critic_lr;
+  o.sac.gamma = o.td3.gamma;
+  o.sac.tau = o.td3.tau;
+  o.sac.batch_size = o.td3.batch_size;
+  o.sac.threads = o.td3.threads;
+  o.sac.alpha_lr = sac.alpha_lr();
+  o.sac.auto_alpha = sac.auto_alpha();
+  o.sac.initial_alpha = sac.initial_alpha();
+  if (sac.has_target_entropy()) o.sac.target_entropy = sac.target_entropy();
+  o.sac.log_std_min = static_cast<float>(sac.log_std_min());
+  o.sac.log_std_max = static_cast<float>(sac.log_std_max());
   o.checkpoint_interval = config.checkpoint().interval_steps();
   o.config_text = config::DefiningConfigText(config);
   return o;

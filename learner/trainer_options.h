@@ -14,11 +14,12 @@
 #include "common/env/env.h"
 #include "common/env/registry.h"
 #include "common/util/status.h"
+#include "learner/sac.h"
 #include "learner/td3.h"
 
 namespace lcerl::learner {
 
-enum class Algorithm { kTd3, kDdpg };
+enum class Algorithm { kTd3, kDdpg, kSac };
 
 struct TrainerOptions {
   std::string task = "Hopper-v4";
@@ -43,9 +44,11 @@ struct TrainerOptions {
   // TrainEmbedded returns Cancelled; a resume continues as if nothing had happened.
   const std::atomic<bool>* stop = nullptr;
 
-  // Network and update hyperparameters. obs_dim, act_dim, max_action and seed are filled from the task and
-  // `seed`; for kDdpg num_critics, policy_noise, noise_clip and policy_delay are overridden (Td3Options::Ddpg).
+  // Network and update hyperparameters (td3 for kTd3 and kDdpg, sac for kSac). obs_dim, act_dim, max_action and
+  // seed are filled from the task and `seed`; for kDdpg num_critics, policy_noise, noise_clip and policy_delay
+  // are overridden (Td3Options::Ddpg).
   Td3Options td3;
+  SacOptions sac;
 };
 
 }  // namespace lcerl::learner

@@ -28,6 +28,9 @@ endfunction()
 # Helpers shared by several test binaries (headers in tests/support; xml_check.cc compiled once).
 add_library(lcerl_test_support STATIC support/xml_check.cc)
 target_include_directories(lcerl_test_support PUBLIC ${CMAKE_SOURCE_DIR})
+# The counting operator new (support/allocation_counter.h), for the binaries that check a hot path allocates nothing.
+add_library(lcerl_allocation_counter STATIC support/allocation_counter.cc)
+target_include_directories(lcerl_allocation_counter PUBLIC ${CMAKE_SOURCE_DIR})
 
 # One folder per source folder: tests/<folder> holds the tests of <folder>'s code (common/<x> -> tests/<x>,
 # deploy/cli -> tests/cli, deploy/reference -> tests/reference). Whole multi-role runs: tests/service, tests/cli.

@@ -297,6 +297,15 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
                 "must be >= td3.batch_size (" + std::to_string(t.batch_size()) + "), got " +
                     std::to_string(t.replay_capacity()));
   check.InRange(t.threads(), 1, 2, "td3.threads");
+  const SacConfig& sac = c.sac();
+  check.Positive(sac.alpha_lr(), "sac.alpha_lr");
+  check.Positive(sac.initial_alpha(), "sac.initial_alpha");
+  // exp(log_std) must stay a float: e^20 is 5e8.
+  check.InRange(sac.log_std_min(), -100.0, 20.0, "sac.log_std_min");
+  check.InRange(sac.log_std_max(), -100.0, 20.0, "sac.log_std_max");
+  check.Require(sac.log_std_min() < sac.log_std_max(), "sac.log_std_min",
+                "must be < sac.log_std_max (" + NumberText(sac.log_std_max()) + "), got " +
+                    NumberText(sac.log_std_min()));
 
   const LcerlConfig& l = c.lcerl();
   check.InRange(l.delta(), 0.0, 1.0, "lcerl.delta");
@@ -399,6 +408,7 @@ std::string DefiningConfigText(const RunConfig& config) {
   defining.set_algorithm(config.algorithm());
   *defining.mutable_task() = config.task();
   *defining.mutable_td3() = config.td3();
+  *defining.mutable_sac() = config.sac();
   *defining.mutable_lcerl() = config.lcerl();
   *defining.mutable_budget() = config.budget();
   *defining.mutable_eval() = config.eval();

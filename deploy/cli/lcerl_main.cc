@@ -55,7 +55,7 @@ int ConfigPrint(int argc, char** argv) {
   return 0;
 }
 
-// The reference runner delegates TD3 and DDPG configs to the embedded trainer, so it runs every algorithm.
+// The reference runner delegates TD3, DDPG and SAC configs to the embedded trainer, so it runs every algorithm.
 // <out_dir>/launches.jsonl: one line per `lcerl train` of this run directory (the first and every resume): the
 // command line, host, project version (git describe at configure time) and start time.
 Status AppendLaunchRecord(const std::string& out_dir, int argc, char** argv, bool resumed) {
@@ -90,19 +90,19 @@ int Train(int argc, char** argv) {
   ArgParser p("lcerl train",
               "A whole run on this host. Runners: service (LCERL's default): a coordinator, a learner and N\n"
               "workers as processes over DDS (docs/service.md); reference: the sequential reference of\n"
-              "Algorithm 1 in this process (TD3 and DDPG always run the embedded single-process trainer).\n"
+              "Algorithm 1 in this process (TD3, DDPG and SAC always run the embedded single-process trainer).\n"
               "Writes config.pbtxt, curve.csv, generations.jsonl, final_actor.pb (and for LCERL output.json,\n"
               "best_archive_actor.pb), metrics/, logs/, launches.jsonl and checkpoints/ into --out (default:\n"
               "output_dir of the config); refuses a directory that holds a run unless --overwrite. --resume DIR\n"
-              "continues a lockstep service run or a reference-runner run (LCERL, TD3, DDPG) from its newest\n"
-              "checkpoint (the runner that made it, found from its checkpoints). Ctrl-C or SIGTERM: a lockstep\n"
-              "or reference run takes a checkpoint first (Ctrl-C again stops at once); exit 130.");
+              "continues a service run or a reference-runner run (LCERL, TD3, DDPG, SAC) from its newest\n"
+              "checkpoint (the runner that made it, found from its checkpoints). Ctrl-C or SIGTERM: the run\n"
+              "takes a checkpoint first (Ctrl-C again stops at once); exit 130.");
   cf.AddTo(p);
   AddCommonFlags(p, &common);
   p.AddString("out", &out_dir, "output directory");
   p.AddInt("workers", &workers, "rollout workers (service runner; default service.workers)");
   p.AddString("mode", &mode, "lockstep|async (service runner; default service.mode)");
-  p.AddString("runner", &runner, "service|reference (default: service for LCERL, reference for TD3/DDPG)");
+  p.AddString("runner", &runner, "service|reference (default: service for LCERL, reference for TD3/DDPG/SAC)");
   p.AddString("resume", &resume, "continue the run in this directory from its last checkpoint (its own config)");
   p.AddBool("overwrite", &overwrite, "start afresh in --out even if it holds a run (default: refuse)");
   p.AddString("bin-dir", &bin_dir, "where lcerl-coordinator, -learner and -worker are (default: next to lcerl)");
@@ -211,7 +211,7 @@ int Main(int argc, char** argv) {
       "       lcerl sweep --resume DIR [--jobs N] [--verbose]\n"
       "       lcerl report DIR... [--out DIR] [--baseline ARM]\n"
       "       lcerl security init DIR [--roles ...] [--days N] | add-worker DIR NAME | check DIR\n"
-      "LCERL (late-start clustering evolutionary RL) and its TD3/DDPG baselines. --help on each command.\n";
+      "LCERL (late-start clustering evolutionary RL) and its TD3/DDPG/SAC baselines. --help on each command.\n";
   if (argc < 2) return std::fprintf(stderr, "%s", usage), 2;
   const std::string command = argv[1];
   if (command == "--help" || command == "-h" || command == "help") return std::printf("%s", usage), 0;

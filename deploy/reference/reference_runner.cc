@@ -482,7 +482,7 @@ Status RunReference(const config::RunConfig& config, const std::string& out_dir,
   if (!resume)
     if (Status s = WriteTextFileAtomically(out_dir + "/config.pbtxt", config::EffectiveConfigText(config)); !s.ok()) return s;
   if (config.algorithm() != config::LCERL) {
-    // TD3/DDPG: no EA, so the embedded trainer is Algorithm 1 without lines 10-35.
+    // TD3/DDPG/SAC: no EA, so the embedded trainer is Algorithm 1 without lines 10-35 (SAC: with its learner).
     if (!resume)
       if (Status s = WriteTextFileAtomically(out_dir + "/generations.jsonl", ""); !s.ok()) return s;
     learner::TrainerOptions options = learner::TrainerOptionsFromConfig(config);

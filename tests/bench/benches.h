@@ -6,6 +6,7 @@
 namespace lcerl::bench {
 
 int RunTd3Bench(int argc, char** argv);  // td3_bench.cc
+int RunSacBench(int argc, char** argv);  // td3_bench.cc: the same measurement of SAC
 int RunDdsWeightsBench(int argc, char** argv);      // dds_bench.cc
 int RunDdsTransitionsBench(int argc, char** argv);  // dds_bench.cc
 int RunDdsSubscriber(int argc, char** argv);        // dds_bench.cc: the subscriber child process

@@ -14,6 +14,7 @@ struct Subcommand {
 
 constexpr Subcommand kSubcommands[] = {
     {"td3", lcerl::bench::RunTd3Bench, "TD3 updates/s and GFLOP/s for given obs/act sizes"},
+    {"sac", lcerl::bench::RunSacBench, "SAC updates/s and GFLOP/s for given obs/act sizes"},
     {"dds-weights", lcerl::bench::RunDdsWeightsBench, "300 KB actor broadcast to N processes: latency, rate"},
     {"dds-transitions", lcerl::bench::RunDdsTransitionsBench, "transition batches: transitions/s, latency"},
     {"dds-sub", lcerl::bench::RunDdsSubscriber, "(internal) subscriber process of the dds benches"},

@@ -260,12 +260,12 @@ TEST(ResumeTest, ALearnerCheckpointWithANonFiniteTransitionUnderAValidCrcFallsBa
   ExpectSameAsUninterrupted(out);
 }
 
-// The embedded TD3 trainer (the baselines' runner): killed at step 3,000 of 4,000 with a checkpoint every 1,000
-// steps (taken where an episode ends), resumed, it ends with the uninterrupted run's curve and final actor.
-TEST(ResumeTest, KilledTd3TrainerResumesToTheUninterruptedRun) {
-  auto train = [](const std::string& out, const std::vector<std::string>& extra, std::string* output) {
-    std::vector<std::string> args{BinPath("lcerl"), "train", "--config", SourcePath("deploy/configs/td3.pbtxt"),
-                                  "--out", out, "--log-level", "info"};
+// The embedded trainer (the baselines' runner) of a config: killed at step 3,000 of 4,000 with a checkpoint every
+// 1,000 steps (taken where an episode ends), resumed, it ends with the uninterrupted run's curve and final actor.
+void ExpectKilledTrainerResumesToTheUninterruptedRun(const std::string& config, const std::string& name) {
+  auto train = [&config](const std::string& out, const std::vector<std::string>& extra, std::string* output) {
+    std::vector<std::string> args{BinPath("lcerl"), "train", "--config", SourcePath(config), "--out", out,
+                                  "--log-level", "info"};
     for (const char* set : {"budget.counted_steps=4000", "td3.start_steps=1000", "td3.hidden_width=64",
                             "eval.interval_steps=500", "eval.episodes=2", "checkpoint.interval_steps=1000"})
       args.insert(args.end(), {"--set", set});
@@ -274,7 +274,7 @@ TEST(ResumeTest, KilledTd3TrainerResumesToTheUninterruptedRun) {
     for (auto line = p.ReadLine(120s); line; line = p.ReadLine(120s)) *output += *line + "\n";
     return p.Wait();
   };
-  const std::string whole = TempDir("td3-whole"), killed = TempDir("td3-killed");
+  const std::string whole = TempDir(name + "-whole"), killed = TempDir(name + "-killed");
   std::string log;
   ASSERT_EQ(train(whole, {}, &log), 0) << log;
   // Killed after the evaluation at 2,500 and before the checkpoint at 3,000: that row is written twice.
@@ -298,6 +298,14 @@ TEST(ResumeTest, KilledTd3TrainerResumesToTheUninterruptedRun) {
   const std::string log_file = ReadFile(killed + "/logs/train.log");
   EXPECT_NE(log_file.find("checkpoint 2 at step"), std::string::npos) << log_file;
   EXPECT_NE(log_file.find("resumed from checkpoint 2"), std::string::npos) << log_file;
+}
+
+TEST(ResumeTest, KilledTd3TrainerResumesToTheUninterruptedRun) {
+  ExpectKilledTrainerResumesToTheUninterruptedRun("deploy/configs/td3.pbtxt", "td3");
+}
+
+TEST(ResumeTest, KilledSacTrainerResumesToTheUninterruptedRun) {
+  ExpectKilledTrainerResumesToTheUninterruptedRun("deploy/configs/sac.pbtxt", "sac");
 }
 
 TEST(ResumeTest, ResumeRefusesADirectoryWithoutARunAndANewRunRefusesToOverwrite) {
@@ -373,8 +381,10 @@ void ExpectAsyncRunComplete(const std::string& out, const std::string& second, i
 TEST(ResumeTest, KilledAsyncLearnerResumesWithNothingLostOrAppliedTwice) {
   const std::string out = TempDir("async_learner");
   std::string first, second;
-  // The side thread on: its measurements in flight at the checkpoint must not be lost either.
-  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2500, 203, &first, 1000,
+  // The side thread on: its measurements in flight at the checkpoint must not be lost either. A checkpoint every
+  // 500 steps: the first is taken before the gate opens (the loop turns after every RL episode there), long
+  // before the kill.
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2500, 203, &first, 500,
                       {"service.mode=ASYNC", "service.side_thread=SIDE_THREAD_ON"}),
             0)
       << first;
@@ -387,35 +397,52 @@ TEST(ResumeTest, KilledAsyncLearnerResumesWithNothingLostOrAppliedTwice) {
 TEST(ResumeTest, KilledAsyncCoordinatorResumesWithNothingLostOrAppliedTwice) {
   const std::string out = TempDir("async_coordinator");
   std::string first, second;
-  // Early (j reaches the budget within a few generations): at the first turn of the loop after generation 0.
-  ASSERT_NE(RunKilled(out, "LCERL_TEST_COORDINATOR_KILL_AT_STEP", 1100, 204, &first, 1000, {"service.mode=ASYNC"}),
+  // At the first turn of the loop from j = 2,500 (before a checkpoint due there): the generations since the
+  // checkpoint before are redone. A budget of 6,000: the loop surely turns between 2,500 and the budget.
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_COORDINATOR_KILL_AT_STEP", 2500, 204, &first, 1000,
+                      {"service.mode=ASYNC", "budget.counted_steps=6000"}),
             0)
       << first;
   EXPECT_NE(first.find("coordinator (exit 137)"), std::string::npos) << first;
+  ASSERT_NE(first.find("checkpoint 1 at j = "), std::string::npos) << first;
   ASSERT_EQ(Resume(out, 204, &second), 0) << second;
-  ExpectAsyncRunComplete(out, second);
+  ExpectAsyncRunComplete(out, second, 6000);
 }
 
-// What a user does: Ctrl-C of an async `lcerl train` (the launcher asks for a checkpoint first), then --resume.
+// `lcerl train` (or its --resume) until the first generation is done, then Ctrl-C: the launcher asks for a
+// checkpoint and stops (exit 130). Returns the output.
+std::string InterruptAfterAGeneration(std::vector<std::string> args) {
+  Subprocess train(args, /*merge_stderr=*/true);
+  std::string output;
+  for (auto line = train.ReadLine(120s); line; line = train.ReadLine(120s)) {
+    output += *line + "\n";
+    if (line->find(" done: j = ") != std::string::npos) break;  // "generation <g> done: j = ..."
+  }
+  EXPECT_NE(output.find(" done: j = "), std::string::npos) << output;
+  kill(train.pid(), SIGINT);
+  for (auto line = train.ReadLine(120s); line; line = train.ReadLine(120s)) output += *line + "\n";
+  EXPECT_EQ(train.Wait(), 130) << output;
+  return output;
+}
+
+// What a user does: Ctrl-C of an async `lcerl train`, --resume, Ctrl-C again (the resumed process's first
+// request must be honoured too), --resume to the end.
 TEST(ResumeTest, InterruptedAsyncRunResumesWhereItStopped) {
   const std::string out = TempDir("async_interrupted");
-  Subprocess train({BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--set", "service.mode=ASYNC", "--set",
-                    "budget.counted_steps=6000", "--out", out, "--domain", "205", "--log-level", "info"},
-                   /*merge_stderr=*/true);
-  std::string first;
-  for (auto line = train.ReadLine(120s); line; line = train.ReadLine(120s)) {
-    first += *line + "\n";
-    if (line->find("generation 0 done") != std::string::npos) break;
-  }
-  ASSERT_NE(first.find("generation 0 done"), std::string::npos) << first;
-  kill(train.pid(), SIGINT);
-  for (auto line = train.ReadLine(120s); line; line = train.ReadLine(120s)) first += *line + "\n";
-  ASSERT_EQ(train.Wait(), 130) << first;
+  const std::string domain = "205";
+  const std::string first =
+      InterruptAfterAGeneration({BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--set",
+                                 "service.mode=ASYNC", "--set", "budget.counted_steps=12000", "--out", out,
+                                 "--domain", domain, "--log-level", "info"});
   ASSERT_NE(first.find("checkpoint 1 written: resume with lcerl train --resume"), std::string::npos) << first;
-  std::string second;
-  ASSERT_EQ(Resume(out, 205, &second), 0) << second;
-  EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
-  ExpectAsyncRunComplete(out, second, 6000);
+  const std::string again = InterruptAfterAGeneration(
+      {BinPath("lcerl"), "train", "--resume", out, "--domain", domain, "--log-level", "info"});
+  ASSERT_NE(again.find("resumed from checkpoint 1"), std::string::npos) << again;
+  ASSERT_NE(again.find("checkpoint 2 written: resume with lcerl train --resume"), std::string::npos) << again;
+  std::string last;
+  ASSERT_EQ(Resume(out, 205, &last), 0) << last;
+  EXPECT_NE(last.find("resumed from checkpoint 2"), std::string::npos) << last;
+  ExpectAsyncRunComplete(out, last, 12000);
 }
 
 }  // namespace

@@ -128,6 +128,12 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
               {"service.reachability_wait_seconds", "[0, 3600]", "3601"});
   ExpectError(LoadRunConfig("", {"service.reachability_wait_seconds=-1"}), {"service.reachability_wait_seconds", "-1"});
   ExpectError(LoadRunConfig("", {"service.reachability_wait_seconds=nan"}), {"service.reachability_wait_seconds"});
+  ExpectError(LoadRunConfig("", {"sac.alpha_lr=0"}), {"sac.alpha_lr", "> 0"});
+  ExpectError(LoadRunConfig("", {"sac.initial_alpha=-1"}), {"sac.initial_alpha", "> 0", "-1"});
+  ExpectError(LoadRunConfig("", {"sac.log_std_min=3"}), {"sac.log_std_min", "< sac.log_std_max (2)", "3"});
+  ExpectError(LoadRunConfig("", {"sac.log_std_max=1e300"}), {"sac.log_std_max", "[-100, 20]"});
+  ExpectError(LoadRunConfig("", {"sac.target_entropy=nan"}), {"sac.target_entropy", "finite"});
+  EXPECT_TRUE(LoadRunConfig("", {"algorithm=SAC", "sac.target_entropy=-1.5", "sac.auto_alpha=false"}).ok());
   ExpectError(LoadRunConfig("", {"lcerl.nope=1"}), {"lcerl.nope", "no field 'nope'"});
   ExpectError(LoadRunConfig("", {"seed=-1"}), {"seed", "negative"});
   ExpectError(LoadRunConfig("", {"dds.discovery_server=localhost"}), {"dds.discovery_server", "HOST:PORT"});

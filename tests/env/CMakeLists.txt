@@ -1,7 +1,7 @@
 # env: the Gymnasium-v4 tasks (common/env). The tests find the built models through LCERL_MODEL_DIR.
 lcerl_add_test(env_test
   SOURCES env_test.cc
-  LIBS lcerl_env
+  LIBS lcerl_env lcerl_allocation_counter
   TIMEOUT 120)
 target_compile_definitions(env_test PRIVATE LCERL_TEST_MODEL_DIR="${CMAKE_BINARY_DIR}/share/lcerl/models")
 add_dependencies(env_test lcerl_env_models)

@@ -2,29 +2,16 @@
 // time limit, determinism, Humanoid contact forces, model lookup errors, batched stepping without allocation.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <string>
 #include <vector>
 
 #include "common/env/mujoco_env.h"
 #include "common/env/registry.h"
 #include "common/env/vector_env.h"
-
-// Counts heap allocations so that a test can assert that stepping allocates nothing. The replaced delete frees
-// what the replaced new got from malloc; GCC 12 cannot see that they are a pair and warns at every inlined delete.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace lcerl::env {
 namespace {
@@ -489,7 +476,7 @@ TEST(EnvVector, StepsEachInstanceLikeASingleEnvWithoutAllocating) {
   for (int i = 0; i < 3; ++i) vec.Reset(i, uint64_t(i + 20), obs.data());
   single->Reset(uint64_t{21}, single_obs.data());
   Rng rng(1);
-  long before = g_allocations.load();
+  const int64_t before = testing::Allocations();
   for (int t = 0; t < 100; ++t) {
     for (double& a : actions) a = rng.Uniform(-1.0, 1.0);
     bool was_done = vec.done(1);
@@ -500,7 +487,7 @@ TEST(EnvVector, StepsEachInstanceLikeASingleEnvWithoutAllocating) {
       for (int k = 0; k < 11; ++k) EXPECT_EQ(single_obs[k], obs[11 + k]);
     }
   }
-  EXPECT_EQ(g_allocations.load() - before, 0) << "allocations while stepping";
+  EXPECT_EQ(testing::Allocations() - before, 0) << "allocations while stepping";
   EXPECT_TRUE(vec.done(1));  // random actions topple a hopper within 100 steps
 }
 

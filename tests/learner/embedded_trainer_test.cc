@@ -4,12 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "common/config/lcerl_config.pb.h"
+#include "common/env/registry.h"
 #include "common/nn/actor_file.h"
 #include "common/nn/malloc_tuning.h"
+#include "learner/trainer_config.h"
 
 namespace lcerl::learner {
 namespace {
@@ -160,14 +164,20 @@ TEST(EmbeddedTrainerTest, DdpgLearnsTheContextualBandit) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(EmbeddedTrainerTest, Td3ControlsThePointMass) {
-  nn::TuneMallocForTraining();
-  TrainerOptions o = BanditOptions(Algorithm::kTd3);
+// The bandit's options on the point mass, 8,000 steps.
+TrainerOptions PointMassOptions(Algorithm algorithm) {
+  TrainerOptions o = BanditOptions(algorithm);
   o.env_factory = []() -> StatusOr<std::unique_ptr<env::Env>> { return std::unique_ptr<env::Env>(new PointMassEnv); };
   o.total_steps = 8000;
   o.start_steps = 1000;
   o.eval_interval = 4000;
-  // Reference points on the same evaluation episodes: doing nothing, and a hand-tuned PD controller.
+  return o;
+}
+
+// The learner must get most of the way from doing nothing to a hand-tuned PD controller, or beyond, on the same
+// evaluation episodes.
+void ExpectControlsThePointMass(const TrainerOptions& o, const std::string& name) {
+  nn::TuneMallocForTraining();
   PointMassEnv eval_env;
   const uint64_t eval_seed = o.seed + o.eval_seed_offset;
   const double idle = EvaluatePolicy(eval_env, [](const float*, float* a) { a[0] = 0; }, eval_seed, 50).return_mean;
@@ -175,25 +185,99 @@ TEST(EmbeddedTrainerTest, Td3ControlsThePointMass) {
                       a[0] = std::clamp(-8.0f * s[0] - 4.0f * s[1], -1.0f, 1.0f);
                     }, eval_seed, 50).return_mean;
   TrainerResult result;
-  ASSERT_TRUE(TrainEmbedded(o, OutDir("pointmass"), &result).ok());
-  std::filesystem::remove_all(OutDir("pointmass"));
-  // TD3 must get most of the way from idle to the PD controller, or beyond.
+  ASSERT_TRUE(TrainEmbedded(o, OutDir(name), &result).ok());
+  std::filesystem::remove_all(OutDir(name));
   EXPECT_GT(result.final_eval.return_mean, pd - 0.1 * (pd - idle)) << "idle " << idle << ", PD " << pd;
 }
 
-TEST(EmbeddedTrainerTest, SameSeedSameActorWithOneAndTwoThreads) {
+TEST(EmbeddedTrainerTest, Td3ControlsThePointMass) {
+  ExpectControlsThePointMass(PointMassOptions(Algorithm::kTd3), "pointmass");
+}
+
+// 1,200 bandit steps with one and with two learner threads (set_threads sets them in the options).
+void ExpectSameActorWithOneAndTwoThreads(TrainerOptions one, void (*set_threads)(TrainerOptions*, int),
+                                         const std::string& name) {
   nn::TuneMallocForTraining();
-  TrainerOptions one = BanditOptions(Algorithm::kTd3);
   one.total_steps = 1200;
   TrainerOptions two = one;
-  two.td3.threads = 2;
+  set_threads(&one, 1);
+  set_threads(&two, 2);
   TrainerResult a, b;
-  ASSERT_TRUE(TrainEmbedded(one, OutDir("det1"), &a).ok());
-  ASSERT_TRUE(TrainEmbedded(two, OutDir("det2"), &b).ok());
+  ASSERT_TRUE(TrainEmbedded(one, OutDir(name + "1"), &a).ok());
+  ASSERT_TRUE(TrainEmbedded(two, OutDir(name + "2"), &b).ok());
   EXPECT_EQ(a.final_actor, b.final_actor);
   EXPECT_EQ(a.final_eval.return_mean, b.final_eval.return_mean);
-  std::filesystem::remove_all(OutDir("det1"));
-  std::filesystem::remove_all(OutDir("det2"));
+  std::filesystem::remove_all(OutDir(name + "1"));
+  std::filesystem::remove_all(OutDir(name + "2"));
+}
+
+TEST(EmbeddedTrainerTest, SameSeedSameActorWithOneAndTwoThreads) {
+  ExpectSameActorWithOneAndTwoThreads(
+      BanditOptions(Algorithm::kTd3), [](TrainerOptions* o, int threads) { o->td3.threads = threads; }, "det");
+}
+
+// SAC with the bandit's small networks (its own options: TrainerOptions::sac).
+TrainerOptions SacOptionsFor(TrainerOptions o) {
+  o.algorithm = Algorithm::kSac;
+  o.sac.hidden = o.td3.hidden;
+  o.sac.batch_size = o.td3.batch_size;
+  o.sac.actor_lr = o.td3.actor_lr;
+  o.sac.critic_lr = o.td3.critic_lr;
+  o.sac.alpha_lr = 1e-3;
+  return o;
+}
+
+TEST(EmbeddedTrainerTest, SacLearnsTheContextualBandit) {
+  nn::TuneMallocForTraining();
+  const std::string dir = OutDir("sac");
+  TrainerResult result;
+  ASSERT_TRUE(TrainEmbedded(SacOptionsFor(BanditOptions(Algorithm::kTd3)), dir, &result).ok());
+  EXPECT_GT(result.final_eval.return_mean, -0.05);
+  // final_actor.pb holds the deterministic policy, as a TD3-shaped actor that `lcerl eval` runs.
+  StatusOr<nn::ActorSnapshot> actor = nn::LoadActor(dir + "/final_actor.pb");
+  ASSERT_TRUE(actor.ok());
+  EXPECT_EQ(actor->shape.sizes, (std::vector<int>{3, 64, 64, 2}));
+  EXPECT_EQ(actor->params, result.final_actor);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EmbeddedTrainerTest, SacControlsThePointMass) {
+  ExpectControlsThePointMass(SacOptionsFor(PointMassOptions(Algorithm::kTd3)), "sac_pointmass");
+}
+
+TEST(EmbeddedTrainerTest, SacSameSeedSameActorWithOneAndTwoThreads) {
+  ExpectSameActorWithOneAndTwoThreads(
+      SacOptionsFor(BanditOptions(Algorithm::kTd3)), [](TrainerOptions* o, int threads) { o->sac.threads = threads; },
+      "sac_det");
+}
+
+// SAC on a real MuJoCo task, from a run config as `lcerl train` reads it: a short Hopper-v4 run with small networks
+// must end far above a uniform random policy on the same evaluation episodes (about 18 here).
+TEST(EmbeddedTrainerTest, SacOnHopperEndsFarAboveARandomPolicy) {
+  nn::TuneMallocForTraining();
+  setenv("LCERL_MODEL_DIR", LCERL_TEST_MODEL_DIR, 0);
+  config::RunConfig run;
+  run.set_algorithm(config::SAC);
+  run.set_seed(1);
+  run.mutable_task()->set_name("Hopper-v4");
+  run.mutable_td3()->set_hidden_width(64);
+  run.mutable_td3()->set_start_steps(1000);
+  run.mutable_td3()->set_threads(1);
+  run.mutable_budget()->set_counted_steps(10000);
+  run.mutable_eval()->set_interval_steps(5000);
+  run.mutable_eval()->set_episodes(5);
+  TrainerOptions o = TrainerOptionsFromConfig(run);
+  o.progress_seconds = 0;
+  auto eval_env = env::MakeEnv("Hopper-v4", o.task_options);
+  ASSERT_TRUE(eval_env.ok()) << eval_env.status().ToString();
+  Rng rng(5);
+  const double random = EvaluatePolicy(**eval_env, [&rng](const float*, float* a) {
+                          for (int k = 0; k < 3; ++k) a[k] = static_cast<float>(rng.Uniform(-1, 1));
+                        }, o.seed + o.eval_seed_offset, 5).return_mean;
+  TrainerResult result;
+  ASSERT_TRUE(TrainEmbedded(o, OutDir("sac_hopper"), &result).ok());
+  std::filesystem::remove_all(OutDir("sac_hopper"));
+  EXPECT_GT(result.final_eval.return_mean, 5 * random) << "random " << random;
 }
 
 TEST(EmbeddedTrainerTest, RejectsBadOptions) {

@@ -3,9 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdlib>
-#include <new>
 #include <cmath>
 #include <vector>
 
@@ -13,33 +11,15 @@
 #include "common/nn/init.h"
 #include "common/nn/malloc_tuning.h"
 #include "learner/td3_losses.h"
-
-// Counts every operator new in this test binary, to check that an update allocates nothing.
-static std::atomic<int64_t> g_allocations{0};
-void* operator new(size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
+#include "tests/support/gradient_inputs.h"
+#include "tests/support/random_transitions.h"
 
 namespace lcerl::learner {
 namespace {
 
-std::vector<double> InitDouble(const nn::MlpShape& shape, uint64_t seed) {
-  std::vector<float> p(nn::ParamCount(shape));
-  Rng rng(seed);
-  nn::InitPyTorchDefault(shape, rng, p.data());
-  return std::vector<double>(p.begin(), p.end());
-}
-
-std::vector<double> RandomVector(size_t n, uint64_t seed, double scale = 1.0) {
-  Rng rng(seed);
-  std::vector<double> v(n);
-  for (double& x : v) x = rng.Uniform(-scale, scale);
-  return v;
-}
+using testing::InitDouble;
+using testing::RandomVector;
 
 template <typename LossFn>
 void ExpectGradientMatches(std::vector<double>& params, const std::vector<double>& grad, LossFn loss) {
@@ -152,18 +132,7 @@ TEST(Td3Test, TargetsOnAHandMadeBatch) {
   EXPECT_FLOAT_EQ(y[1], -1.0f);
 }
 
-ReplayBuffer RandomBuffer(int n) {
-  ReplayBuffer buffer(n, kObs, kAct);
-  Rng rng(99);
-  for (int i = 0; i < n; ++i) {
-    float obs[kObs], act[kAct], next_obs[kObs];
-    for (float& x : obs) x = static_cast<float>(rng.Uniform(-1, 1));
-    for (float& x : act) x = static_cast<float>(rng.Uniform(-2, 2));
-    for (float& x : next_obs) x = static_cast<float>(rng.Uniform(-1, 1));
-    buffer.Add(obs, act, static_cast<float>(rng.Uniform(-1, 1)), next_obs, rng.Uniform01() < 0.1);
-  }
-  return buffer;
-}
+ReplayBuffer RandomBuffer(int n) { return testing::RandomTransitions(n, kObs, kAct, 2.0); }
 
 void ExpectSameParameters(const Td3& a, const Td3& b, bool same) {
   const bool equal = a.actor() == b.actor() && a.actor_target() == b.actor_target() &&
@@ -217,11 +186,11 @@ TEST(Td3Test, UpdatesDoNotAllocate) {
     Td3 td3(SmallOptions(threads, 5));
     td3.Update(buffer);
     td3.Update(buffer);
-    const int64_t before = g_allocations.load();
+    const int64_t before = testing::Allocations();
     for (int i = 0; i < 10; ++i) td3.Update(buffer);
     float obs[kObs] = {0.1f, 0.2f, 0.3f}, action[kAct];
     td3.Act(obs, action);
-    EXPECT_EQ(g_allocations.load() - before, 0) << threads << " threads";
+    EXPECT_EQ(testing::Allocations() - before, 0) << threads << " threads";
   }
 }
 

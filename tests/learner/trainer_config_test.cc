@@ -42,5 +42,36 @@ TEST(TrainerConfigTest, CarriesOverrides) {
   EXPECT_EQ(o.total_steps, 1234);
 }
 
+// SAC reads the off-policy learner's shared fields from td3.* and its own from sac.*; an unset target entropy
+// stays NaN (SacOptions: -|A|, once the task's action dimension is known).
+TEST(TrainerConfigTest, SacTakesTheSharedFieldsFromTd3AndItsOwnFromSac) {
+  config::RunConfig run;
+  run.set_algorithm(config::SAC);
+  run.mutable_td3()->set_hidden_width(64);
+  run.mutable_td3()->set_batch_size(100);
+  run.mutable_td3()->set_actor_lr(1e-3);
+  run.mutable_td3()->set_threads(1);
+  run.mutable_sac()->set_alpha_lr(5e-4);
+  run.mutable_sac()->set_log_std_min(-5);
+  TrainerOptions o = TrainerOptionsFromConfig(run);
+  EXPECT_EQ(o.algorithm, Algorithm::kSac);
+  EXPECT_EQ(o.sac.hidden, (std::vector<int>{64, 64}));
+  EXPECT_EQ(o.sac.batch_size, 100);
+  EXPECT_DOUBLE_EQ(o.sac.actor_lr, 1e-3);
+  EXPECT_DOUBLE_EQ(o.sac.critic_lr, 3e-4);
+  EXPECT_FLOAT_EQ(o.sac.gamma, 0.99f);
+  EXPECT_FLOAT_EQ(o.sac.tau, 0.005f);
+  EXPECT_EQ(o.sac.threads, 1);
+  EXPECT_DOUBLE_EQ(o.sac.alpha_lr, 5e-4);
+  EXPECT_TRUE(o.sac.auto_alpha);
+  EXPECT_DOUBLE_EQ(o.sac.initial_alpha, 1.0);
+  EXPECT_FLOAT_EQ(o.sac.log_std_min, -5.0f);
+  EXPECT_FLOAT_EQ(o.sac.log_std_max, 2.0f);
+  o.sac.act_dim = 3;
+  EXPECT_DOUBLE_EQ(o.sac.TargetEntropy(), -3.0);
+  run.mutable_sac()->set_target_entropy(-1.5);
+  EXPECT_DOUBLE_EQ(TrainerOptionsFromConfig(run).sac.TargetEntropy(), -1.5);
+}
+
 }  // namespace
 }  // namespace lcerl::learner

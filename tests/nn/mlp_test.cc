@@ -8,23 +8,13 @@
 #include "common/nn/flat_params.h"
 #include "common/nn/init.h"
 #include "common/rng/rng.h"
+#include "tests/support/gradient_inputs.h"
 
 namespace lcerl::nn {
 namespace {
 
-std::vector<double> InitDouble(const MlpShape& shape, uint64_t seed) {
-  std::vector<float> p(ParamCount(shape));
-  Rng rng(seed);
-  InitPyTorchDefault(shape, rng, p.data());
-  return std::vector<double>(p.begin(), p.end());
-}
-
-std::vector<double> RandomVector(size_t n, uint64_t seed, double scale = 1.0) {
-  Rng rng(seed);
-  std::vector<double> v(n);
-  for (double& x : v) x = rng.Uniform(-scale, scale);
-  return v;
-}
+using testing::InitDouble;
+using testing::RandomVector;
 
 // L = sum(weights * output): dL/doutput = weights, so any parameter's gradient is checkable by differences.
 double Loss(Mlp<double>& mlp, const std::vector<double>& params, const std::vector<double>& input, int rows,
