@@ -3,8 +3,9 @@
  * lcerl/weights and lcerl/status/worker of one run and prints one line per sample, or writes a RunControl.
  *   cyclone_peer read DOMAIN RUN_ID SECONDS   prints "weights <version> <parameter count> <sum>" and
  *                                             "worker <worker_id> <tasks_done>" until both came, or SECONDS passed
- *   cyclone_peer control DOMAIN RUN_ID COMMAND SECONDS   writes RunControl COMMAND (issuer "cyclone") once a
- *                                             reader matched, then waits for it to be acknowledged
+ *   cyclone_peer control DOMAIN RUN_ID COMMAND SECONDS [READERS]   writes RunControl COMMAND (issuer "cyclone")
+ *                                             once READERS (default 1) readers matched, then waits for it to be
+ *                                             acknowledged
  * Exit 0 when it got what it came for, 1 otherwise. QoS as lcerl's topic kinds (common/dds/topics.h). */
 #include <stdio.h>
 #include <stdlib.h>
@@ -66,7 +67,7 @@ static int Read(dds_entity_t participant, const char* run_id, double seconds) {
   return got_weights && got_worker ? 0 : 1;
 }
 
-static int Control(dds_entity_t participant, const char* run_id, const char* command, double seconds) {
+static int Control(dds_entity_t participant, const char* run_id, const char* command, double seconds, int readers) {
   dds_entity_t topic = dds_create_topic(participant, &lcerl_msg_RunControl_desc, "lcerl/control", NULL, NULL);
   if (topic < 0) return fprintf(stderr, "cyclone_peer: topic not created\n"), 1;
   dds_qos_t* qos = KindQos(1, 0, 64, 1);  /* lcerl's readers ask for a 3 s lease: offer less */
@@ -77,11 +78,12 @@ static int Control(dds_entity_t participant, const char* run_id, const char* com
   dds_publication_matched_status_t matched = {0};
   while (dds_time() < end) {
     dds_get_publication_matched_status(writer, &matched);
-    if (matched.current_count > 0) break;
+    if ((int)matched.current_count >= readers) break;
     dds_sleepfor(DDS_MSECS(50));
   }
-  if (matched.current_count == 0) return fprintf(stderr, "cyclone_peer: no reader of lcerl/control matched\n"), 1;
-  dds_sleepfor(DDS_MSECS(500));  /* every role's control reader, not just the first */
+  if ((int)matched.current_count < readers)
+    return fprintf(stderr, "cyclone_peer: %d of %d readers of lcerl/control matched\n", (int)matched.current_count,
+                   readers), 1;
   lcerl_msg_RunControl sample;
   memset(&sample, 0, sizeof(sample));
   sample.run_id = (char*)run_id;
@@ -98,14 +100,15 @@ static int Control(dds_entity_t participant, const char* run_id, const char* com
 
 int main(int argc, char** argv) {
   if (argc < 5) {
-    fprintf(stderr, "usage: cyclone_peer read DOMAIN RUN_ID SECONDS | control DOMAIN RUN_ID COMMAND SECONDS\n");
+    fprintf(stderr, "usage: cyclone_peer read DOMAIN RUN_ID SECONDS | control DOMAIN RUN_ID COMMAND SECONDS [READERS]\n");
     return 2;
   }
   dds_entity_t participant = dds_create_participant((dds_domainid_t)atoi(argv[2]), NULL, NULL);
   if (participant < 0) return fprintf(stderr, "cyclone_peer: %s\n", dds_strretcode(-participant)), 1;
   int code = 2;
   if (strcmp(argv[1], "read") == 0) code = Read(participant, argv[3], atof(argv[4]));
-  else if (strcmp(argv[1], "control") == 0 && argc >= 6) code = Control(participant, argv[3], argv[4], atof(argv[5]));
+  else if (strcmp(argv[1], "control") == 0 && argc >= 6)
+    code = Control(participant, argv[3], argv[4], atof(argv[5]), argc >= 7 ? atoi(argv[6]) : 1);
   dds_delete(participant);
   return code;
 }

@@ -102,7 +102,9 @@ TEST(CycloneInterop, CycloneReadsALiveRunAndItsStopEndsTheRun) {
   EXPECT_EQ(std::stoull(weights[2]), 11u * 64 + 64 + 64 * 64 + 64 + 64 * 3 + 3);
   EXPECT_EQ(Fields(read, "worker").size(), 3u) << Joined(read);
 
-  Subprocess control({BinPath("tests/cyclone_peer"), "control", domain, run, "STOP", "30"}, /*merge_stderr=*/true);
+  // Written once all three roles' control readers matched: a role whose reader matched later would not get it.
+  Subprocess control({BinPath("tests/cyclone_peer"), "control", domain, run, "STOP", "30", "3"},
+                     /*merge_stderr=*/true);
   const PeerOutput stopped = Collect(control);
   ASSERT_EQ(stopped.exit_code, 0) << Joined(stopped);
   // Every role obeys the STOP, long before the 300k budget (unobeyed, this test times out); the learner and the
@@ -111,7 +113,7 @@ TEST(CycloneInterop, CycloneReadsALiveRunAndItsStopEndsTheRun) {
   EXPECT_EQ(worker.Wait(), 0);
   const int coordinator_code = coordinator.Wait();
   EXPECT_TRUE(coordinator_code == 0 || coordinator_code == 1) << coordinator_code;
-  EXPECT_EQ(Joined(stopped).find("no reader"), std::string::npos) << Joined(stopped);
+  EXPECT_NE(Joined(stopped).find("control STOP written to 3 reader(s)"), std::string::npos) << Joined(stopped);
   std::filesystem::remove_all(out_dir);
 }
 
