@@ -32,7 +32,14 @@ if [[ $which == all || $which == address ]]; then
          coordinator_test reference_test run_metrics_test env_test memg_test)
   configure_and_build "$dir" address,undefined "${units[@]}" security_test
   export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-  for unit in "${units[@]}"; do run_test "$dir" "$unit"; done
+  for unit in "${units[@]}"; do
+    # SAC's 10,000-step Hopper run takes 7 minutes under ASan (24 s without); its code runs in the shorter tests.
+    if [[ $unit == learner_test ]]; then
+      run_test "$dir" "$unit" '*-EmbeddedTrainerTest.SacOnHopperEndsFarAboveARandomPolicy'
+    else
+      run_test "$dir" "$unit"
+    fi
+  done
   # The DDS Security files (OpenSSL: keys, certificates, S/MIME) without participants; the access tests stay out:
   # Fast DDS 2.9 itself deletes a writer that access control refused with a mismatched operator delete.
   run_test "$dir" security_test 'SecuritySetup.*:SecurityChecks.*'
