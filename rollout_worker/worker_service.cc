@@ -1,5 +1,6 @@
 #include "rollout_worker/worker_service.h"
 
+#include <fcntl.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -9,7 +10,9 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "common/dds/actor_message.h"
@@ -72,10 +75,16 @@ class WorkerService::Impl {
   std::mutex transitions_mu_;  // sequence numbers are per writer: assign and write under one lock
   bool warned_no_transition_reader_ = false;  // under transitions_mu_
   uint64_t next_sequence_ = 0;
-  // Test hooks: LCERL_TEST_WORKER_KILL_IN_ELITE set: SIGKILL itself in its first ELITE task, once the learner
-  // acknowledged the first batch, so that the re-issued task repeats transitions the learner already holds;
-  // LCERL_TEST_WORKER_STOP_IN_ELITE: SIGSTOP itself there instead, once, and go on when woken (SIGCONT). 0: none.
-  int elite_hook_signal_ = 0;
+  // Test hooks (worker_service.h), tried in this order at the first transition batch of this worker's first ELITE
+  // task: the worker that creates a hook's claim file raises its signal there, once the learner acknowledged the
+  // batch (so that the re-issued task repeats transitions the learner already holds). Emptied at that batch.
+  struct EliteHook {
+    int signal = 0;
+    std::string claim_file;
+  };
+  std::vector<EliteHook> elite_hooks_;
+  // The signal of the first hook whose claim file this worker created (its pid written in it), or 0; disarms all.
+  int ClaimEliteHook();
 };
 
 namespace {
@@ -138,8 +147,11 @@ void WorkerService::Impl::OnTask(const msg::Task& task) {
 
 Status WorkerService::Impl::Run() {
   worker_id_ = role_.process_id();
-  if (std::getenv("LCERL_TEST_WORKER_KILL_IN_ELITE") != nullptr) elite_hook_signal_ = SIGKILL;
-  else if (std::getenv("LCERL_TEST_WORKER_STOP_IN_ELITE") != nullptr) elite_hook_signal_ = SIGSTOP;
+  for (const auto& [variable, signal] : {std::pair{"LCERL_TEST_WORKER_KILL_IN_ELITE", SIGKILL},
+                                          std::pair{"LCERL_TEST_WORKER_STOP_IN_ELITE", SIGSTOP}}) {
+    if (const char* claim_file = std::getenv(variable); claim_file != nullptr && *claim_file != '\0')
+      elite_hooks_.push_back({signal, claim_file});
+  }
   const int slots = std::max(1, config_.service().tasks_per_worker());
   queue_limit_ = static_cast<size_t>(4 * slots);
   // Checked before the threads start so that a bad task name fails the process at once.
@@ -367,6 +379,21 @@ msg::TaskResult WorkerService::Impl::Execute(const msg::Task& task, env::Env& en
   return result;
 }
 
+int WorkerService::Impl::ClaimEliteHook() {
+  int claimed = 0;
+  for (const EliteHook& hook : elite_hooks_) {
+    const int fd = open(hook.claim_file.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd < 0) continue;  // another worker holds it (or the path is bad: then nobody does)
+    const std::string pid = std::to_string(getpid());
+    const bool written = write(fd, pid.data(), pid.size()) == static_cast<ssize_t>(pid.size());
+    close(fd);
+    if (written) claimed = hook.signal;
+    break;
+  }
+  elite_hooks_.clear();
+  return claimed;
+}
+
 void WorkerService::Impl::RunElite(const msg::Task& task, const dds::WireActor& actor, env::Env& env,
                                    msg::TaskResult* result) {
   const env::TaskSpec& spec = env.spec();
@@ -391,13 +418,13 @@ void WorkerService::Impl::RunElite(const msg::Task& task, const dds::WireActor& 
                    task.task_id(), role_.UnmatchedPeerHint());
     }
     if (!transitions_->WriteRetrying(batch, [this] { return role_.stop_requested(); })) stopped = true;
-    if (elite_hook_signal_ != 0) {
-      transitions_->WaitForAcknowledgments(std::chrono::seconds(5));
-      spdlog::warn("test hook: {} this worker in task {} after {} transition(s)",
-                   elite_hook_signal_ == SIGKILL ? "killing" : "stopping", task.task_id(), step);
-      const int signal = elite_hook_signal_;
-      elite_hook_signal_ = 0;  // a stopped worker, woken, goes on without the hook
-      std::raise(signal);
+    if (!elite_hooks_.empty()) {
+      if (const int signal = ClaimEliteHook(); signal != 0) {
+        transitions_->WaitForAcknowledgments(std::chrono::seconds(5));
+        spdlog::warn("test hook: {} this worker in task {} after {} transition(s)",
+                     signal == SIGKILL ? "killing" : "stopping", task.task_id(), step);
+        std::raise(signal);  // a stopped worker, woken, goes on without the hook
+      }
     }
     batch.first_step(step);
     batch.count(0);

@@ -8,9 +8,11 @@
 // A worker that holds no task and has lacked a peer (the coordinator's task writer, a result or heartbeat reader,
 // the learner's transition reader) for service.rejoin_seconds rejoins the domain with a new participant
 // (RoleProcess::Rejoin), then waits twice as long before the next try, at most 300 s, until every peer is there.
-// Test hooks: with LCERL_TEST_WORKER_KILL_IN_ELITE in the environment the worker SIGKILLs itself in its first
-// ELITE task once the learner acknowledged the first transition batch (tests/service, worker death); with
-// LCERL_TEST_WORKER_STOP_IN_ELITE it SIGSTOPs itself there, once (a worker frozen while it holds a task).
+// Test hooks: LCERL_TEST_WORKER_KILL_IN_ELITE=FILE in the environment of several workers: the first of them to run
+// an ELITE task creates FILE (O_EXCL, its pid in it) and SIGKILLs itself once the learner acknowledged the task's
+// first transition batch (tests/service, worker death); LCERL_TEST_WORKER_STOP_IN_ELITE=FILE: the same with
+// SIGSTOP, once (a worker frozen while it holds a task), tried after the kill's. The first to get an elite task,
+// not a chosen one: which worker the coordinator hears first and gives tasks to is up to DDS discovery.
 // Thread safety: Run() once, from one thread; the DDS callbacks only enqueue.
 #pragma once
 

@@ -73,21 +73,32 @@ struct ServiceRun {
   int domain = 0;
   std::string out;
   std::vector<std::string> sets;  // extra --set overrides for every role
-  // Worker death: the first worker gets LCERL_TEST_WORKER_KILL_IN_ELITE (it SIGKILLs itself in its first ELITE
-  // task, after the learner acknowledged its first transition batch); when it is gone, a late worker starts.
+  // Worker death: every worker gets LCERL_TEST_WORKER_KILL_IN_ELITE, and the first to run an ELITE task SIGKILLs
+  // itself there, after the learner acknowledged its first transition batch (the first, not a chosen one: the
+  // coordinator may hear one worker seconds before another, and then gives it every task); when it is gone, a
+  // late worker starts.
   bool kill_one = false;
   // After the kill, a late worker joins (with service.worker_idle_exit_seconds, so that it leaves by itself if it
   // arrives after the run's end and misses the STOP). Not in async mode, where the rest of a tiny run can be over
   // before it joins and "the late joiner took tasks" could not be asserted.
   bool late_joiner = true;
-  // The second worker gets LCERL_TEST_WORKER_STOP_IN_ELITE: it SIGSTOPs itself in its first ELITE task, holding
-  // it; stop_seconds later (longer than the 3 s lease: it is declared dead and its task re-issued) it is woken.
+  // Every worker gets LCERL_TEST_WORKER_STOP_IN_ELITE: the first to run an ELITE task (after the killed one's)
+  // SIGSTOPs itself there, holding it; stop_seconds later (longer than the 3 s lease: it is declared dead and its
+  // task re-issued) it is woken.
   bool stop_one = false;
   int stop_seconds = 5;
   std::string security_dir;  // DDS Security for every role (`lcerl security init`'s directory); empty: off
   int deadline_seconds = 300;  // the coordinator's exit, or the test fails (below the ctest TIMEOUT of 480 s)
   mutable std::vector<pid_t> worker_pids;  // filled by RunService, in start order (the late joiner last)
+  mutable pid_t killed_pid = -1;  // with kill_one: the worker that killed itself, once RunService returns
 };
+
+// The pid a worker wrote in a test hook's claim file (rollout_worker/worker_service.h), or -1 while none has.
+pid_t ClaimedBy(const std::string& claim_file) {
+  const std::string text = ReadFile(claim_file);
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return -1;
+  return static_cast<pid_t>(std::stol(text));
+}
 
 std::string RunId(const ServiceRun& run) {
   return "service-test-" + std::to_string(getpid()) + "-" + std::to_string(run.domain);
@@ -129,19 +140,26 @@ bool WaitForWorkers(int domain, const std::string& run_id, size_t count, const s
 // Runs coordinator, learner and workers as separate processes; returns the coordinator's exit code.
 int RunService(const ServiceRun& run) {
   Subprocess learner(RoleArgs(run, "lcerl-learner"), Subprocess::Output::kParent);
+  const std::string hooks = TempDir("hooks" + std::to_string(run.domain));
+  const std::string kill_claim = hooks + "/killed", stop_claim = hooks + "/stopped";
+  std::filesystem::create_directories(hooks);  // empty: TempDir removed what an earlier run left
+  if (run.kill_one) setenv("LCERL_TEST_WORKER_KILL_IN_ELITE", kill_claim.c_str(), 1);
+  if (run.stop_one) setenv("LCERL_TEST_WORKER_STOP_IN_ELITE", stop_claim.c_str(), 1);
   std::vector<std::unique_ptr<Subprocess>> pool;
   for (int i = 0; i < run.workers; ++i) {
-    if (run.kill_one && i == 0) setenv("LCERL_TEST_WORKER_KILL_IN_ELITE", "1", 1);
-    if (run.stop_one && i == 1) setenv("LCERL_TEST_WORKER_STOP_IN_ELITE", "1", 1);
     pool.push_back(std::make_unique<Subprocess>(RoleArgs(run, "lcerl-worker"), Subprocess::Output::kParent));
     run.worker_pids.push_back(pool.back()->pid());
-    unsetenv("LCERL_TEST_WORKER_KILL_IN_ELITE");
-    unsetenv("LCERL_TEST_WORKER_STOP_IN_ELITE");
   }
+  unsetenv("LCERL_TEST_WORKER_KILL_IN_ELITE");
+  unsetenv("LCERL_TEST_WORKER_STOP_IN_ELITE");
   // Wakes the stopped worker stop_seconds after it stopped itself (WNOWAIT: its exit stays for Wait() below).
+  std::atomic<bool> run_over{false};
   std::thread waker;
-  if (run.stop_one && pool.size() > 1) {
-    waker = std::thread([pid = pool[1]->pid(), seconds = run.stop_seconds] {
+  if (run.stop_one) {
+    waker = std::thread([&run_over, &stop_claim, seconds = run.stop_seconds] {
+      pid_t pid = -1;
+      while (!run_over && (pid = ClaimedBy(stop_claim)) < 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (pid < 0) return;  // no worker stopped itself
       siginfo_t info{};
       if (waitid(P_PID, static_cast<id_t>(pid), &info, WSTOPPED | WEXITED | WNOWAIT) != 0) return;
       if (info.si_code != CLD_STOPPED) return;  // it ended without stopping
@@ -154,11 +172,20 @@ int RunService(const ServiceRun& run) {
     EXPECT_TRUE(WaitForWorkers(run.domain, RunId(run), pool.size(), run.security_dir)) << "workers did not start";
   }
   Subprocess coordinator(RoleArgs(run, "lcerl-coordinator"), Subprocess::Output::kParent);
+  size_t killed_index = pool.size();
   if (run.kill_one) {
-    // Bounded: a worker that never matched its peers (its own warnings say so above) never runs an elite task.
-    const int killed = pool[0]->WaitFor(std::chrono::seconds(run.deadline_seconds)).value_or(-1);
-    EXPECT_EQ(killed, 128 + SIGKILL) << "the worker to be killed was not (it ran no elite task within "
-                                     << run.deadline_seconds << " s)";
+    // Bounded: a run whose workers never matched their peers (their own warnings say so above) runs no elite task.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(run.deadline_seconds);
+    while ((run.killed_pid = ClaimedBy(kill_claim)) < 0 && std::chrono::steady_clock::now() < deadline &&
+           !coordinator.TryWait())
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (size_t i = 0; i < pool.size(); ++i)
+      if (pool[i]->pid() == run.killed_pid) killed_index = i;
+    const int killed = killed_index == pool.size()
+                           ? -1
+                           : pool[killed_index]->WaitFor(std::chrono::seconds(run.deadline_seconds)).value_or(-1);
+    EXPECT_EQ(killed, 128 + SIGKILL) << "no worker killed itself (none ran an elite task within "
+                                     << run.deadline_seconds << " s, or the run was over first)";
     // A late joiner only makes sense while the run goes on: after a clean exit the run is over.
     if (killed == 128 + SIGKILL && run.late_joiner) {
       std::vector<std::string> args = RoleArgs(run, "lcerl-worker");
@@ -171,6 +198,7 @@ int RunService(const ServiceRun& run) {
   // Bounded: a run that hangs fails here, naming who did not finish (the roles' own lines are in the test's
   // output), and the destructors stop every role.
   const std::optional<int> code = coordinator.WaitFor(std::chrono::seconds(run.deadline_seconds));
+  run_over = true;
   if (!code) {
     ADD_FAILURE() << "the coordinator did not finish within " << run.deadline_seconds << " s";
     for (auto& worker : pool)  // a stopped worker too, so that the waker returns (not one reaped: its pid is gone)
@@ -186,9 +214,11 @@ int RunService(const ServiceRun& run) {
     return std::chrono::duration_cast<std::chrono::milliseconds>(stops_by - std::chrono::steady_clock::now());
   };
   EXPECT_EQ(learner.WaitFor(left()), std::optional<int>(0)) << "the learner did not stop with 0 within 60 s";
-  for (size_t i = run.kill_one ? 1 : 0; i < pool.size(); ++i)
+  for (size_t i = 0; i < pool.size(); ++i) {
+    if (i == killed_index) continue;
     EXPECT_EQ(pool[i]->WaitFor(left()), std::optional<int>(0))
         << "worker " << pool[i]->pid() << " did not stop with 0 within 60 s of the run's end";
+  }
   return *code;
 }
 
@@ -498,11 +528,12 @@ TEST(ServiceWorkers, KilledWorkerTasksReissuedExactlyOnceAndLateJoinerServes) {
   const std::string results = WorkerResults(json);
   EXPECT_EQ(std::count(results.begin(), results.end(), ':'), 3) << json;
   ASSERT_EQ(run.worker_pids.size(), 3u);
-  for (size_t i : {1, 2}) {
+  for (size_t i : {0, 1, 2}) {
+    if (run.worker_pids[i] == run.killed_pid) continue;
     const std::string id = "-" + std::to_string(run.worker_pids[i]) + "\":";  // worker ids are <host>-<pid>
     const size_t at = results.find(id);
     ASSERT_NE(at, std::string::npos) << "worker " << run.worker_pids[i] << " missing: " << json;
-    EXPECT_GT(std::stoll(results.substr(at + id.size())), 0) << (i == 1 ? "the survivor" : "the late joiner")
+    EXPECT_GT(std::stoll(results.substr(at + id.size())), 0) << (i < 2 ? "the survivor" : "the late joiner")
                                                              << " took no task: " << json;
   }
 }
