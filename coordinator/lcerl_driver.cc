@@ -12,7 +12,7 @@
 #include "common/util/finite.h"
 #include "common/util/text.h"
 #include "coordinator/generation_selection.h"
-#include "coordinator/output_choice.h"
+#include "coordinator/run_output.h"
 
 namespace lcerl::coordinator {
 namespace {
@@ -39,7 +39,7 @@ const DriverActor* BestOf(const std::vector<DriverActor>& actors) {
 
 }  // namespace
 
-LcerlDriver::LcerlDriver(const config::RunConfig& config, std::string out_dir, LcerlPorts* ports)
+LcerlDriver::LcerlDriver(const config::RunConfig& config, std::string out_dir, DriverPorts* ports)
     : config_(config),
       lcerl_(config.lcerl()),
       out_dir_(std::move(out_dir)),
@@ -120,7 +120,9 @@ Status LcerlDriver::Generation() {
   // Step 5: the elites' episodes in E's order.
   last_elites_ = EliteActors(selection.elites, children);
   std::vector<EliteEpisode> episodes;
-  if (Status s = ports_->RunElites(g, last_elites_, &episodes); !s.ok()) return s;
+  std::vector<uint64_t> episode_streams;
+  for (size_t e = 0; e < last_elites_.size(); ++e) episode_streams.push_back(streams::EliteTask(g, n, static_cast<int>(e)));
+  if (Status s = ports_->RunElites(g, last_elites_, episode_streams, &episodes); !s.ok()) return s;
   for (size_t e = 0; e < episodes.size() && e < last_elites_.size(); ++e) {
     // lcerl.archive_reevaluation: a whole elite episode is one more evaluation of an archive entry.
     if (lcerl_.archive_reevaluation() && episodes[e].whole &&
@@ -162,44 +164,7 @@ Status LcerlDriver::Generation() {
 
 Status LcerlDriver::Finish() {
   // Lines 37-38: the RL actor or the best-fitness actor of the last E, by fresh evaluations.
-  const DriverActor* best_elite = BestOf(last_elites_);
-  OutputMeasurement measured;
-  if (Status s = ports_->MeasureOutput(best_elite, &measured); !s.ok()) return s;
-  const OutputActor choice = ChooseOutput(measured.rl.mean, best_elite != nullptr, measured.best_elite.mean);
-  const nn::MlpShape& shape = ports_->ActorShape();
-  const std::vector<float>& output = choice == OutputActor::kBestElite ? best_elite->params : measured.rl_params;
-  if (Status s = nn::SaveActor(out_dir_ + "/final_actor.pb", shape, output.data()); !s.ok()) return s;
-  // The best-fitness actor the archive held at the end (the curve rows' best_archive columns).
-  if (best_archive_.id >= 0)
-    if (Status s = nn::SaveActor(out_dir_ + "/best_archive_actor.pb", shape, best_archive_.params.data()); !s.ok())
-      return s;
-  const StepCounts counts = ports_->Counts();
-  const RunTotals totals = ports_->Totals();
-  output_ = io::OutputRecord();
-  output_.output = OutputActorName(choice);
-  output_.rl_return_mean = measured.rl.mean;
-  output_.rl_return_std = measured.rl.std;
-  output_.has_best_elite = best_elite != nullptr;
-  if (best_elite != nullptr) {
-    output_.best_elite_id = best_elite->id;
-    output_.best_elite_return_mean = measured.best_elite.mean;
-    output_.best_elite_return_std = measured.best_elite.std;
-  }
-  output_.counted_steps = counts.counted_steps;
-  output_.total_env_steps = counts.total_env_steps;
-  output_.generations = generation_;
-  output_.counting = config::StepCounting_Name(config_.budget().counting());
-  output_.wall_seconds = totals.wall_seconds;
-  output_.updates = totals.updates;
-  output_.update_seconds = totals.update_seconds;
-  // Written last and whole: its presence marks a finished run (lcerl sweep).
-  if (Status s = WriteTextFileAtomically(out_dir_ + "/output.json", io::OutputJson(output_)); !s.ok()) return s;
-  spdlog::info("LCERL {} seed {}: done in {}, {} generations, {} counted / {} total env steps, output {} "
-               "(rl {:.1f}, best elite {:.1f})",
-               config_.task().name(), config_.seed(), FormatDuration(totals.wall_seconds), generation_,
-               counts.counted_steps, counts.total_env_steps, output_.output, measured.rl.mean,
-               measured.best_elite.mean);
-  return Status::OK();
+  return WriteRunOutput(config_, out_dir_, ports_, BestOf(last_elites_), best_archive_, generation_, &output_);
 }
 
 void LcerlDriver::SaveTo(LcerlDriverState* state) const {

@@ -227,7 +227,7 @@ bool ServicePorts::TrainingDone() const {
   return async_ ? async_ended_ || link_->ReportArrived(run_async_command_) : counted() >= budget_;
 }
 
-Status ServicePorts::BetweenEpisodes(const LcerlDriver&) { return between_episodes_(); }
+Status ServicePorts::BetweenEpisodes(const Driver&) { return between_episodes_(); }
 
 Status ServicePorts::RlPhase() {
   if (async_) {
@@ -400,8 +400,7 @@ Status ServicePorts::ClusterStates(uint64_t g, std::vector<float>* states) {
 
 // The elites' episodes on workers; the learner applies their transitions in E's order.
 Status ServicePorts::RunElites(uint64_t g, const std::vector<DriverActor>& elites,
-                                           std::vector<EliteEpisode>* episodes) {
-  const int n = lcerl_.population_size();
+                               const std::vector<uint64_t>& streams, std::vector<EliteEpisode>* episodes) {
   // Async, the bounded lag: this generation's elites wait until the learner applied the previous generation's
   // (or reached the budget); meanwhile it trains on those, and this generation's children ran on the workers.
   if (async_)
@@ -411,7 +410,7 @@ Status ServicePorts::RunElites(uint64_t g, const std::vector<DriverActor>& elite
     msg::Task t;
     t.kind(std::string(dds::task_kind::kElite));
     t.generation(static_cast<uint32_t>(g));
-    t.seed(streams::EliteTask(g, n, static_cast<int>(e)));
+    t.seed(streams[e]);
     t.episodes(1);
     const uint64_t task_id = Submit(t, elites[e], dds::origin::kDopm);
     elite_tasks.push_back(task_id);

@@ -34,7 +34,7 @@ namespace lcerl::coordinator {
 
 class ServiceMetrics;
 
-class ServicePorts : public LcerlPorts, public CurveRows::Ports {
+class ServicePorts : public DriverPorts, public CurveRows::Ports {
  public:
   // between_episodes runs at the top of every loop iteration (checkpoints, a test's kill hook).
   ServicePorts(dds::RoleProcess& role, CoordinatorLink* link, ServiceMetrics* metrics,
@@ -74,11 +74,11 @@ class ServicePorts : public LcerlPorts, public CurveRows::Ports {
   double last_rl_return() const { return curve_.last_rl_return(); }
   const msg::LearnerReport& final_report() const { return final_report_; }  // the learner's FINISH answer
 
-  // LcerlPorts
+  // DriverPorts
   StepCounts Counts() const override { return {counted(), TotalEnvSteps()}; }
   const nn::MlpShape& ActorShape() const override { return shape_; }
   bool TrainingDone() const override;
-  Status BetweenEpisodes(const LcerlDriver& driver) override;
+  Status BetweenEpisodes(const Driver& driver) override;
   Status RlPhase() override;
   Status AwaitRlProgress() override;
   Status RlActor(DriverActor* actor) override;
@@ -86,7 +86,7 @@ class ServicePorts : public LcerlPorts, public CurveRows::Ports {
   Status MakeChildren(uint64_t generation, const std::vector<float>& parent, double f_before,
                       std::vector<DriverChild>* children) override;
   Status ClusterStates(uint64_t generation, std::vector<float>* states) override;
-  Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites,
+  Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites, const std::vector<uint64_t>& streams,
                    std::vector<EliteEpisode>* episodes) override;
   void BestArchiveChanged(const DriverActor& best) override { curve_.BestArchiveChanged(best); }
   Status GenerationDone(const io::GenerationRecord& record, double seconds) override;

@@ -53,7 +53,7 @@ constexpr double kProgressSeconds = 5.0;
 constexpr char kRole[] = "reference";
 
 // Algorithm 1 in one process: the driver's ports (coordinator/lcerl_driver.h) over an in-process trainer and envs.
-class ReferenceRun : public coordinator::LcerlPorts {
+class ReferenceRun : public coordinator::DriverPorts {
  public:
   ReferenceRun(const config::RunConfig& config, const std::string& out_dir, bool resume,
                const std::atomic<bool>* stop)
@@ -68,11 +68,11 @@ class ReferenceRun : public coordinator::LcerlPorts {
 
   Status Run();
 
-  // coordinator::LcerlPorts
+  // coordinator::DriverPorts
   coordinator::StepCounts Counts() const override { return {steps_.counted_steps(), steps_.total_env_steps()}; }
   const nn::MlpShape& ActorShape() const override { return td3_->actor_shape(); }
   bool TrainingDone() const override { return steps_.counted_steps() >= budget_; }
-  Status BetweenEpisodes(const coordinator::LcerlDriver& driver) override;
+  Status BetweenEpisodes(const coordinator::Driver& driver) override;
   Status RlPhase() override;
   Status AwaitRlProgress() override { return Status::OK(); }
   Status RlActor(DriverActor* actor) override;
@@ -80,7 +80,7 @@ class ReferenceRun : public coordinator::LcerlPorts {
   Status MakeChildren(uint64_t generation, const std::vector<float>& parent, double f_before,
                       std::vector<coordinator::DriverChild>* children) override;
   Status ClusterStates(uint64_t generation, std::vector<float>* states) override;
-  Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites,
+  Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites, const std::vector<uint64_t>& streams,
                    std::vector<coordinator::EliteEpisode>* episodes) override;
   void BestArchiveChanged(const DriverActor&) override {}  // the next curve row reads driver_.best_archive()
   Status GenerationDone(const io::GenerationRecord& record, double seconds) override;
@@ -328,7 +328,7 @@ Status ReferenceRun::TrainingHealth() const {
                                         ", counted step " + std::to_string(steps_.counted_steps()));
 }
 
-Status ReferenceRun::BetweenEpisodes(const coordinator::LcerlDriver&) {
+Status ReferenceRun::BetweenEpisodes(const coordinator::Driver&) {
   if (!write_error_.ok()) return write_error_;
   const int64_t j = steps_.counted_steps();
   const bool stopping = stop_ != nullptr && stop_->load();
@@ -419,13 +419,11 @@ Status ReferenceRun::ClusterStates(uint64_t generation, std::vector<float>* stat
   return Status::OK();
 }
 
-Status ReferenceRun::RunElites(uint64_t generation, const std::vector<DriverActor>& elites,
-                               std::vector<coordinator::EliteEpisode>* episodes) {
-  const int n = lcerl_.population_size();
+Status ReferenceRun::RunElites(uint64_t, const std::vector<DriverActor>& elites,
+                               const std::vector<uint64_t>& streams, std::vector<coordinator::EliteEpisode>* episodes) {
   for (size_t e = 0; e < elites.size() && steps_.counted_steps() < budget_; ++e) {
     rollout_worker::ElitePolicy policy(td3_->actor_shape(), elites[e].params.data(), spec_,
-                                       lcerl_.elite_exploration_noise(), config_.seed(),
-                                       streams::EliteTask(generation, n, static_cast<int>(e)));
+                                       lcerl_.elite_exploration_noise(), config_.seed(), streams[e]);
     const rollout_worker::EpisodeResult episode = rollout_worker::RunEpisode(
         *rollout_env_, policy.reset_rng(), [&policy](const float* obs, float* action) { policy(obs, action); },
         [this](const rollout_worker::StepRecord& step) { return OnTrainingStep(step, EpisodeKind::kElite); });

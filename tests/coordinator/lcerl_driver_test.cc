@@ -47,7 +47,7 @@ config::RunConfig Config(const std::vector<std::string>& overrides = {}) {
 
 // Ports that take fixed-length episodes and give every actor a fitness read off its first parameter, so that the
 // tests know which actor is best.
-class FakePorts : public LcerlPorts {
+class FakePorts : public DriverPorts {
  public:
   explicit FakePorts(const config::RunConfig& config) : budget_(config.budget().counted_steps()) {
     shape_.sizes = {3, 4, 2};
@@ -58,7 +58,7 @@ class FakePorts : public LcerlPorts {
   StepCounts Counts() const override { return {counted_, total_}; }
   const nn::MlpShape& ActorShape() const override { return shape_; }
   bool TrainingDone() const override { return counted_ >= budget_; }
-  Status BetweenEpisodes(const LcerlDriver& driver) override {
+  Status BetweenEpisodes(const Driver& driver) override {
     calls.push_back("between");
     driver_generation_seen.push_back(driver.generation());
     return Status::OK();
@@ -105,9 +105,12 @@ class FakePorts : public LcerlPorts {
     for (int i = 0; i < 8 * shape_.input_dim(); ++i) states->push_back(static_cast<float>(i % 5) - 2.0f);
     return Status::OK();
   }
-  Status RunElites(uint64_t, const std::vector<DriverActor>& elites, std::vector<EliteEpisode>* episodes) override {
+  Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites, const std::vector<uint64_t>& streams,
+                   std::vector<EliteEpisode>* episodes) override {
     calls.push_back("elites");
     elites_seen.push_back(elites);
+    EXPECT_EQ(streams.size(), elites.size());
+    for (size_t e = 0; e < streams.size(); ++e) EXPECT_EQ(streams[e], generation * 4 + e) << "EliteTask(g, N = 4, e)";
     for (const DriverActor& e : elites) {
       if (counted_ >= budget_) break;
       const int64_t steps = std::min<int64_t>(kEliteEpisodeSteps, budget_ - counted_);
