@@ -20,6 +20,14 @@ inline constexpr char kFitnessReset[] = "fitness-reset";
 inline constexpr char kEliteReset[] = "elite-reset";
 inline constexpr char kEliteNoise[] = "elite-noise";
 
+// ERL and PDERL (coordinator/erl_driver.h): the initial individual i ("erl-population", i); generation g's plan
+// ("erl-epoch", g); its k-th crossover and the mutation of slot s (ChildId(g, N, k), ChildId(g, N, s)); the e-th
+// evaluation episode of g, individual-major (its reset: kEliteReset at ChildId(g, N x episodes per actor, e)).
+inline constexpr char kErlPopulation[] = "erl-population";
+inline constexpr char kErlEpoch[] = "erl-epoch";
+inline constexpr char kErlCrossover[] = "erl-crossover";
+inline constexpr char kErlMutation[] = "erl-mutation";
+
 // Child i of generation g of a population of n: its actor id, unique and increasing over the run, which is also
 // its archive id and the index of its per-child streams.
 inline uint64_t ChildId(uint64_t generation, int n, int i) {
