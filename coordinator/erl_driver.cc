@@ -1,5 +1,6 @@
 #include "coordinator/erl_driver.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -8,11 +9,31 @@
 #include "common/nn/flat_params.h"
 #include "common/nn/init.h"
 #include "common/rng/lcerl_streams.h"
+#include "common/util/finite.h"
 #include "common/util/text.h"
 #include "coordinator/archive.h"
 #include "coordinator/run_output.h"
 
 namespace lcerl::coordinator {
+
+ErlOptions ErlOptionsFromConfig(const config::ErlConfig& erl) {
+  ErlOptions o;
+  o.population_size = erl.population_size();
+  o.episodes_per_actor = erl.episodes_per_actor();
+  o.sync_period = erl.sync_period();
+  o.sync_spares_champion = erl.sync_spares_champion();
+  o.epoch.elites = std::max(1, static_cast<int>(erl.elite_fraction() * erl.population_size()));
+  o.epoch.tournament_size = erl.tournament_size();
+  o.epoch.crossover_probability = erl.crossover_probability();
+  o.epoch.mutation_probability = erl.mutation_probability();
+  o.mutation.strength = erl.mutation_strength();
+  o.mutation.fraction = erl.mutation_fraction();
+  o.mutation.super_probability = erl.super_mutation_probability();
+  o.mutation.super_strength = erl.super_mutation_strength();
+  o.mutation.reset_probability = erl.reset_probability();
+  o.mutation.weight_limit = erl.weight_limit();
+  return o;
+}
 
 Status CheckErlOptions(const ErlOptions& options) {
   if (options.population_size < 2)
@@ -141,6 +162,58 @@ Status ErlDriver::Generation() {
   ++generation_;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return ports_->GenerationDone(record, seconds);
+}
+
+void ErlDriver::SaveTo(ErlDriverState* state) const {
+  state->Clear();
+  state->set_generation(generation_);
+  for (size_t slot = 0; slot < population_.size(); ++slot) {
+    DriverActorState* a = state->add_population();
+    a->set_id(static_cast<int64_t>(slot));
+    a->mutable_params()->Assign(population_[slot].begin(), population_[slot].end());
+    state->add_origins(origins_[slot]);
+  }
+  if (champion_.id >= 0) {
+    DriverActorState* c = state->mutable_champion();
+    c->set_id(champion_.id);
+    c->set_fitness(champion_.fitness);
+    c->mutable_params()->Assign(champion_.params.begin(), champion_.params.end());
+  }
+}
+
+Status ErlDriver::RestoreFrom(const ErlDriverState& state, size_t actor_size) {
+  auto check_params = [actor_size](const DriverActorState& a, const std::string& what) {
+    if (a.params_size() != static_cast<int>(actor_size))
+      return Status::Corruption(what + " has " + std::to_string(a.params_size()) + " parameters, the network " +
+                                std::to_string(actor_size));
+    if (int64_t i = FirstNonFinite(a.params().data(), a.params_size()); i >= 0)
+      return Status::Corruption(what + ": parameter " + std::to_string(i) + " is " + NumberText(a.params(i)));
+    return Status::OK();
+  };
+  if (state.generation() < 0) return Status::Corruption("ERL state: generation " + std::to_string(state.generation()));
+  if (state.population_size() != options_.population_size || state.origins_size() != options_.population_size)
+    return Status::Corruption("ERL state: " + std::to_string(state.population_size()) + " individuals and " +
+                              std::to_string(state.origins_size()) + " origins, the run has " +
+                              std::to_string(options_.population_size));
+  for (int slot = 0; slot < state.population_size(); ++slot)
+    if (Status s = check_params(state.population(slot), "ERL individual " + std::to_string(slot)); !s.ok()) return s;
+  if (state.has_champion()) {
+    if (Status s = check_params(state.champion(), "ERL champion"); !s.ok()) return s;
+    if (!std::isfinite(state.champion().fitness()))
+      return Status::Corruption("ERL champion has fitness " + NumberText(state.champion().fitness()));
+  }
+  generation_ = state.generation();
+  population_.clear();
+  origins_.clear();
+  for (int slot = 0; slot < state.population_size(); ++slot) {
+    population_.emplace_back(state.population(slot).params().begin(), state.population(slot).params().end());
+    origins_.push_back(state.origins(slot));
+  }
+  champion_ = DriverActor();
+  if (state.has_champion())
+    champion_ = {state.champion().id(), state.champion().fitness(),
+                 std::vector<float>(state.champion().params().begin(), state.champion().params().end())};
+  return Status::OK();
 }
 
 }  // namespace lcerl::coordinator

@@ -21,6 +21,7 @@
 #include "common/config/lcerl_config.pb.h"
 #include "common/util/status.h"
 #include "coordinator/driver_ports.h"
+#include "coordinator/lcerl_driver_state.pb.h"
 #include "coordinator/erl_epoch.h"
 #include "coordinator/erl_operators.h"
 
@@ -34,6 +35,9 @@ struct ErlOptions {
   ErlEpochOptions epoch;
   ErlMutationOptions mutation;
 };
+
+// The options of a validated config's erl { ... } (lcerl_config.proto, ErlConfig).
+ErlOptions ErlOptionsFromConfig(const config::ErlConfig& erl);
 
 // InvalidArgument naming the field unless population_size >= 2, episodes_per_actor >= 1, sync_period >= 1 and the
 // epoch's options pass CheckErlEpochOptions.
@@ -54,6 +58,12 @@ class ErlDriver : public Driver {
   // "+mutated" when mutated after.
   const std::vector<std::string>& origins() const { return origins_; }
   const io::OutputRecord& output() const { return output_; }
+
+  // The population's state between generations, for a role's checkpoint, and back (actor_size: the network's
+  // parameter count). RestoreFrom changes nothing unless the state fits: Corruption naming what does not (a
+  // population of another size, an actor of another size, a parameter that is not finite, a negative generation).
+  void SaveTo(ErlDriverState* state) const;
+  Status RestoreFrom(const ErlDriverState& state, size_t actor_size);
 
  private:
   Status Generation();

@@ -11,9 +11,11 @@ TrainerOptions TrainerOptionsFromConfig(const lcerl::config::RunConfig& config) 
   o.task = task.name();
   o.task_options = episode::TaskOptionsFromConfig(task);
 
-  o.algorithm = config.algorithm() == config::DDPG  ? Algorithm::kDdpg
-                : config.algorithm() == config::SAC ? Algorithm::kSac
-                                                    : Algorithm::kTd3;
+  // ERL's RL learner is erl.learner (TD3 or DDPG); LCERL's is TD3.
+  const config::Algorithm learner = config.algorithm() == config::ERL ? config.erl().learner() : config.algorithm();
+  o.algorithm = learner == config::DDPG  ? Algorithm::kDdpg
+                : learner == config::SAC ? Algorithm::kSac
+                                         : Algorithm::kTd3;
   o.seed = config.seed();
   o.total_steps = config.budget().counted_steps();
   o.eval_interval = config.eval().interval_steps();

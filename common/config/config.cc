@@ -4,6 +4,7 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <type_traits>
+#include <utility>
 
 #include "common/config/memg_config.h"
 #include "common/env/registry.h"
@@ -307,6 +309,27 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
                 "must be < sac.log_std_max (" + NumberText(sac.log_std_max()) + "), got " +
                     NumberText(sac.log_std_min()));
 
+  const ErlConfig& erl = c.erl();
+  check.InRange(erl.population_size(), 2, kMaxPopulation, "erl.population_size");
+  check.Require(erl.elite_fraction() >= 0 && erl.elite_fraction() < 1, "erl.elite_fraction",
+                "must be in [0, 1), got " + NumberText(erl.elite_fraction()));
+  check.InRange(erl.episodes_per_actor(), 1, kMaxEpisodesPerEvaluation, "erl.episodes_per_actor");
+  check.Positive(erl.sync_period(), "erl.sync_period");
+  check.Positive(erl.tournament_size(), "erl.tournament_size");
+  for (const auto& [value, field] : {std::pair{erl.crossover_probability(), "erl.crossover_probability"},
+                                     std::pair{erl.mutation_probability(), "erl.mutation_probability"},
+                                     std::pair{erl.mutation_fraction(), "erl.mutation_fraction"},
+                                     std::pair{erl.super_mutation_probability(), "erl.super_mutation_probability"},
+                                     std::pair{erl.reset_probability(), "erl.reset_probability"}})
+    check.InRange(value, 0.0, 1.0, field);
+  check.Require(erl.super_mutation_probability() + erl.reset_probability() <= 1, "erl.reset_probability",
+                "with erl.super_mutation_probability must be <= 1");
+  check.Require(erl.mutation_strength() >= 0, "erl.mutation_strength", "must be >= 0");
+  check.Require(erl.super_mutation_strength() >= 0, "erl.super_mutation_strength", "must be >= 0");
+  check.Positive(erl.weight_limit(), "erl.weight_limit");
+  check.Require(erl.learner() == TD3 || erl.learner() == DDPG, "erl.learner",
+                "must be TD3 or DDPG, got " + Algorithm_Name(erl.learner()));
+
   const LcerlConfig& l = c.lcerl();
   check.InRange(l.delta(), 0.0, 1.0, "lcerl.delta");
   check.InRange(l.early_stop_fraction(), 0.0, 1.0, "lcerl.early_stop_fraction");
@@ -402,6 +425,12 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path, const std::vector<std
 
 void FillDefaults(RunConfig* config) { FillDefaultsOf(config); }
 
+int ErlElites(const ErlConfig& erl) {
+  return std::max(1, static_cast<int>(erl.elite_fraction() * erl.population_size()));
+}
+
+bool IsPopulationAlgorithm(Algorithm algorithm) { return algorithm == LCERL || algorithm == ERL; }
+
 std::string DefiningConfigText(const RunConfig& config) {
   RunConfig defining;
   defining.set_seed(config.seed());
@@ -409,6 +438,7 @@ std::string DefiningConfigText(const RunConfig& config) {
   *defining.mutable_task() = config.task();
   *defining.mutable_td3() = config.td3();
   *defining.mutable_sac() = config.sac();
+  *defining.mutable_erl() = config.erl();
   *defining.mutable_lcerl() = config.lcerl();
   *defining.mutable_budget() = config.budget();
   *defining.mutable_eval() = config.eval();

@@ -39,6 +39,12 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path, const std::vector<std
 // effective values. Fields without a schema default (task options meaning "the task's own default") stay unset.
 void FillDefaults(RunConfig* config);
 
+// ERL's elites: max(1, int(elite_fraction x population_size)), as their code computes them.
+int ErlElites(const ErlConfig& erl);
+// Whether the algorithm runs a population over the driver ports (coordinator/driver_ports.h): LCERL and ERL; the
+// others run in the embedded trainer (learner/embedded_trainer.h).
+bool IsPopulationAlgorithm(Algorithm algorithm);
+
 // The run id every sample of this run carries: run_id if set, else "run-<hash>" of the fields that define the
 // run (seed, algorithm, task, td3, lcerl, budget, eval), so processes started separately from the same config
 // file agree on it while process-local settings (dds, service, output_dir) may differ.

@@ -90,11 +90,12 @@ int Train(int argc, char** argv) {
   ArgParser p("lcerl train",
               "A whole run on this host. Runners: service (LCERL's default): a coordinator, a learner and N\n"
               "workers as processes over DDS (docs/service.md); reference: the sequential reference of\n"
-              "Algorithm 1 in this process (TD3, DDPG and SAC always run the embedded single-process trainer).\n"
-              "Writes config.pbtxt, curve.csv, generations.jsonl, final_actor.pb (and for LCERL output.json,\n"
+              "Algorithm 1 (or ERL's loop) in this process (TD3, DDPG and SAC always run the embedded\n"
+              "single-process trainer; ERL runs in the reference runner). Writes config.pbtxt, curve.csv,\n"
+              "generations.jsonl, final_actor.pb (and for LCERL and ERL output.json,\n"
               "best_archive_actor.pb), metrics/, logs/, launches.jsonl and checkpoints/ into --out (default:\n"
               "output_dir of the config); refuses a directory that holds a run unless --overwrite. --resume DIR\n"
-              "continues a service run or a reference-runner run (LCERL, TD3, DDPG, SAC) from its newest\n"
+              "continues a service run or a reference-runner run (LCERL, ERL, TD3, DDPG, SAC) from its newest\n"
               "checkpoint (the runner that made it, found from its checkpoints). Ctrl-C or SIGTERM: the run\n"
               "takes a checkpoint first (Ctrl-C again stops at once); exit 130.");
   cf.AddTo(p);
@@ -102,7 +103,7 @@ int Train(int argc, char** argv) {
   p.AddString("out", &out_dir, "output directory");
   p.AddInt("workers", &workers, "rollout workers (service runner; default service.workers)");
   p.AddString("mode", &mode, "lockstep|async (service runner; default service.mode)");
-  p.AddString("runner", &runner, "service|reference (default: service for LCERL, reference for TD3/DDPG/SAC)");
+  p.AddString("runner", &runner, "service|reference (default: service for LCERL, reference for ERL/TD3/DDPG/SAC)");
   p.AddString("resume", &resume, "continue the run in this directory from its last checkpoint (its own config)");
   p.AddBool("overwrite", &overwrite, "start afresh in --out even if it holds a run (default: refuse)");
   p.AddString("bin-dir", &bin_dir, "where lcerl-coordinator, -learner and -worker are (default: next to lcerl)");
@@ -144,9 +145,12 @@ int Train(int argc, char** argv) {
                                                       "continued (--overwrite starts it afresh)"));
   if (runner.empty()) runner = lcerl && !reference_checkpoints ? "service" : "reference";
   if (runner == "service" && !lcerl)
-    return UsageError("lcerl train", Status::InvalidArgument("--runner service runs LCERL configs; " +
-                                                             config::Algorithm_Name(config->algorithm()) +
-                                                             " runs in the embedded trainer (--runner reference)"));
+    return UsageError("lcerl train", Status::InvalidArgument(
+                                         "--runner service runs LCERL configs; " +
+                                         config::Algorithm_Name(config->algorithm()) +
+                                         (config::IsPopulationAlgorithm(config->algorithm())
+                                              ? " runs in the reference runner for now (--runner reference)"
+                                              : " runs in the embedded trainer (--runner reference)")));
 
 
   std::error_code ec;
@@ -211,7 +215,7 @@ int Main(int argc, char** argv) {
       "       lcerl sweep --resume DIR [--jobs N] [--verbose]\n"
       "       lcerl report DIR... [--out DIR] [--baseline ARM]\n"
       "       lcerl security init DIR [--roles ...] [--days N] | add-worker DIR NAME | check DIR\n"
-      "LCERL (late-start clustering evolutionary RL) and its TD3/DDPG/SAC baselines. --help on each command.\n";
+      "LCERL (late-start clustering evolutionary RL) and its TD3/DDPG/SAC/ERL baselines. --help on each command.\n";
   if (argc < 2) return std::fprintf(stderr, "%s", usage), 2;
   const std::string command = argv[1];
   if (command == "--help" || command == "-h" || command == "help") return std::printf("%s", usage), 0;

@@ -209,8 +209,9 @@ StatusOr<Run> LoadRun(const std::string& dir) {
   run.curve = std::move(*curve);
   if (Status s = LoadLearnerMetrics(dir, &run); !s.ok()) return s;
   if (Status s = LoadMemgTestCost(dir, &run); !s.ok()) return s;
+  // The fitness chart reads LCERL's records (f_before, its operators'); ERL's generations hold its population.
   const std::string generations_path = dir + "/generations.jsonl";
-  if (fs::exists(generations_path)) {
+  if (config.algorithm() == config::LCERL && fs::exists(generations_path)) {
     auto generations_text = ReadTextFile(generations_path);
     if (!generations_text.ok()) return generations_text.status();
     auto generations = io::ParseGenerationsJsonl(*generations_text, generations_path);

@@ -277,7 +277,7 @@ bool Finished(const Run& run) {
   double unused = 0;
   LastCurveRow(run.dir, &counted, &unused);
   if (counted != run.budget || !fs::exists(run.dir + "/final_actor.pb")) return false;
-  return run.config.algorithm() != config::LCERL || fs::exists(run.dir + "/output.json");
+  return !config::IsPopulationAlgorithm(run.config.algorithm()) || fs::exists(run.dir + "/output.json");
 }
 
 // Sets run->state / resume from its directory. InvalidArgument if the directory holds a run of another config.

@@ -27,6 +27,7 @@
 #include "common/rng/rng.h"
 #include "common/util/test_hooks.h"
 #include "deploy/reference/reference_state.pb.h"
+#include "coordinator/erl_driver.h"
 #include "coordinator/lcerl_driver.h"
 #include "common/rng/lcerl_streams.h"
 #include "common/io/run_records.h"
@@ -64,7 +65,11 @@ class ReferenceRun : public coordinator::DriverPorts {
         stop_(stop),
         budget_(config.budget().counted_steps()),
         steps_(config.budget().counting()),
-        driver_(config, out_dir, this) {}
+        driver_(config, out_dir, this) {
+    if (config.algorithm() == config::ERL)
+      erl_ = std::make_unique<coordinator::ErlDriver>(config, coordinator::ErlOptionsFromConfig(config.erl()), out_dir,
+                                                      this);
+  }
 
   Status Run();
 
@@ -82,7 +87,7 @@ class ReferenceRun : public coordinator::DriverPorts {
   Status ClusterStates(uint64_t generation, std::vector<float>* states) override;
   Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites, const std::vector<uint64_t>& streams,
                    std::vector<coordinator::EliteEpisode>* episodes) override;
-  void BestArchiveChanged(const DriverActor&) override {}  // the next curve row reads driver_.best_archive()
+  void BestArchiveChanged(const DriverActor&) override {}  // the next curve row reads driver().best_archive()
   Status GenerationDone(const io::GenerationRecord& record, double seconds) override;
   Status EndTraining() override;
   Status MeasureOutput(const DriverActor* best_elite, coordinator::OutputMeasurement* out) override;
@@ -92,6 +97,13 @@ class ReferenceRun : public coordinator::DriverPorts {
 
  private:
   Status Setup();
+  // The driver of this run's algorithm.
+  const coordinator::Driver& driver() const {
+    return erl_ ? static_cast<const coordinator::Driver&>(*erl_) : driver_;
+  }
+  std::string Label() const {
+    return config::Algorithm_Name(config_.algorithm()) + " " + spec_.name + " seed " + std::to_string(config_.seed());
+  }
   // The run's whole state at the top of Algorithm 1's loop; the newest two files kept.
   Status SaveCheckpoint();
   // The newest checkpoint that reads and fits; sets *curve_bytes / *generations_bytes to where the files end.
@@ -119,6 +131,7 @@ class ReferenceRun : public coordinator::DriverPorts {
   int64_t budget_;
   coordinator::StepAccounting steps_;
   coordinator::LcerlDriver driver_;
+  std::unique_ptr<coordinator::ErlDriver> erl_;  // algorithm ERL: its driver, instead of driver_
 
   std::unique_ptr<env::Env> rl_env_, rollout_env_, eval_env_;
   env::TaskSpec spec_;
@@ -186,7 +199,8 @@ Status ReferenceRun::SaveCheckpoint() {
   trainer_->SaveTo(state.mutable_trainer(), &blobs);
   state.set_counted_steps(steps_.counted_steps());
   state.set_total_env_steps(steps_.total_env_steps());
-  driver_.SaveTo(state.mutable_driver());
+  if (erl_) erl_->SaveTo(state.mutable_erl_driver());
+  else driver_.SaveTo(state.mutable_driver());
   state.set_next_eval_step(next_eval_);
   state.set_last_row_step(last_row_);
   state.set_last_rl_eval(last_rl_eval_);
@@ -229,11 +243,15 @@ Status ReferenceRun::RestoreNewestCheckpoint(uint64_t* curve_bytes, uint64_t* ge
 }
 
 Status ReferenceRun::Restore(const ReferenceState& state, const io::CheckpointContents& contents) {
-  if (!state.has_driver())
-    return Status::Corruption("no Algorithm 1 state (a checkpoint of an lcerl before the one driver): start the run "
-                              "afresh");
+  if (erl_ ? !state.has_erl_driver() : !state.has_driver())
+    return Status::Corruption(erl_ ? "no ERL state in a checkpoint of an ERL run"
+                                   : "no Algorithm 1 state (a checkpoint of an lcerl before the one driver): start "
+                                     "the run afresh");
   if (Status s = trainer_->RestoreFrom(state.trainer(), contents); !s.ok()) return s;
-  if (Status s = driver_.RestoreFrom(state.driver(), td3_->actor().size()); !s.ok()) return s;
+  if (Status s = erl_ ? erl_->RestoreFrom(state.erl_driver(), td3_->actor().size())
+                      : driver_.RestoreFrom(state.driver(), td3_->actor().size());
+      !s.ok())
+    return s;
   steps_.Restore(state.counted_steps(), state.total_env_steps());
   next_eval_ = state.next_eval_step();
   last_row_ = state.last_row_step();
@@ -265,7 +283,7 @@ void ReferenceRun::WriteCurveRow(int64_t counted_label) {
   row.wall_seconds = Seconds();
   row.rl_return_mean = rl_eval.return_mean;
   row.rl_return_std = rl_eval.return_std;
-  const DriverActor& best_archive = driver_.best_archive();
+  const DriverActor& best_archive = driver().best_archive();
   if (best_archive.id >= 0) {
     const learner::EvalResult best_eval = Evaluate(best_archive.params.data(), episodes);
     last_best_eval_ = best_eval.return_mean;
@@ -302,10 +320,10 @@ void ReferenceRun::MaybeProgress(const char* phase) {
   if (since < kProgressSeconds) return;
   const int64_t counted = steps_.counted_steps();
   const double rate = (counted - progress_counted_) / since;
-  spdlog::info("LCERL {} seed {}: {} counted {}/{} ({:.1f}%), total env steps {}, {:.0f} counted steps/s, "
-               "generation {}, last eval rl {:.1f} best-archive {:.1f}, ETA {}",
-               spec_.name, config_.seed(), phase, counted, budget_, 100.0 * counted / budget_,
-               steps_.total_env_steps(), rate, driver_.generation(), last_rl_eval_, last_best_eval_,
+  spdlog::info("{}: {} counted {}/{} ({:.1f}%), total env steps {}, {:.0f} counted steps/s, "
+               "generation {}, last eval rl {:.1f} {} {:.1f}, ETA {}",
+               Label(), phase, counted, budget_, 100.0 * counted / budget_, steps_.total_env_steps(), rate,
+               driver().generation(), last_rl_eval_, erl_ ? "champion" : "best-archive", last_best_eval_,
                FormatDuration((budget_ - counted) / std::max(rate, 1e-9)));
   last_progress_ = now;
   progress_counted_ = counted;
@@ -319,13 +337,12 @@ bool ReferenceRun::OnTrainingStep(const rollout_worker::StepRecord& step, Episod
                   steps_.counted_steps());
   MaybeEvaluate();
   MaybeProgress(kind == EpisodeKind::kRl ? (steps_.counted_steps() < trainer_->start_steps() ? "warm-up" : "rl")
-                                         : "elites");
+                                         : erl_ ? "population" : "elites");
   return steps_.counted_steps() < budget_ && trainer_->health().ok();
 }
 
 Status ReferenceRun::TrainingHealth() const {
-  return trainer_->health().WithContext("LCERL " + spec_.name + " seed " + std::to_string(config_.seed()) +
-                                        ", counted step " + std::to_string(steps_.counted_steps()));
+  return trainer_->health().WithContext(Label() + ", counted step " + std::to_string(steps_.counted_steps()));
 }
 
 Status ReferenceRun::BetweenEpisodes(const coordinator::Driver&) {
@@ -460,12 +477,22 @@ Status ReferenceRun::Run() {
   if (Status s = Setup(); !s.ok()) return s;
   start_ = last_progress_ = Clock::now();
   progress_counted_ = steps_.counted_steps();
-  const coordinator::LateStartGate& gate = driver_.gate();
-  spdlog::info("LCERL reference run: {} seed {}, budget {} counted steps ({}), EA from j = {}{}{}", spec_.name,
-               config_.seed(), budget_, config::StepCounting_Name(steps_.mode()), gate.late_start_step(),
-               gate.early_stop_step() >= 0 ? " until j = " + std::to_string(gate.early_stop_step()) : "",
-               resume_ ? ", resumed at j = " + std::to_string(steps_.counted_steps()) : "");
+  const std::string resumed = resume_ ? ", resumed at j = " + std::to_string(steps_.counted_steps()) : "";
+  if (erl_) {
+    const config::ErlConfig& erl = config_.erl();
+    spdlog::info("ERL reference run: {} seed {}, budget {} counted steps ({}), population {} x {} episodes, "
+                 "{} learner, RL actor synced every {} generations{}",
+                 spec_.name, config_.seed(), budget_, config::StepCounting_Name(steps_.mode()),
+                 erl.population_size(), erl.episodes_per_actor(), config::Algorithm_Name(erl.learner()),
+                 erl.sync_period(), resumed);
+  } else {
+    const coordinator::LateStartGate& gate = driver_.gate();
+    spdlog::info("LCERL reference run: {} seed {}, budget {} counted steps ({}), EA from j = {}{}{}", spec_.name,
+                 config_.seed(), budget_, config::StepCounting_Name(steps_.mode()), gate.late_start_step(),
+                 gate.early_stop_step() >= 0 ? " until j = " + std::to_string(gate.early_stop_step()) : "", resumed);
+  }
   if (!resume_) MaybeEvaluate();  // the row at j = 0
+  if (erl_) return erl_->Run();
   return driver_.Run();
 }
 
@@ -479,7 +506,7 @@ Status RunReference(const config::RunConfig& config, const std::string& out_dir,
   // A resume keeps the config.pbtxt it was started with (its defining fields are what the checkpoint checks).
   if (!resume)
     if (Status s = WriteTextFileAtomically(out_dir + "/config.pbtxt", config::EffectiveConfigText(config)); !s.ok()) return s;
-  if (config.algorithm() != config::LCERL) {
+  if (!config::IsPopulationAlgorithm(config.algorithm())) {
     // TD3/DDPG/SAC: no EA, so the embedded trainer is Algorithm 1 without lines 10-35 (SAC: with its learner).
     if (!resume)
       if (Status s = WriteTextFileAtomically(out_dir + "/generations.jsonl", ""); !s.ok()) return s;

@@ -318,5 +318,29 @@ TEST(ReferenceResume, SigtermCheckpointsAndExits130) {
   ExpectSameRun(base + "/whole", base + "/stopped");
 }
 
+// ERL's population in a reference checkpoint: killed mid-generation (the population's episodes under way), resumed,
+// and equal to the uninterrupted run bit for bit.
+std::vector<std::string> ErlArgs(const std::string& out) {
+  return {BinPath("lcerl"), "train", "--config", SourcePath("deploy/configs/erl.pbtxt"), "--set",
+          "budget.counted_steps=4000", "--set", "checkpoint.interval_steps=1000", "--set", "td3.start_steps=1000",
+          "--set", "td3.hidden_width=64", "--set", "eval.interval_steps=1000", "--set", "eval.episodes=2", "--set",
+          "erl.population_size=4", "--set", "erl.episodes_per_actor=2", "--set", "erl.elite_fraction=0.25", "--set",
+          "erl.sync_period=2", "--set", "lcerl.final_eval_episodes=2", "--out", out};
+}
+
+TEST(ReferenceResume, KilledErlRunResumesToTheUninterruptedRun) {
+  const std::string base = testing::FreshTempDir("sweep", "erl");
+  ASSERT_EQ(RunToEnd(ErlArgs(base + "/whole")), 0);
+  setenv("LCERL_TEST_REFERENCE_KILL_AT_STEP", "2600", 1);
+  const int killed = RunToEnd(ErlArgs(base + "/killed"));
+  unsetenv("LCERL_TEST_REFERENCE_KILL_AT_STEP");
+  ASSERT_EQ(killed, 128 + SIGKILL);
+  ASSERT_FALSE(fs::exists(base + "/killed/final_actor.pb"));
+  ASSERT_EQ(RunToEnd({BinPath("lcerl"), "train", "--resume", base + "/killed"}), 0);
+  ExpectSameRun(base + "/whole", base + "/killed");
+  EXPECT_NE(ReadFile(base + "/killed/logs/train.log").find("resumed from checkpoint"), std::string::npos);
+  EXPECT_TRUE(fs::exists(base + "/whole/output.json"));
+}
+
 }  // namespace
 }  // namespace lcerl

@@ -134,6 +134,16 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   ExpectError(LoadRunConfig("", {"sac.log_std_max=1e300"}), {"sac.log_std_max", "[-100, 20]"});
   ExpectError(LoadRunConfig("", {"sac.target_entropy=nan"}), {"sac.target_entropy", "finite"});
   EXPECT_TRUE(LoadRunConfig("", {"algorithm=SAC", "sac.target_entropy=-1.5", "sac.auto_alpha=false"}).ok());
+  ExpectError(LoadRunConfig("", {"erl.population_size=1"}), {"erl.population_size", "1"});
+  ExpectError(LoadRunConfig("", {"erl.elite_fraction=1"}), {"erl.elite_fraction", "[0, 1)"});
+  ExpectError(LoadRunConfig("", {"erl.episodes_per_actor=0"}), {"erl.episodes_per_actor"});
+  ExpectError(LoadRunConfig("", {"erl.sync_period=0"}), {"erl.sync_period", "> 0"});
+  ExpectError(LoadRunConfig("", {"erl.mutation_probability=1.5"}), {"erl.mutation_probability", "1.5"});
+  ExpectError(LoadRunConfig("", {"erl.super_mutation_probability=0.6", "erl.reset_probability=0.6"}),
+              {"erl.reset_probability", "<= 1"});
+  ExpectError(LoadRunConfig("", {"erl.learner=SAC"}), {"erl.learner", "TD3 or DDPG", "SAC"});
+  ExpectError(LoadRunConfig("", {"erl.weight_limit=0"}), {"erl.weight_limit", "> 0"});
+  EXPECT_TRUE(LoadRunConfig("", {"algorithm=ERL", "erl.learner=TD3", "erl.elite_fraction=0"}).ok());
   ExpectError(LoadRunConfig("", {"lcerl.nope=1"}), {"lcerl.nope", "no field 'nope'"});
   ExpectError(LoadRunConfig("", {"seed=-1"}), {"seed", "negative"});
   ExpectError(LoadRunConfig("", {"dds.discovery_server=localhost"}), {"dds.discovery_server", "HOST:PORT"});

@@ -224,5 +224,44 @@ TEST(ReferenceRunner, GenerationRecordsAccountForSteps) {
   }
 }
 
+// ERL (coordinator/erl_driver.h) in the reference runner: a small population, two episodes each; the run writes
+// the documented files, its generations follow each other with the population's episodes in them, generation 0
+// evaluates the initial population and generation 1 the epoch's (elite copies among them), and a seed gives the
+// same run twice.
+std::vector<std::string> TinyErl() {
+  return {"erl.population_size=4", "erl.episodes_per_actor=2", "erl.elite_fraction=0.25", "erl.sync_period=2"};
+}
+
+TEST(ReferenceRunner, ErlRunsAndIsDeterministic) {
+  const std::string a = RunConfigFile("erl", "erl_a", TinyErl());
+  const std::string b = RunConfigFile("erl", "erl_b", TinyErl());
+  ExpectCompleteRun(a);
+  EXPECT_TRUE(std::filesystem::exists(a + "/output.json"));
+  EXPECT_TRUE(std::filesystem::exists(a + "/best_archive_actor.pb"));
+  EXPECT_EQ(CurveWithoutWallTime(a + "/curve.csv"), CurveWithoutWallTime(b + "/curve.csv"));
+  EXPECT_EQ(ReadFile(a + "/generations.jsonl"), ReadFile(b + "/generations.jsonl"));
+  EXPECT_EQ(ReadFile(a + "/final_actor.pb"), ReadFile(b + "/final_actor.pb"));
+  const std::vector<std::string> generations = Lines(ReadFile(a + "/generations.jsonl"));
+  ASSERT_GE(generations.size(), 2u);
+  auto field = [](const std::string& g, const std::string& key) {
+    return std::stoll(g.substr(g.find("\"" + key + "\":") + key.size() + 3));
+  };
+  EXPECT_EQ(field(generations[0], "counted_steps"), 0) << "ERL evaluates its population from the first step";
+  for (size_t i = 0; i + 1 < generations.size(); ++i)
+    EXPECT_EQ(field(generations[i + 1], "counted_steps"), field(generations[i], "counted_steps_end")) << i;
+  for (const std::string& g : generations) {
+    const size_t begin = g.find("\"elite_steps\":[") + 15;
+    const std::vector<std::string> steps = Split(g.substr(begin, g.find(']', begin) - begin));
+    EXPECT_EQ(steps.size(), 8u) << "4 individuals x 2 episodes: " << g;
+    int64_t sum = 0;
+    for (const std::string& cell : steps) sum += std::stoll(cell);
+    EXPECT_GT(field(g, "counted_steps_end") - field(g, "counted_steps"), sum) << "and the RL episode";
+  }
+  EXPECT_NE(generations[0].find("\"operator\":\"initial\""), std::string::npos) << generations[0];
+  EXPECT_NE(generations[1].find("\"operator\":\"elite_copy\""), std::string::npos) << generations[1];
+  const std::string c = RunConfigFile("erl", "erl_c", {"seed=1", TinyErl()[0], TinyErl()[1], TinyErl()[2]});
+  EXPECT_NE(ReadFile(a + "/generations.jsonl"), ReadFile(c + "/generations.jsonl"));
+}
+
 }  // namespace
 }  // namespace lcerl::reference
