@@ -29,7 +29,7 @@ run_test() {
 if [[ $which == all || $which == address ]]; then
   dir="${LCERL_ASAN_BUILD_DIR:-$repo/build-asan}"
   units=(util_test rng_test config_test validate_test io_test cli_test nn_test learner_test rollout_worker_test
-         coordinator_test reference_test run_metrics_test env_test memg_test)
+         coordinator_test erl_test reference_test run_metrics_test env_test memg_test)
   configure_and_build "$dir" address,undefined "${units[@]}" security_test
   export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   for unit in "${units[@]}"; do
