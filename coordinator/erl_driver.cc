@@ -96,7 +96,13 @@ Status ErlDriver::Generation() {
   }
   std::vector<EliteEpisode> episodes;
   if (Status s = ports_->RunElites(g, episodes_of, episode_streams, &episodes); !s.ok()) return s;
-  if (episodes.size() < episodes_of.size()) return Status::OK();  // the budget ended the generation
+  // The budget ended the generation (an individual's fitness would come from a cut episode): no selection.
+  if (episodes.size() < episodes_of.size() || !episodes.back().whole) {
+    if (ports_->TrainingDone()) return Status::OK();
+    return Status::Internal("generation " + std::to_string(generation_) + ": " + std::to_string(episodes.size()) +
+                            " of " + std::to_string(episodes_of.size()) +
+                            " population episodes came back, and the budget is not reached");
+  }
   std::vector<double> fitness(n, 0.0);
   for (int slot = 0; slot < n; ++slot) {
     for (int e = 0; e < k; ++e) fitness[slot] += episodes[slot * k + e].episode_return / k;
@@ -105,9 +111,10 @@ Status ErlDriver::Generation() {
   }
 
   // 2. The champion and the worst, before the epoch changes anything.
+  // Ties to the lowest slot, both (their code's list.index of the max and of the min).
   int champion = 0, worst = 0;
   for (int slot = 1; slot < n; ++slot) {
-    if (BetterActor(fitness[slot], id_of(slot), fitness[champion], id_of(champion))) champion = slot;
+    if (fitness[slot] > fitness[champion]) champion = slot;
     if (fitness[slot] < fitness[worst]) worst = slot;
   }
   champion_ = {id_of(champion), fitness[champion], population_[champion]};
@@ -135,6 +142,7 @@ Status ErlDriver::Generation() {
   std::vector<std::string> origins(n, "kept");
   for (const auto& c : plan.elite_copies) origins[c.to] = "elite_copy";
   for (const auto& c : plan.crossovers) origins[c.a] = origins[c.b] = "crossover";
+  for (const auto& [a, b] : plan.offspring_crossovers) origins[a] = origins[b] = "crossover";
   for (int slot : plan.mutated) origins[slot] += "+mutated";
   ApplyErlEpoch(plan, ports_->ActorShape(), options_.mutation,
                 [&](uint64_t i) { return Rng::Stream(seed, streams::kErlCrossover, streams::ChildId(g, n, static_cast<int>(i))); },

@@ -3,8 +3,9 @@
 // generation:
 //   1. every individual's episodes_per_actor episodes, noise-free, stored, counted and trained on (RunElites, the
 //      individuals in slot order, each one's episodes together); its fitness is their mean return;
-//   2. the champion (the best fitness; the curve's second actor and, after the last generation, the candidate
-//      output beside the RL actor) and the worst (the first lowest) are noted;
+//   2. the champion (the first highest fitness; the curve's second actor and, after the last generation, the
+//      candidate output beside the RL actor) and the worst (the first lowest) are noted; a generation the budget
+//      ends before its last episode is whole ends the run there, without a selection;
 //   3. the new population: the SSNE epoch's plan (erl_epoch.h) applied with ERL's operators;
 //   4. one RL episode (RlPhase: exploration noise, stored, counted, trained on step by step);
 //   5. every sync_period generations the RL actor is copied into the worst individual's slot (with

@@ -9,9 +9,9 @@
 namespace lcerl::coordinator {
 
 Status CheckErlEpochOptions(const ErlEpochOptions& options, int population_size) {
-  if (options.elites < 1 || options.elites >= population_size)
-    return Status::InvalidArgument("ERL elites must be in [1, population size - 1 = " +
-                                   std::to_string(population_size - 1) + "], got " + std::to_string(options.elites));
+  if (options.elites < 1 || 2 * options.elites > population_size)
+    return Status::InvalidArgument("ERL elites must be in [1, population size / 2 = " +
+                                   std::to_string(population_size / 2) + "], got " + std::to_string(options.elites));
   if (options.tournament_size < 1)
     return Status::InvalidArgument("ERL tournament size must be >= 1, got " + std::to_string(options.tournament_size));
   for (const auto& [value, name] : {std::pair{options.crossover_probability, "crossover probability"},

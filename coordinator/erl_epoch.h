@@ -63,7 +63,8 @@ struct ErlEpochPlan {
   int champion = 0;                     // the slot of the best individual's copy (new_elitists[0])
 };
 
-// InvalidArgument unless 1 <= elites < N, tournament_size >= 1 and both probabilities are in [0, 1].
+// InvalidArgument unless 1 <= elites <= N / 2 (beyond, step 4 may find no slot left for an elite's copy, or copy two
+// elites into one), tournament_size >= 1 and both probabilities are in [0, 1].
 Status CheckErlEpochOptions(const ErlEpochOptions& options, int population_size);
 
 // PDERL's pairs (step 5): every unordered pair of genomes (slots; a slot may appear twice), the fitter first

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 #include <utility>
@@ -313,7 +314,12 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   check.InRange(erl.population_size(), 2, kMaxPopulation, "erl.population_size");
   check.Require(erl.elite_fraction() >= 0 && erl.elite_fraction() < 1, "erl.elite_fraction",
                 "must be in [0, 1), got " + NumberText(erl.elite_fraction()));
-  check.InRange(erl.episodes_per_actor(), 1, kMaxEpisodesPerEvaluation, "erl.episodes_per_actor");
+  // Elitism copies each elite into a slot neither elite nor selected; past half of the population there may be
+  // none left, and an elite would overwrite another's copy (their code fails there).
+  check.Require(2 * ErlElites(erl) <= erl.population_size(), "erl.elite_fraction",
+                "gives " + std::to_string(ErlElites(erl)) + " elites of " + std::to_string(erl.population_size()) +
+                    ": at most half of erl.population_size can be elites");
+  check.InRange(erl.episodes_per_actor(), 1, kMaxErlEpisodesPerActor, "erl.episodes_per_actor");
   check.Positive(erl.sync_period(), "erl.sync_period");
   check.Positive(erl.tournament_size(), "erl.tournament_size");
   for (const auto& [value, field] : {std::pair{erl.crossover_probability(), "erl.crossover_probability"},
@@ -326,7 +332,8 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
                 "with erl.super_mutation_probability must be <= 1");
   check.Require(erl.mutation_strength() >= 0, "erl.mutation_strength", "must be >= 0");
   check.Require(erl.super_mutation_strength() >= 0, "erl.super_mutation_strength", "must be >= 0");
-  check.Positive(erl.weight_limit(), "erl.weight_limit");
+  check.Require(erl.weight_limit() > 0 && erl.weight_limit() <= std::numeric_limits<float>::max(), "erl.weight_limit",
+                "must be in (0, the largest float], got " + NumberText(erl.weight_limit()));
   check.Require(erl.learner() == TD3 || erl.learner() == DDPG, "erl.learner",
                 "must be TD3 or DDPG, got " + Algorithm_Name(erl.learner()));
 

@@ -26,6 +26,8 @@ inline constexpr int kMaxHiddenLayers = 64;
 inline constexpr int kMaxBatchSize = 1 << 20;
 inline constexpr int kMaxPopulation = 100000;
 inline constexpr int kMaxEpisodesPerEvaluation = 1000000;
+// A generation holds a parameter copy per population episode: far above their code's 5.
+inline constexpr int kMaxErlEpisodesPerActor = 100;
 inline constexpr int64_t kMaxBudgetSteps = int64_t{1} << 50;
 
 // Semantic checks (every floating-point field finite; ranges, K <= N, known task, ...). source is the file name

@@ -142,7 +142,11 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   ExpectError(LoadRunConfig("", {"erl.super_mutation_probability=0.6", "erl.reset_probability=0.6"}),
               {"erl.reset_probability", "<= 1"});
   ExpectError(LoadRunConfig("", {"erl.learner=SAC"}), {"erl.learner", "TD3 or DDPG", "SAC"});
-  ExpectError(LoadRunConfig("", {"erl.weight_limit=0"}), {"erl.weight_limit", "> 0"});
+  ExpectError(LoadRunConfig("", {"erl.weight_limit=0"}), {"erl.weight_limit", "(0, the largest float]"});
+  ExpectError(LoadRunConfig("", {"erl.weight_limit=1e39"}), {"erl.weight_limit", "1e+39"});
+  ExpectError(LoadRunConfig("", {"erl.elite_fraction=0.6"}), {"erl.elite_fraction", "6 elites of 10", "at most half"});
+  ExpectError(LoadRunConfig("", {"erl.episodes_per_actor=101"}), {"erl.episodes_per_actor", "101"});
+  EXPECT_TRUE(LoadRunConfig("", {"erl.elite_fraction=0.5"}).ok());
   EXPECT_TRUE(LoadRunConfig("", {"algorithm=ERL", "erl.learner=TD3", "erl.elite_fraction=0"}).ok());
   ExpectError(LoadRunConfig("", {"lcerl.nope=1"}), {"lcerl.nope", "no field 'nope'"});
   ExpectError(LoadRunConfig("", {"seed=-1"}), {"seed", "negative"});

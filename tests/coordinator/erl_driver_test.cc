@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -260,14 +262,82 @@ TEST(ErlDriverTest, ANonFiniteFitnessStopsTheRunNamingTheIndividual) {
   EXPECT_NE(s.ToString().find("generation 0"), std::string::npos) << s.ToString();
 }
 
+// ERL's code lets the RL actor overwrite the champion's fresh copy when that went into the worst slot; PDERL's
+// guard (sync_spares_champion) puts it into the next slot. A seed where the copy lands in the worst slot:
+TEST(ErlDriverTest, TheSyncSparesTheChampionsCopyOnlyWhenAsked) {
+  bool found = false;
+  for (uint64_t seed = 0; seed < 200 && !found; ++seed) {
+    for (bool spare : {false, true}) {
+      config::RunConfig config = Config(2 * 420);
+      config.set_seed(seed);
+      FakePorts ports(2 * 420, 2);
+      ErlOptions options = Options(4, 2, 1);
+      options.sync_spares_champion = spare;
+      ErlDriver driver(config, options, TempDir("spare"), &ports);
+      ASSERT_TRUE(driver.Run().ok());
+      std::vector<double> fitness;
+      for (const auto& c : ports.records[0].children) fitness.push_back(c.fitness);
+      Rng plan_rng = Rng::Stream(seed, streams::kErlEpoch, 0);
+      const ErlEpochPlan plan = PlanErlEpoch(fitness, options.epoch, plan_rng);
+      const int worst = static_cast<int>(std::min_element(fitness.begin(), fitness.end()) - fitness.begin());
+      if (plan.champion != worst) break;  // not the case under test: the next seed
+      found = true;
+      const std::vector<float>& rl_slot = ports.populations_seen[1][spare ? (worst + 1) % 4 : worst];
+      EXPECT_EQ(rl_slot[0], 1.25f) << "the RL actor after one episode, spare " << spare;
+      if (spare) EXPECT_EQ(ports.populations_seen[1][worst], ports.champions[0].params) << "the champion's copy";
+    }
+  }
+  EXPECT_TRUE(found) << "no seed in 0-199 put the champion's copy into the worst slot";
+}
+
+TEST(ErlDriverTest, ItsStateRoundTripsAndAStateThatDoesNotFitIsRefused) {
+  const config::RunConfig config = Config(2 * 420);
+  FakePorts ports(2 * 420, 1);
+  ErlDriver driver(config, Options(4, 1, 1), TempDir("state"), &ports);
+  ASSERT_TRUE(driver.Run().ok());
+  ErlDriverState state;
+  driver.SaveTo(&state);
+  const size_t actor_size = driver.population()[0].size();
+  ErlDriver restored(config, Options(4, 1, 1), TempDir("state2"), &ports);
+  ASSERT_TRUE(restored.RestoreFrom(state, actor_size).ok());
+  EXPECT_EQ(restored.population(), driver.population());
+  EXPECT_EQ(restored.origins(), driver.origins());
+  EXPECT_EQ(restored.generation(), driver.generation());
+  EXPECT_EQ(restored.best_archive().params, driver.best_archive().params);
+  auto refused = [&](ErlDriverState bad, const std::string& says) {
+    ErlDriver target(config, Options(4, 1, 1), TempDir("state3"), &ports);
+    const Status s = target.RestoreFrom(bad, actor_size);
+    EXPECT_EQ(s.code(), Status::Code::kCorruption) << says;
+    EXPECT_NE(s.ToString().find(says), std::string::npos) << s.ToString();
+    EXPECT_TRUE(target.population().empty()) << "a refused state changes nothing";
+  };
+  ErlDriverState bad = state;
+  bad.mutable_population()->RemoveLast();
+  refused(bad, "3 individuals");
+  bad = state;
+  bad.mutable_population(2)->set_params(5, std::nanf(""));
+  refused(bad, "individual 2: parameter 5 is nan");
+  bad = state;
+  bad.mutable_population(1)->mutable_params()->RemoveLast();
+  refused(bad, "individual 1 has");
+  bad = state;
+  bad.set_generation(-1);
+  refused(bad, "generation -1");
+  bad = state;
+  bad.mutable_champion()->set_fitness(std::numeric_limits<double>::infinity());
+  refused(bad, "champion has fitness");
+}
+
 TEST(ErlDriverTest, BadOptionsAreRefusedNamingTheField) {
   ErlOptions o = Options(4, 0, 1);
   EXPECT_NE(CheckErlOptions(o).ToString().find("episodes_per_actor"), std::string::npos);
   o = Options(4, 1, 0);
   EXPECT_NE(CheckErlOptions(o).ToString().find("sync_period"), std::string::npos);
   o = Options(4, 1, 1);
-  o.epoch.elites = 4;
+  o.epoch.elites = 3;  // more than half: elitism could run out of slots for the copies
   EXPECT_NE(CheckErlOptions(o).ToString().find("elites"), std::string::npos);
+  o.epoch.elites = 2;
+  EXPECT_TRUE(CheckErlOptions(o).ok());
   EXPECT_TRUE(CheckErlOptions(Options(4, 1, 1)).ok());
 }
 

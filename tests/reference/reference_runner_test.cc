@@ -259,7 +259,9 @@ TEST(ReferenceRunner, ErlRunsAndIsDeterministic) {
   }
   EXPECT_NE(generations[0].find("\"operator\":\"initial\""), std::string::npos) << generations[0];
   EXPECT_NE(generations[1].find("\"operator\":\"elite_copy\""), std::string::npos) << generations[1];
-  const std::string c = RunConfigFile("erl", "erl_c", {"seed=1", TinyErl()[0], TinyErl()[1], TinyErl()[2]});
+  std::vector<std::string> other_seed = TinyErl();
+  other_seed.push_back("seed=1");
+  const std::string c = RunConfigFile("erl", "erl_c", other_seed);
   EXPECT_NE(ReadFile(a + "/generations.jsonl"), ReadFile(c + "/generations.jsonl"));
 }
 
