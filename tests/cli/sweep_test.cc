@@ -15,6 +15,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -289,17 +290,23 @@ std::vector<std::string> ReferenceArgs(const std::string& out) {
           "lcerl.archive_reevaluation=true", "--set", "lcerl.elite_exploration_noise=0.1", "--out", out};
 }
 
-TEST(ReferenceResume, KilledAndResumedEqualsUninterrupted) {
-  const std::string base = testing::FreshTempDir("sweep", "reference");
-  ASSERT_EQ(RunToEnd(ReferenceArgs(base + "/whole")), 0);
+// The run of args, whole in base/whole, and SIGKILLed at counted step 2,600 in base/killed, then resumed there:
+// the two end the same.
+void ExpectKilledAndResumedEqualsWhole(const std::function<std::vector<std::string>(const std::string&)>& args,
+                                       const std::string& base) {
+  ASSERT_EQ(RunToEnd(args(base + "/whole")), 0);
   setenv("LCERL_TEST_REFERENCE_KILL_AT_STEP", "2600", 1);
-  const int killed = RunToEnd(ReferenceArgs(base + "/killed"));
+  const int killed = RunToEnd(args(base + "/killed"));
   unsetenv("LCERL_TEST_REFERENCE_KILL_AT_STEP");
   ASSERT_EQ(killed, 128 + SIGKILL);
   ASSERT_FALSE(fs::exists(base + "/killed/final_actor.pb"));
   ASSERT_EQ(RunToEnd({BinPath("lcerl"), "train", "--resume", base + "/killed"}), 0);
   ExpectSameRun(base + "/whole", base + "/killed");
   EXPECT_NE(ReadFile(base + "/killed/logs/train.log").find("resumed from checkpoint"), std::string::npos);
+}
+
+TEST(ReferenceResume, KilledAndResumedEqualsUninterrupted) {
+  ExpectKilledAndResumedEqualsWhole(ReferenceArgs, testing::FreshTempDir("sweep", "reference"));
 }
 
 TEST(ReferenceResume, SigtermCheckpointsAndExits130) {
@@ -330,15 +337,7 @@ std::vector<std::string> ErlArgs(const std::string& out) {
 
 TEST(ReferenceResume, KilledErlRunResumesToTheUninterruptedRun) {
   const std::string base = testing::FreshTempDir("sweep", "erl");
-  ASSERT_EQ(RunToEnd(ErlArgs(base + "/whole")), 0);
-  setenv("LCERL_TEST_REFERENCE_KILL_AT_STEP", "2600", 1);
-  const int killed = RunToEnd(ErlArgs(base + "/killed"));
-  unsetenv("LCERL_TEST_REFERENCE_KILL_AT_STEP");
-  ASSERT_EQ(killed, 128 + SIGKILL);
-  ASSERT_FALSE(fs::exists(base + "/killed/final_actor.pb"));
-  ASSERT_EQ(RunToEnd({BinPath("lcerl"), "train", "--resume", base + "/killed"}), 0);
-  ExpectSameRun(base + "/whole", base + "/killed");
-  EXPECT_NE(ReadFile(base + "/killed/logs/train.log").find("resumed from checkpoint"), std::string::npos);
+  ExpectKilledAndResumedEqualsWhole(ErlArgs, base);
   EXPECT_TRUE(fs::exists(base + "/whole/output.json"));
 }
 
