@@ -6,6 +6,7 @@
 #include <numeric>
 #include <utility>
 
+#include "common/config/config.h"
 #include "common/nn/flat_params.h"
 #include "common/nn/init.h"
 #include "common/rng/lcerl_streams.h"
@@ -22,7 +23,7 @@ ErlOptions ErlOptionsFromConfig(const config::ErlConfig& erl) {
   o.episodes_per_actor = erl.episodes_per_actor();
   o.sync_period = erl.sync_period();
   o.sync_spares_champion = erl.sync_spares_champion();
-  o.epoch.elites = std::max(1, static_cast<int>(erl.elite_fraction() * erl.population_size()));
+  o.epoch.elites = config::ErlElites(erl);
   o.epoch.tournament_size = erl.tournament_size();
   o.epoch.crossover_probability = erl.crossover_probability();
   o.epoch.mutation_probability = erl.mutation_probability();
