@@ -20,6 +20,7 @@
 #include "coordinator/archive.h"
 #include "coordinator/coordinator_link.h"
 #include "coordinator/coordinator_state.pb.h"
+#include "coordinator/erl_driver.h"
 #include "coordinator/lcerl_driver.h"
 #include "coordinator/run_metrics.h"
 #include "coordinator/service_ports.h"
@@ -58,23 +59,35 @@ Status CheckCoordinatorState(const CoordinatorState& state, const config::RunCon
                               " of " + std::to_string(c.elite_transitions_expected()) + " expected");
   if (!std::isfinite(state.wall_seconds()) || state.wall_seconds() < 0)
     return Status::Corruption("wall seconds " + NumberText(state.wall_seconds()));
+  const bool erl = config.algorithm() == config::ERL;
+  if (erl ? !state.has_erl_driver() : !state.has_driver())
+    return Status::Corruption(erl ? "no ERL population state in a checkpoint of an ERL run"
+                                  : "no Algorithm 1 state (a checkpoint of an older lcerl, or of another algorithm)");
   nn::MlpShape shape;
   if (!state.actor_layer_sizes().empty()) {
     shape.sizes.assign(state.actor_layer_sizes().begin(), state.actor_layer_sizes().end());
     shape.output = nn::OutputActivation::kTanhScaled;
     shape.max_action = state.actor_max_action();
     if (Status s = shape.Validate(); !s.ok()) return Status::Corruption("actor shape: " + s.message());
-  } else if (state.driver().archive_size() > 0 || state.driver().last_elites_size() > 0) {
-    return Status::Corruption("actors in the EA state but no actor shape");
+  } else if (erl || state.driver().archive_size() > 0 || state.driver().last_elites_size() > 0) {
+    return Status::Corruption("actors in the driver's state but no actor shape");
   }
   const size_t actor_size = shape.sizes.empty() ? 0 : static_cast<size_t>(nn::ParamCount(shape));
+  if (erl) return ErlDriver::CheckState(state.erl_driver(), ErlOptionsFromConfig(config.erl()), actor_size);
   return LcerlDriver::CheckState(state.driver(), config.lcerl(), actor_size);
+}
+
+// What the start line says of the algorithm's schedule.
+std::string ScheduleText(const config::RunConfig& config, const LcerlDriver* lcerl) {
+  if (lcerl) return "EA from j = " + std::to_string(lcerl->gate().late_start_step());
+  return "ERL population " + std::to_string(config.erl().population_size()) + " x " +
+         std::to_string(config.erl().episodes_per_actor()) + " episodes";
 }
 
 }  // namespace
 
-// The coordinator process: its link (coordinator_link.h), Algorithm 1 (lcerl_driver.h) over the service's ports
-// (service_ports.h), and what belongs to the run as a whole: its files, status heartbeat, checkpoints and the
+// The coordinator process: its link (coordinator_link.h), the algorithm's driver (LCERL: lcerl_driver.h; ERL:
+// erl_driver.h) over the service's ports (service_ports.h), and what belongs to the run as a whole: its files, status heartbeat, checkpoints and the
 // STOP at the end.
 class CoordinatorService::Impl {
  public:
@@ -110,7 +123,10 @@ class CoordinatorService::Impl {
   ServiceMetrics metrics_;  // every role's metrics
   std::unique_ptr<CoordinatorLink> link_;
   std::unique_ptr<ServicePorts> ports_;
-  std::unique_ptr<LcerlDriver> driver_;
+  // One of the two, by the config's algorithm; driver_ is it.
+  std::unique_ptr<LcerlDriver> lcerl_driver_;
+  std::unique_ptr<ErlDriver> erl_driver_;
+  Driver* driver_ = nullptr;
 };
 
 CoordinatorService::CoordinatorService(dds::RoleProcess& role, const CoordinatorOptions& options)
@@ -124,8 +140,15 @@ Status CoordinatorService::Impl::Setup() {
   link_ = std::move(*link);
   link_->SetIdleHook([this] { PublishStatus(); });
   ports_ = std::make_unique<ServicePorts>(role_, link_.get(), &metrics_, [this] { return BetweenEpisodes(); });
-  driver_ = std::make_unique<LcerlDriver>(config_, config_.output_dir(), ports_.get());
-  ports_->set_driver(driver_.get());
+  if (config_.algorithm() == config::ERL) {
+    erl_driver_ = std::make_unique<ErlDriver>(config_, ErlOptionsFromConfig(config_.erl()), config_.output_dir(),
+                                              ports_.get());
+    driver_ = erl_driver_.get();
+  } else {
+    lcerl_driver_ = std::make_unique<LcerlDriver>(config_, config_.output_dir(), ports_.get());
+    driver_ = lcerl_driver_.get();
+  }
+  ports_->set_driver(driver_);
   const std::string& out_dir = config_.output_dir();
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -142,8 +165,13 @@ Status CoordinatorService::Impl::Setup() {
 }
 
 Status CoordinatorService::Impl::Run() {
-  if (config_.algorithm() != config::LCERL) return Status::InvalidArgument("the service runs LCERL configs only");
+  if (!config::IsPopulationAlgorithm(config_.algorithm()))
+    return Status::InvalidArgument("the service runs LCERL and ERL configs; " +
+                                   config::Algorithm_Name(config_.algorithm()) + " runs in the embedded trainer");
   const bool async = config_.service().mode() == config::ASYNC;
+  if (async && config_.algorithm() != config::LCERL)
+    return Status::InvalidArgument(config::Algorithm_Name(config_.algorithm()) + " needs service.mode LOCKSTEP "
+                                   "(async mode runs LCERL only)");
   if (async && config_.budget().counting() == config::EVERY_STEP)
     return Status::InvalidArgument("budget.counting EVERY_STEP needs service.mode LOCKSTEP (async mode counts "
                                    "PAPER_LITERAL only)");
@@ -163,8 +191,12 @@ Status CoordinatorService::Impl::Run() {
   ports_->counts().set_next_checkpoint_step(interval > 0 ? interval : -1);
   if (options_.resume)
     if (Status s = Resume(); !s.ok()) return s;
-  spdlog::info("run {}: {} counted steps, EA from j = {} ({})", role_.run_id(), config_.budget().counted_steps(),
-               driver_->gate().late_start_step(), async ? "async" : "lockstep");
+  // ERL makes its first population before it asks for an RL actor: it needs the actors' shape first.
+  if (erl_driver_)
+    if (Status s = ports_->LearnActorShape(); !s.ok()) return s;
+  spdlog::info("run {}: {} {} counted steps, {} ({})", role_.run_id(), config::Algorithm_Name(config_.algorithm()),
+               config_.budget().counted_steps(), ScheduleText(config_, lcerl_driver_.get()),
+               async ? "async" : "lockstep");
   // Async: the learner trains on whatever has arrived while generations run back to back once the gate is open;
   // it reports the budget reached in answer to RUN_ASYNC.
   if (async) ports_->StartAsync();
@@ -211,15 +243,17 @@ void CoordinatorService::Impl::PublishStatus(bool now) {
   s.total_env_steps(static_cast<uint64_t>(counts.total_env_steps));
   s.budget_steps(static_cast<uint64_t>(config_.budget().counted_steps()));
   s.generation(static_cast<uint32_t>(driver_->generation()));
-  const Archive& archive = driver_->archive();
-  s.archive_size(static_cast<uint32_t>(archive.size()));
-  if (!archive.empty()) {
+  if (lcerl_driver_ && !lcerl_driver_->archive().empty()) {
+    const Archive& archive = lcerl_driver_->archive();
+    s.archive_size(static_cast<uint32_t>(archive.size()));
     double lo = archive.entries()[0].fitness, hi = lo, sum = 0;
     for (const ArchiveEntry& e : archive.entries()) lo = std::min(lo, e.fitness), hi = std::max(hi, e.fitness), sum += e.fitness;
     s.archive_min_fitness(lo);
     s.archive_max_fitness(hi);
     s.archive_mean_fitness(sum / archive.size());
     s.best_fitness(hi);
+  } else if (erl_driver_ && driver_->best_archive().id >= 0) {
+    s.best_fitness(driver_->best_archive().fitness);  // the last generation's champion (ERL keeps no archive)
   }
   s.last_eval_return(ports_->last_rl_return());
   const int alive = link_->alive_workers();
@@ -286,7 +320,8 @@ void CoordinatorService::Impl::SaveState(uint64_t sequence, const msg::LearnerRe
     return;
   }
   CoordinatorState state;
-  driver_->SaveTo(state.mutable_driver());
+  if (erl_driver_) erl_driver_->SaveTo(state.mutable_erl_driver());
+  else lcerl_driver_->SaveTo(state.mutable_driver());
   const TaskScheduler::Counters scheduling = link_->counters();
   state.set_tasks_reissued(scheduling.tasks_reissued);
   state.set_workers_lost(scheduling.workers_lost);
@@ -317,9 +352,8 @@ Status CoordinatorService::Impl::Resume() {
       spdlog::error("{}; trying the previous checkpoint", read.status().ToString());
       continue;
     }
-    if (!state.has_counts() || !state.has_driver()) {
-      spdlog::error("{}: a checkpoint of an older lcerl (no service counts or Algorithm 1 state); trying the "
-                    "previous checkpoint", path);
+    if (!state.has_counts()) {
+      spdlog::error("{}: a checkpoint of an older lcerl (no service counts); trying the previous checkpoint", path);
       continue;
     }
     if (Status c = CheckCoordinatorState(state, config_); !c.ok()) {
@@ -338,15 +372,18 @@ Status CoordinatorService::Impl::Resume() {
                               std::to_string(*it) + " is at " + std::to_string(state.counts().counted_steps()));
     if (Status r = ports_->RestoreFrom(&state); !r.ok()) return r.WithContext(path);
     const auto actor_size = static_cast<size_t>(nn::ParamCount(ports_->ActorShape()));
-    if (Status r = driver_->RestoreFrom(state.driver(), actor_size); !r.ok()) return r.WithContext(path);
+    if (Status r = erl_driver_ ? erl_driver_->RestoreFrom(state.erl_driver(), actor_size)
+                               : lcerl_driver_->RestoreFrom(state.driver(), actor_size);
+        !r.ok())
+      return r.WithContext(path);
     link_->RestoreCounters({state.tasks_reissued(), state.workers_lost(), state.assignments_lost(),
                             state.tasks_timed_out(), state.results_refused()});
     // Requests are counted per process: the checkpoint's count is another process's.
     ports_->counts().set_checkpoint_requests_seen(role_.checkpoint_requests());
     checkpoint_sequence_ = *it;
     metrics_.Open(config_.output_dir(), config_.service().worker_lease_seconds(), state.counts().counted_steps());
-    spdlog::info("resumed from checkpoint {}: j = {}, generation {}, archive {}", *it, ports_->counted(),
-                 driver_->generation(), driver_->archive().size());
+    spdlog::info("resumed from checkpoint {}: j = {}, generation {}{}", *it, ports_->counted(), driver_->generation(),
+                 lcerl_driver_ ? ", archive " + std::to_string(lcerl_driver_->archive().size()) : "");
     return Status::OK();
   }
   return Status::NotFound(dir + ": no checkpoint that both the coordinator and the learner can read");

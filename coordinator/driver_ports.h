@@ -59,10 +59,14 @@ struct RunTotals {
   double update_seconds = 0;
 };
 
-// What the ports may read of the driver that calls them (progress lines, checkpoints).
+// A driver, as the role that runs it sees it: Run it once; meanwhile the ports may read its progress (progress
+// lines, checkpoints); after, its output.
 class Driver {
  public:
   virtual ~Driver() = default;
+  // Generations until the budget, then the output (the files of run_output.h). Call once.
+  virtual Status Run() = 0;
+  virtual const io::OutputRecord& output() const = 0;  // after Run
   virtual int64_t generation() const = 0;
   // The curve's second actor (LCERL: the archive's best; ERL: the population's champion); id -1 before the first
   // generation.

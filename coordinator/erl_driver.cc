@@ -190,7 +190,7 @@ void ErlDriver::SaveTo(ErlDriverState* state) const {
   }
 }
 
-Status ErlDriver::RestoreFrom(const ErlDriverState& state, size_t actor_size) {
+Status ErlDriver::CheckState(const ErlDriverState& state, const ErlOptions& options, size_t actor_size) {
   auto check_params = [actor_size](const DriverActorState& a, const std::string& what) {
     if (a.params_size() != static_cast<int>(actor_size))
       return Status::Corruption(what + " has " + std::to_string(a.params_size()) + " parameters, the network " +
@@ -200,10 +200,10 @@ Status ErlDriver::RestoreFrom(const ErlDriverState& state, size_t actor_size) {
     return Status::OK();
   };
   if (state.generation() < 0) return Status::Corruption("ERL state: generation " + std::to_string(state.generation()));
-  if (state.population_size() != options_.population_size || state.origins_size() != options_.population_size)
+  if (state.population_size() != options.population_size || state.origins_size() != options.population_size)
     return Status::Corruption("ERL state: " + std::to_string(state.population_size()) + " individuals and " +
                               std::to_string(state.origins_size()) + " origins, the run has " +
-                              std::to_string(options_.population_size));
+                              std::to_string(options.population_size));
   for (int slot = 0; slot < state.population_size(); ++slot)
     if (Status s = check_params(state.population(slot), "ERL individual " + std::to_string(slot)); !s.ok()) return s;
   if (state.has_champion()) {
@@ -211,6 +211,11 @@ Status ErlDriver::RestoreFrom(const ErlDriverState& state, size_t actor_size) {
     if (!std::isfinite(state.champion().fitness()))
       return Status::Corruption("ERL champion has fitness " + NumberText(state.champion().fitness()));
   }
+  return Status::OK();
+}
+
+Status ErlDriver::RestoreFrom(const ErlDriverState& state, size_t actor_size) {
+  if (Status s = CheckState(state, options_, actor_size); !s.ok()) return s;
   generation_ = state.generation();
   population_.clear();
   origins_.clear();

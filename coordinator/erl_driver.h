@@ -50,7 +50,7 @@ class ErlDriver : public Driver {
   ErlDriver(const config::RunConfig& config, const ErlOptions& options, std::string out_dir, DriverPorts* ports);
 
   // Generations until the budget, then the output (files in out_dir, run_output.h). Call once.
-  Status Run();
+  Status Run() override;
 
   int64_t generation() const override { return generation_; }
   const DriverActor& best_archive() const override { return champion_; }
@@ -58,13 +58,15 @@ class ErlDriver : public Driver {
   // How each slot's individual was made (records): "initial", "kept", "elite_copy", "crossover", "rl_sync", with
   // "+mutated" when mutated after.
   const std::vector<std::string>& origins() const { return origins_; }
-  const io::OutputRecord& output() const { return output_; }
+  const io::OutputRecord& output() const override { return output_; }
 
   // The population's state between generations, for a role's checkpoint, and back (actor_size: the network's
   // parameter count). RestoreFrom changes nothing unless the state fits: Corruption naming what does not (a
   // population of another size, an actor of another size, a parameter that is not finite, a negative generation).
   void SaveTo(ErlDriverState* state) const;
   Status RestoreFrom(const ErlDriverState& state, size_t actor_size);
+  // RestoreFrom's check alone, for a role that must know a checkpoint fits before it restores anything else.
+  static Status CheckState(const ErlDriverState& state, const ErlOptions& options, size_t actor_size);
 
  private:
   Status Generation();

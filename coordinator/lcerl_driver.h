@@ -32,7 +32,7 @@ class LcerlDriver : public Driver {
   LcerlDriver(const config::RunConfig& config, std::string out_dir, DriverPorts* ports);
 
   // The loop until the budget, then the output (files in out_dir). Call once.
-  Status Run();
+  Status Run() override;
 
   // The EA state, for a role's checkpoint, and back (actor_size: the network's parameter count). RestoreFrom
   // changes nothing unless CheckState passes: Corruption naming what does not fit (an actor's size, a fitness or
@@ -46,7 +46,7 @@ class LcerlDriver : public Driver {
   const Archive& archive() const { return *archive_; }
   const DriverActor& best_archive() const override { return best_archive_; }  // id -1 before the first generation
   const std::vector<DriverActor>& last_elites() const { return last_elites_; }
-  const io::OutputRecord& output() const { return output_; }  // after Run
+  const io::OutputRecord& output() const override { return output_; }  // after Run
 
  private:
   Status Generation();

@@ -12,6 +12,13 @@
 #include "coordinator/run_metrics.h"
 
 namespace lcerl::coordinator {
+namespace {
+
+// Elite tasks per ELITES command in lockstep: the learner's inbox (learner_service.cc) holds 256 unapplied tasks,
+// and two windows are out at a time.
+constexpr size_t kEliteWindow = 64;
+
+}  // namespace
 
 ServicePorts::ServicePorts(dds::RoleProcess& role, CoordinatorLink* link, ServiceMetrics* metrics,
                            std::function<Status()> between_episodes)
@@ -223,6 +230,12 @@ Status ServicePorts::RlActor(uint64_t version, DriverActor* actor) {
   return Status::OK();
 }
 
+Status ServicePorts::LearnActorShape() {
+  if (!shape_.sizes.empty()) return Status::OK();
+  DriverActor current;
+  return RlActor(counts_.rl_actor_version(), &current);
+}
+
 bool ServicePorts::TrainingDone() const {
   return async_ ? async_ended_ || link_->ReportArrived(run_async_command_) : counted() >= budget_;
 }
@@ -401,22 +414,15 @@ Status ServicePorts::ClusterStates(uint64_t g, std::vector<float>* states) {
 // The elites' episodes on workers; the learner applies their transitions in E's order.
 Status ServicePorts::RunElites(uint64_t g, const std::vector<DriverActor>& elites,
                                const std::vector<uint64_t>& streams, std::vector<EliteEpisode>* episodes) {
+  if (!async_) return LockstepElites(g, elites, streams, episodes);
   // Async, the bounded lag: this generation's elites wait until the learner applied the previous generation's
   // (or reached the budget); meanwhile it trains on those, and this generation's children ran on the workers.
-  if (async_)
-    if (Status s = AwaitElitesApplied(); !s.ok()) return s;
+  if (Status s = AwaitElitesApplied(); !s.ok()) return s;
   std::vector<uint64_t> elite_tasks;
   for (size_t e = 0; e < elites.size(); ++e) {
-    msg::Task t;
-    t.kind(std::string(dds::task_kind::kElite));
-    t.generation(static_cast<uint32_t>(g));
-    t.seed(streams[e]);
-    t.episodes(1);
-    const uint64_t task_id = Submit(t, elites[e], dds::origin::kDopm);
-    elite_tasks.push_back(task_id);
-    if (async_) elite_ledger_.Submitted(task_id);
+    elite_tasks.push_back(SubmitElite(g, elites[e], streams[e]));
+    elite_ledger_.Submitted(elite_tasks.back());
   }
-  if (!async_) return LockstepElites(elite_tasks, episodes);
   // The learner takes the transitions as they come; the record keeps each elite's whole episode.
   for (uint64_t task_id : elite_tasks) {
     msg::TaskResult r;
@@ -429,18 +435,48 @@ Status ServicePorts::RunElites(uint64_t g, const std::vector<DriverActor>& elite
   return Status::OK();
 }
 
+uint64_t ServicePorts::SubmitElite(uint64_t g, const DriverActor& elite, uint64_t stream) {
+  msg::Task t;
+  t.kind(std::string(dds::task_kind::kElite));
+  t.generation(static_cast<uint32_t>(g));
+  t.seed(stream);
+  t.episodes(1);
+  return Submit(t, elite, dds::origin::kDopm);
+}
+
 Status ServicePorts::GenerationDone(const io::GenerationRecord& record, double seconds) {
   metrics_->Generation(record, seconds);
   if (Status s = generations_file_->Append(io::GenerationJson(record)); !s.ok()) return s;
-  spdlog::info("generation {} done: j = {}, f_before {:.1f}, archive {}", record.generation, counted(),
-               record.f_before, driver_->archive().size());
+  double best = record.f_before;
+  for (const io::ChildRecord& child : record.children) best = std::max(best, child.fitness);
+  spdlog::info("generation {} done: j = {}, {} children, best fitness {:.1f}", record.generation, counted(),
+               record.children.size(), best);
   return curve_.Flush(false);
+}
+
+Status ServicePorts::LockstepElites(uint64_t g, const std::vector<DriverActor>& elites,
+                                    const std::vector<uint64_t>& streams, std::vector<EliteEpisode>* episodes) {
+  // Two windows of kEliteWindow out at most: 128 unapplied tasks, within the learner's inbox of 256.
+  const size_t n = elites.size();
+  std::vector<uint64_t> tasks;
+  auto submit_window = [&] {
+    for (size_t end = std::min(n, tasks.size() + kEliteWindow); tasks.size() < end;)
+      tasks.push_back(SubmitElite(g, elites[tasks.size()], streams[tasks.size()]));
+  };
+  submit_window();
+  submit_window();
+  for (size_t from = 0; from < tasks.size(); from += kEliteWindow) {
+    const std::vector<uint64_t> window(tasks.begin() + static_cast<std::ptrdiff_t>(from),
+                                       tasks.begin() + static_cast<std::ptrdiff_t>(std::min(tasks.size(), from + kEliteWindow)));
+    if (Status s = LockstepWindow(window, episodes); !s.ok()) return s;
+    if (counted() < budget_) submit_window();
+  }
+  return Status::OK();
 }
 
 // Lockstep step 5: the learner applies the elites' transitions in E's order (ELITES); the budget cut is replayed
 // on the elites' per-step returns, and the learner's counts are checked against it.
-Status ServicePorts::LockstepElites(const std::vector<uint64_t>& elite_tasks,
-                                                std::vector<EliteEpisode>* episodes) {
+Status ServicePorts::LockstepWindow(const std::vector<uint64_t>& elite_tasks, std::vector<EliteEpisode>* episodes) {
   const int64_t counted_before_elites = counted();
   msg::TaskResult r;
   msg::LearnerReport report;

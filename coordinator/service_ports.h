@@ -1,5 +1,5 @@
-// ServicePorts: Algorithm 1's ports (lcerl_driver.h) over the coordinator's DDS link (coordinator_link.h), that is,
-// what each step of the loop means in the distributed service (docs/service.md).
+// ServicePorts: a driver's ports (driver_ports.h: LCERL's Algorithm 1, ERL's loop) over the coordinator's DDS link
+// (coordinator_link.h), that is, what each step of the loop means in the distributed service (docs/service.md).
 //   Lockstep: a LearnerCommand per RL episode (the learner runs it and answers with its j and measurements);
 //   f_before and every child's fitness are tasks on workers, proximal children with states sampled by the learner
 //   and SGD children made by it; ELITE tasks whose transitions the learner applies in E's order, every count
@@ -40,7 +40,10 @@ class ServicePorts : public DriverPorts, public CurveRows::Ports {
   ServicePorts(dds::RoleProcess& role, CoordinatorLink* link, ServiceMetrics* metrics,
                std::function<Status()> between_episodes);
   // The driver these ports serve (for the generation number in commands and logs); set before it runs.
-  void set_driver(const LcerlDriver* driver) { driver_ = driver; }
+  void set_driver(const Driver* driver) { driver_ = driver; }
+  // The actors' shape from the learner's current RL actor, unless known already (a driver that makes actors
+  // before it asks for the RL actor, as ERL's initial population, calls this first).
+  Status LearnActorShape();
 
   // curve.csv (with its header) and generations.jsonl, new in output_dir.
   Status CreateRunFiles();
@@ -108,8 +111,13 @@ class ServicePorts : public DriverPorts, public CurveRows::Ports {
   // Asks the learner for `count` states drawn without replacement from source (PERSONAL or REPLAY) with the
   // stream (name, index); the reply comes under request id.
   void SendStateRequest(uint64_t id, std::string_view source, int count, uint64_t index, std::string_view stream);
-  // Elites in lockstep: the learner applies their transitions in E's order; the budget cut checked.
-  Status LockstepElites(const std::vector<uint64_t>& elite_tasks, std::vector<EliteEpisode>* episodes);
+  // Elites in lockstep: windows of their tasks go to the workers, at most two windows ahead of the learner (whose
+  // inbox holds a bounded number of unapplied tasks); the learner applies each window's transitions in E's order
+  // (LockstepWindow: the budget cut checked), and no window goes out once the budget is reached.
+  Status LockstepElites(uint64_t generation, const std::vector<DriverActor>& elites,
+                        const std::vector<uint64_t>& streams, std::vector<EliteEpisode>* episodes);
+  Status LockstepWindow(const std::vector<uint64_t>& elite_tasks, std::vector<EliteEpisode>* episodes);
+  uint64_t SubmitElite(uint64_t generation, const DriverActor& elite, uint64_t stream);
   // A fitness evaluation of generation g (f_before, SGD children).
   msg::Task FitnessTask(uint64_t generation) const;
   // Async: the learner's progress reports moved from the link into progress_ (the exactly-once ledger told of
@@ -143,7 +151,7 @@ class ServicePorts : public DriverPorts, public CurveRows::Ports {
   CoordinatorLink* const link_;
   ServiceMetrics* const metrics_;
   const std::function<Status()> between_episodes_;
-  const LcerlDriver* driver_ = nullptr;
+  const Driver* driver_ = nullptr;
   const bool async_;
   const bool every_step_;  // budget.counting EVERY_STEP (lockstep only)
   const int64_t budget_;

@@ -163,7 +163,12 @@ Status LearnerService::Impl::CreateEndpoints() {
 }
 
 Status LearnerService::Impl::Run() {
-  if (config_.algorithm() != config::LCERL) return Status::InvalidArgument("the service runs LCERL configs only");
+  if (!config::IsPopulationAlgorithm(config_.algorithm()))
+    return Status::InvalidArgument("the service runs LCERL and ERL configs; " +
+                                   config::Algorithm_Name(config_.algorithm()) + " runs in the embedded trainer");
+  if (config_.service().mode() == config::ASYNC && config_.algorithm() != config::LCERL)
+    return Status::InvalidArgument(config::Algorithm_Name(config_.algorithm()) + " needs service.mode LOCKSTEP "
+                                   "(async mode runs LCERL only)");
   // Before the trainer exists: its TD3 lanes pin this thread to one CPU, and threads inherit their creator's CPUs.
   const std::vector<int> allowed_cpus = AllowedCpus();
   auto run = LearnerRun::Create(config_, {[this] { return role_.stop_requested(); }, [this] { PublishStatus(); }});

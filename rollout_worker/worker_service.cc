@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/config/config.h"
 #include "common/dds/actor_message.h"
 #include "common/dds/vocabulary.h"
 #include "common/env/registry.h"
@@ -437,7 +438,7 @@ void WorkerService::Impl::RunElite(const msg::Task& task, const dds::WireActor& 
   };
   batch.first_step(0);
   batch.count(0);
-  ElitePolicy policy(actor.shape, actor.params.data(), spec, config_.lcerl().elite_exploration_noise(),
+  ElitePolicy policy(actor.shape, actor.params.data(), spec, config::EliteExplorationNoise(config_),
                      config_.seed(), task.seed());
   const EpisodeResult episode = RunEpisode(
       env, policy.reset_rng(), [&policy](const float* obs, float* action) { policy(obs, action); },

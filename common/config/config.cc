@@ -438,6 +438,10 @@ int ErlElites(const ErlConfig& erl) {
 
 bool IsPopulationAlgorithm(Algorithm algorithm) { return algorithm == LCERL || algorithm == ERL; }
 
+double EliteExplorationNoise(const RunConfig& config) {
+  return config.algorithm() == LCERL ? config.lcerl().elite_exploration_noise() : 0.0;
+}
+
 std::string DefiningConfigText(const RunConfig& config) {
   RunConfig defining;
   defining.set_seed(config.seed());

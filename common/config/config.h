@@ -46,6 +46,9 @@ int ErlElites(const ErlConfig& erl);
 // Whether the algorithm runs a population over the driver ports (coordinator/driver_ports.h): LCERL and ERL; the
 // others run in the embedded trainer (learner/embedded_trainer.h).
 bool IsPopulationAlgorithm(Algorithm algorithm);
+// The exploration noise of a population algorithm's elite episodes, one rule for the reference runner and the
+// workers: lcerl.elite_exploration_noise for LCERL; 0 for ERL, whose code evaluates its population noise-free.
+double EliteExplorationNoise(const RunConfig& config);
 
 // The run id every sample of this run carries: run_id if set, else "run-<hash>" of the fields that define the
 // run (seed, algorithm, task, td3, lcerl, budget, eval), so processes started separately from the same config

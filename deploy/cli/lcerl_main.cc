@@ -91,7 +91,8 @@ int Train(int argc, char** argv) {
               "A whole run on this host. Runners: service (LCERL's default): a coordinator, a learner and N\n"
               "workers as processes over DDS (docs/service.md); reference: the sequential reference of\n"
               "Algorithm 1 (or ERL's loop) in this process (TD3, DDPG and SAC always run the embedded\n"
-              "single-process trainer; ERL runs in the reference runner). Writes config.pbtxt, curve.csv,\n"
+              "single-process trainer; ERL runs in the reference runner unless --runner service, lockstep\n"
+              "only). Writes config.pbtxt, curve.csv,\n"
               "generations.jsonl, final_actor.pb (and for LCERL and ERL output.json,\n"
               "best_archive_actor.pb), metrics/, logs/, launches.jsonl and checkpoints/ into --out (default:\n"
               "output_dir of the config); refuses a directory that holds a run unless --overwrite. --resume DIR\n"
@@ -103,7 +104,8 @@ int Train(int argc, char** argv) {
   p.AddString("out", &out_dir, "output directory");
   p.AddInt("workers", &workers, "rollout workers (service runner; default service.workers)");
   p.AddString("mode", &mode, "lockstep|async (service runner; default service.mode)");
-  p.AddString("runner", &runner, "service|reference (default: service for LCERL, reference for ERL/TD3/DDPG/SAC)");
+  p.AddString("runner", &runner, "service|reference (default: service for LCERL, reference for ERL/TD3/DDPG/SAC; a resume: the runner of "
+              "the run's checkpoints)");
   p.AddString("resume", &resume, "continue the run in this directory from its last checkpoint (its own config)");
   p.AddBool("overwrite", &overwrite, "start afresh in --out even if it holds a run (default: refuse)");
   p.AddString("bin-dir", &bin_dir, "where lcerl-coordinator, -learner and -worker are (default: next to lcerl)");
@@ -140,18 +142,16 @@ int Train(int argc, char** argv) {
   // A resume continues under the runner whose checkpoints the run directory holds.
   const std::string checkpoint_dir = out_dir + "/checkpoints";
   const bool reference_checkpoints = !resume.empty() && !io::ListCheckpoints(checkpoint_dir, "reference").empty();
-  if (!resume.empty() && lcerl && !reference_checkpoints && io::ListCheckpoints(checkpoint_dir, "coordinator").empty())
+  const bool service_checkpoints = !resume.empty() && !io::ListCheckpoints(checkpoint_dir, "coordinator").empty();
+  if (!resume.empty() && lcerl && !reference_checkpoints && !service_checkpoints)
     return UsageError("lcerl train", Status::NotFound(checkpoint_dir + ": no checkpoint: " + resume + " cannot be "
                                                       "continued (--overwrite starts it afresh)"));
-  if (runner.empty()) runner = lcerl && !reference_checkpoints ? "service" : "reference";
-  if (runner == "service" && !lcerl)
+  if (runner.empty()) runner = service_checkpoints || (lcerl && !reference_checkpoints) ? "service" : "reference";
+  if (runner == "service" && !config::IsPopulationAlgorithm(config->algorithm()))
     return UsageError("lcerl train", Status::InvalidArgument(
-                                         "--runner service runs LCERL configs; " +
+                                         "--runner service runs LCERL and ERL configs; " +
                                          config::Algorithm_Name(config->algorithm()) +
-                                         (config::IsPopulationAlgorithm(config->algorithm())
-                                              ? " runs in the reference runner for now (--runner reference)"
-                                              : " runs in the embedded trainer (--runner reference)")));
-
+                                         " runs in the embedded trainer (--runner reference)"));
 
   std::error_code ec;
   if (overwrite)  // what a resume would read, or a new run would append to

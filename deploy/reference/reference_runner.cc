@@ -440,7 +440,7 @@ Status ReferenceRun::RunElites(uint64_t, const std::vector<DriverActor>& elites,
                                const std::vector<uint64_t>& streams, std::vector<coordinator::EliteEpisode>* episodes) {
   for (size_t e = 0; e < elites.size() && steps_.counted_steps() < budget_; ++e) {
     rollout_worker::ElitePolicy policy(td3_->actor_shape(), elites[e].params.data(), spec_,
-                                       erl_ ? 0.0 : lcerl_.elite_exploration_noise(), config_.seed(), streams[e]);
+                                       config::EliteExplorationNoise(config_), config_.seed(), streams[e]);
     const rollout_worker::EpisodeResult episode = rollout_worker::RunEpisode(
         *rollout_env_, policy.reset_rng(), [&policy](const float* obs, float* action) { policy(obs, action); },
         [this](const rollout_worker::StepRecord& step) { return OnTrainingStep(step, EpisodeKind::kElite); });

@@ -42,21 +42,28 @@ std::string TempDir(const std::string& name) { return testing::FreshTempDir("res
 
 const char kConfig[] = "tests/service/tiny_lockstep.pbtxt";
 
-// The uninterrupted run every resumed run must equal: the reference runner (the service equals it, tested in
-// tests/service and tests/launcher).
-const std::string& UninterruptedRun() {
-  static const std::string dir = [] {
-    const std::string out = TempDir("uninterrupted");
-    Subprocess reference({BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--runner", "reference", "--out",
-                          out, "--log-level", "warn"});
+// ERL's sets of the tiny config (a population of 4, 2 episodes each), for its runs through the service.
+const std::vector<std::string> kErlSets = {"algorithm=ERL", "erl.population_size=4", "erl.episodes_per_actor=2",
+                                           "erl.elite_fraction=0.25", "erl.sync_period=2"};
+
+// The uninterrupted run every resumed run must equal: the reference runner's run of the tiny config with these
+// sets (the service equals it, tested in tests/service and tests/launcher).
+const std::string& UninterruptedRun(const std::vector<std::string>& sets = {}) {
+  static std::map<std::vector<std::string>, std::string> dirs;
+  auto [it, fresh] = dirs.try_emplace(sets);
+  if (fresh) {
+    it->second = TempDir("uninterrupted" + std::to_string(dirs.size()));
+    std::vector<std::string> args{BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--runner", "reference",
+                                  "--out", it->second, "--log-level", "warn"};
+    for (const std::string& set : sets) args.insert(args.end(), {"--set", set});
+    Subprocess reference(args);
     EXPECT_EQ(reference.Wait(), 0);
-    return out;
-  }();
-  return dir;
+  }
+  return it->second;
 }
 
-void ExpectSameAsUninterrupted(const std::string& out) {
-  const std::string& ref = UninterruptedRun();
+void ExpectSameAsUninterrupted(const std::string& out, const std::vector<std::string>& sets = {}) {
+  const std::string& ref = UninterruptedRun(sets);
   const std::string curve = CurveWithoutWallTime(out + "/curve.csv");
   EXPECT_EQ(curve, CurveWithoutWallTime(ref + "/curve.csv"));
   EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 5) << "header and rows at 0, 1000, 2000, 3000";
@@ -67,14 +74,15 @@ void ExpectSameAsUninterrupted(const std::string& out) {
   EXPECT_FALSE(ReadFile(out + "/best_archive_actor.pb").empty());
 }
 
-// `lcerl train` of the tiny config with a checkpoint every checkpoint_interval counted steps, the given role killing
-// itself at j = kill_at. Returns the launcher's exit code and its merged output.
+// `lcerl train --runner service` of the tiny config with a checkpoint every checkpoint_interval counted steps, the
+// given role killing itself at j = kill_at. Returns the launcher's exit code and its merged output.
 int RunKilled(const std::string& out, const char* hook, int kill_at, int domain, std::string* output,
               int checkpoint_interval = 1000, const std::vector<std::string>& sets = {}) {
   setenv(hook, std::to_string(kill_at).c_str(), 1);
   std::vector<std::string> args = {BinPath("lcerl"), "train", "--config", SourcePath(kConfig), "--set",
                                    "checkpoint.interval_steps=" + std::to_string(checkpoint_interval),
-                                   "--out", out, "--domain", std::to_string(domain), "--log-level", "info"};
+                                   "--runner", "service", "--out", out, "--domain", std::to_string(domain),
+                                   "--log-level", "info"};
   for (const std::string& set : sets) args.insert(args.end(), {"--set", set});
   Subprocess train(args, /*merge_stderr=*/true);
   unsetenv(hook);
@@ -258,6 +266,43 @@ TEST(ResumeTest, ALearnerCheckpointWithANonFiniteTransitionUnderAValidCrcFallsBa
   EXPECT_NE(second.find("replay.reward[7] is inf"), std::string::npos) << second;
   EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
   ExpectSameAsUninterrupted(out);
+}
+
+// ERL through the service: a killed learner or coordinator resumes from a checkpoint taken at the top of a
+// generation (ERL's one quiescent point) to the uninterrupted run, and `lcerl train --resume` finds the service's
+// checkpoints without being told the runner (ERL's default is the reference runner). Before the learner's resume,
+// the newest coordinator checkpoint is given a population of another size under a valid CRC: refused, naming the
+// file and what is wrong, and the one before it is used.
+TEST(ResumeTest, KilledErlLearnerInTheServiceResumesPastATamperedPopulationToTheUninterruptedRun) {
+  const std::string out = TempDir("erl_learner");
+  std::string first, second;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_LEARNER_KILL_AT_STEP", 2500, 207, &first, 500, kErlSets), 0) << first;
+  EXPECT_NE(first.find("learner (exit 137)"), std::string::npos) << first;
+  ASSERT_NE(first.find("checkpoint 2 at j = "), std::string::npos) << "two checkpoints before the kill:\n" << first;
+  const std::string tampered =
+      Tamper<coordinator::CoordinatorState>(out, "coordinator", [](coordinator::CoordinatorState* state,
+                                                                    io::CheckpointContents*) {
+        ASSERT_EQ(state->erl_driver().population_size(), 4);
+        state->mutable_erl_driver()->mutable_population()->RemoveLast();
+      });
+  ASSERT_NE(tampered, "");
+  ASSERT_EQ(Resume(out, 207, &second), 0) << second;
+  EXPECT_NE(second.find(tampered), std::string::npos) << "the tampered file is not named:\n" << second;
+  EXPECT_NE(second.find("3 individuals and 4 origins, the run has 4"), std::string::npos) << second;
+  EXPECT_NE(second.find("resumed from checkpoint"), std::string::npos) << second;
+  ExpectSameAsUninterrupted(out, kErlSets);
+  EXPECT_TRUE(io::ListCheckpoints(out + "/checkpoints", "reference").empty()) << "resumed in the reference runner";
+}
+
+TEST(ResumeTest, KilledErlCoordinatorInTheServiceResumesToTheUninterruptedRun) {
+  const std::string out = TempDir("erl_coordinator");
+  std::string first, second;
+  ASSERT_NE(RunKilled(out, "LCERL_TEST_COORDINATOR_KILL_AT_STEP", 2000, 208, &first, 1000, kErlSets), 0) << first;
+  EXPECT_NE(first.find("coordinator (exit 137)"), std::string::npos) << first;
+  ASSERT_NE(first.find("checkpoint 1 at j = "), std::string::npos) << first;
+  ASSERT_EQ(Resume(out, 208, &second), 0) << second;
+  EXPECT_NE(second.find("resumed from checkpoint 1"), std::string::npos) << second;
+  ExpectSameAsUninterrupted(out, kErlSets);
 }
 
 // The embedded trainer (the baselines' runner) of a config: killed at step 3,000 of 4,000 with a checkpoint every

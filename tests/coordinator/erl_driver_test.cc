@@ -284,7 +284,9 @@ TEST(ErlDriverTest, TheSyncSparesTheChampionsCopyOnlyWhenAsked) {
       found = true;
       const std::vector<float>& rl_slot = ports.populations_seen[1][spare ? (worst + 1) % 4 : worst];
       EXPECT_EQ(rl_slot[0], 1.25f) << "the RL actor after one episode, spare " << spare;
-      if (spare) EXPECT_EQ(ports.populations_seen[1][worst], ports.champions[0].params) << "the champion's copy";
+      if (spare) {
+        EXPECT_EQ(ports.populations_seen[1][worst], ports.champions[0].params) << "the champion's copy";
+      }
     }
   }
   EXPECT_TRUE(found) << "no seed in 0-199 put the champion's copy into the worst slot";

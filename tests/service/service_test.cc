@@ -538,6 +538,67 @@ TEST(ServiceWorkers, KilledWorkerTasksReissuedExactlyOnceAndLateJoinerServes) {
   }
 }
 
+// ERL (coordinator/erl_driver.h) through the service: its population's episodes are ELITE tasks on the workers and
+// its RL episodes the learner's, in the reference runner's order, so the files are the reference run's bit for
+// bit. 10 individuals x 7 episodes are 70 tasks a generation: more than one window of ELITES (service_ports.cc),
+// with the second out while the learner applies the first. An LCERL noise setting reaches neither runner's ERL
+// episodes (config::EliteExplorationNoise).
+std::vector<std::string> ErlSets() {
+  return {"algorithm=ERL", "erl.population_size=10", "erl.episodes_per_actor=7", "erl.sync_period=1",
+          "budget.counted_steps=12000", "lcerl.elite_exploration_noise=0.1"};
+}
+
+// output.json without its timings (wall_seconds, update_seconds: each run's own).
+std::string OutputWithoutTimings(const std::string& dir) {
+  std::string json = ReadFile(dir + "/output.json");
+  for (const std::string key : {"\"wall_seconds\":", "\"update_seconds\":"}) {
+    const size_t at = json.find(key);
+    if (at == std::string::npos) continue;
+    const size_t end = json.find_first_of(",}", at);
+    json.erase(at, end - at);
+  }
+  return json;
+}
+
+TEST(ServiceLockstep, ErlMatchesReferenceBitForBit) {
+  ServiceRun run;
+  run.domain = 201;
+  run.out = TempDir("erl");
+  run.sets = ErlSets();
+  ASSERT_EQ(RunService(run), 0);
+  ExpectSameAsReference(run.out, run.sets);
+  const std::string& ref = ReferenceDir(run.sets);
+  EXPECT_FALSE(ReadFile(run.out + "/output.json").empty());
+  EXPECT_EQ(OutputWithoutTimings(run.out), OutputWithoutTimings(ref));
+  const std::string generations = ReadFile(ref + "/generations.jsonl");
+  EXPECT_NE(generations.find("\"operator\":\"rl_sync\""), std::string::npos) << "no generation after a sync";
+  const std::string first = generations.substr(0, generations.find('\n'));
+  const size_t steps_at = first.find("\"elite_steps\":[");
+  ASSERT_NE(steps_at, std::string::npos) << first;
+  const std::string steps = first.substr(steps_at, first.find(']', steps_at) - steps_at);
+  EXPECT_EQ(std::count(steps.begin(), steps.end(), ','), 69) << "70 population episodes in generation 0: " << first;
+  const std::string json = ReadFile(run.out + "/service.json");
+  EXPECT_GT(JsonInt(json, "elite_transitions_expected"), 0) << json;
+  EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
+}
+
+// A worker killed in one of ERL's population episodes: its task re-issued, its transitions applied once, the run
+// still the reference's.
+TEST(ServiceWorkers, ErlKilledWorkerTaskReissuedExactlyOnce) {
+  ServiceRun run;
+  run.domain = 206;
+  run.out = TempDir("erl_killed");
+  run.sets = ErlSets();
+  run.kill_one = true;
+  run.late_joiner = false;
+  ASSERT_EQ(RunService(run), 0);
+  ExpectSameAsReference(run.out, run.sets);
+  const std::string json = ReadFile(run.out + "/service.json");
+  EXPECT_EQ(JsonInt(json, "workers_lost"), 1) << json;
+  EXPECT_GE(JsonInt(json, "tasks_reissued"), 1) << json;
+  EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
+}
+
 // Another process writes under the live run's id (the door DDS Security closes, open here): learner reports,
 // task results and state replies that answer nothing asked, a phantom worker that beats as busy but never
 // answers, and one CHECKPOINT written over and over. The run refuses them, re-issues what the phantom held, takes
