@@ -3,7 +3,7 @@ lcerl_protoc(LCERL_LEARNER_PROTO learner_state.proto)  # learner/learner_state.p
 lcerl_library(lcerl_learner
   replay_buffer.cc two_lane_executor.cc network_state.cc trained_critic.cc td3_losses.cc td3.cc sac_losses.cc sac.cc
   embedded_trainer.cc trainer_config.cc
-  personal_buffer.cc state_sampling.cc sgd_mutation.cc rl_trainer.cc side_thread.cc cpu_affinity.cc ${LCERL_LEARNER_PROTO})
+  personal_buffer.cc state_sampling.cc sgd_mutation.cc cemrl_gradient.cc rl_trainer.cc side_thread.cc cpu_affinity.cc ${LCERL_LEARNER_PROTO})
 target_link_libraries(lcerl_learner PUBLIC lcerl_episode lcerl_nn lcerl_env lcerl_config lcerl_io lcerl_rng lcerl_util Threads::Threads)
 
 # The role process (docs/service.md).

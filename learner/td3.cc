@@ -71,11 +71,11 @@ Td3::Td3(const Td3Options& options)
   y_.resize(batch);
 }
 
-void Td3::TargetsForRows(int lane_index, int first_row, int rows) {
+void Td3::TargetsForRows(int lane_index, int first_row, int rows, const float* target_policy) {
   Lane& lane = lanes_[lane_index];
   const int obs_dim = options_.obs_dim, act_dim = options_.act_dim;
   float* input = target_input_.data() + static_cast<size_t>(first_row) * input_stride_;
-  const float* action = lane.actor_mlp->Forward(actor_target_.data(), input, rows, input_stride_);
+  const float* action = lane.actor_mlp->Forward(target_policy, input, rows, input_stride_);
   const bool smoothing = options_.policy_noise > 0.0f;
   const float max_action = options_.max_action;
   for (int r = 0; r < rows; ++r) {
@@ -118,26 +118,34 @@ void Td3::ApplyActorAndTargets(int lane_index) {
   }
 }
 
-Td3UpdateStats Td3::Update(const ReplayBuffer& buffer) {
+void Td3::SampleBatch(const ReplayBuffer& buffer) {
   const int batch = options_.batch_size;
   buffer.SampleInto(sample_rng_, batch,
                     CriticInputLayout(batch_input_.data(), target_input_.data(), options_.obs_dim, options_.act_dim,
                                       reward_.data(), terminated_.data()));
+}
 
-  auto targets = [this, batch](int lane) {
+void Td3::CriticSteps(const float* target_policy) {
+  const int batch = options_.batch_size;
+  auto targets = [this, batch, target_policy](int lane) {
     const int first = First(lane, batch), rows = Count(lane, batch);
     // Each lane draws the smoothing noise of its own rows from its own stream: no serial section.
     if (options_.policy_noise > 0.0f) {
       float* normals = normals_.data() + static_cast<size_t>(first) * options_.act_dim;
       for (int k = 0; k < rows * options_.act_dim; ++k) normals[k] = static_cast<float>(noise_rng_[lane].Normal());
     }
-    TargetsForRows(lane, first, rows);
+    TargetsForRows(lane, first, rows, target_policy);
   };
   executor_.Run(targets);
   auto critic_steps = [this](int lane) {
     if (lane < options_.num_critics) CriticStep(lane);
   };
   executor_.Run(critic_steps);
+}
+
+Td3UpdateStats Td3::Update(const ReplayBuffer& buffer) {
+  SampleBatch(buffer);
+  CriticSteps(actor_target_.data());
 
   Td3UpdateStats stats;
   for (const TrainedCritic& c : critics_) stats.critic_loss += c.loss;
@@ -153,6 +161,22 @@ Td3UpdateStats Td3::Update(const ReplayBuffer& buffer) {
   return stats;
 }
 
+double Td3::UpdateCritics(const ReplayBuffer& buffer, const float* target_policy) {
+  SampleBatch(buffer);
+  CriticSteps(target_policy);
+  double loss = 0;
+  for (const TrainedCritic& c : critics_) loss += c.loss;
+  auto polyak = [this](int lane) {
+    if (lane < options_.num_critics) {
+      TrainedCritic& c = critics_[lane];
+      nn::SoftUpdate(c.params.data(), c.target.data(), c.params.size(), options_.tau);
+    }
+  };
+  executor_.Run(polyak);
+  ++updates_;
+  return loss;
+}
+
 void Td3::ComputeTargets(const float* next_obs, const float* reward, const float* terminated,
                          const float* standard_normals, int rows, float* y) {
   const int obs_dim = options_.obs_dim, act_dim = options_.act_dim;
@@ -163,7 +187,9 @@ void Td3::ComputeTargets(const float* next_obs, const float* reward, const float
   std::memcpy(reward_.data(), reward, sizeof(float) * rows);
   std::memcpy(terminated_.data(), terminated, sizeof(float) * rows);
   if (standard_normals != nullptr) std::memcpy(normals_.data(), standard_normals, sizeof(float) * rows * act_dim);
-  auto targets = [this, rows](int lane) { TargetsForRows(lane, First(lane, rows), Count(lane, rows)); };
+  auto targets = [this, rows](int lane) {
+    TargetsForRows(lane, First(lane, rows), Count(lane, rows), actor_target_.data());
+  };
   executor_.Run(targets);
   std::memcpy(y, y_.data(), sizeof(float) * rows);
 }

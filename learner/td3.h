@@ -60,6 +60,13 @@ class Td3 {
   // One update on a batch of options.batch_size transitions sampled from buffer (size() > 0).
   Td3UpdateStats Update(const ReplayBuffer& buffer);
 
+  // CEM-RL's critic update (their es_grad.py, CriticTD3.update): Update()'s critic half with target_policy (a
+  // flat actor of actor_shape(), e.g. an individual of the population) in the place of the target actor, then
+  // the Polyak update of the critics' targets; the actor, its target and its Adam are left alone. Draws from the
+  // same batch and smoothing streams as Update(), and counts as an update. Returns the critic loss before the
+  // step (the sum over critics). No allocation.
+  double UpdateCritics(const ReplayBuffer& buffer, const float* target_policy);
+
   // Noise-free action of the online actor for one observation (obs_dim -> act_dim floats).
   void Act(const float* obs, float* action);
 
@@ -96,7 +103,11 @@ class Td3 {
     double actor_loss = 0;
   };
 
-  void TargetsForRows(int lane, int first_row, int rows);  // phase A on rows of target_input_
+  void SampleBatch(const ReplayBuffer& buffer);
+  // Phase A on rows of target_input_, the next actions from target_policy (Update: the target actor).
+  void TargetsForRows(int lane, int first_row, int rows, const float* target_policy);
+  // Phases A and B on the sampled batch: the targets, next actions from target_policy, then each critic's step.
+  void CriticSteps(const float* target_policy);
   void CriticStep(int k);                                  // phase B
   void ActorHalf(int lane);                                // phase C
   void ApplyActorAndTargets(int lane);                     // phase D

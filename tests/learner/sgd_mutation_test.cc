@@ -1,8 +1,10 @@
-// SGD mutation (spec [R]), the personal buffer and state sampling.
+// SGD mutation (spec [R]), CEM-RL's gradient step (its critic steps, then SGD mutation's actor steps), the
+// personal buffer and state sampling.
 #include <gtest/gtest.h>
 
 #include <set>
 
+#include "learner/cemrl_gradient.h"
 #include "learner/personal_buffer.h"
 #include "learner/replay_buffer.h"
 #include "learner/sgd_mutation.h"
@@ -70,6 +72,48 @@ TEST(SgdMutation, RaisesMeanQ1AndLeavesTheCriticUnchanged) {
   EXPECT_EQ(td3.critic(0), critic);
   EXPECT_EQ(td3.critic_target(0), critic_target);
   EXPECT_EQ(td3.actor(), actor);  // the parent is a copy: untouched
+}
+
+// CEM-RL's step is the two parts in their order: the critics' updates with the individual (as it came) as the
+// target policy, then the actor's steps against the critic they left. Done by hand on a twin TD3, the same bits;
+// the actor steps alone against the critic before would give another individual. The trained individual raises
+// mean Q1 under the updated critic, and the learner's own actor is untouched.
+TEST(CemRlGradient, IsTheCriticStepsThenTheActorStepsOnTheUpdatedCritic) {
+  SmallSetup step(400), by_hand(400), actor_only(400);
+  for (int i = 0; i < 50; ++i) step.td3.Update(step.replay), by_hand.td3.Update(by_hand.replay),
+                               actor_only.td3.Update(actor_only.replay);
+  std::vector<float> individual = step.td3.actor();
+  for (size_t k = 0; k < individual.size(); k += 3) individual[k] += 0.05f;  // not the learner's actor
+  const std::vector<float> learner_actor = step.td3.actor(), start = individual;
+
+  CemRlGradientOptions options;
+  options.critic_steps = 7;
+  options.actor = {.steps = 20, .batch = 32, .lr = 1e-3};
+  Rng rng = Rng::Stream(9, "cemrl-actor", 3);
+  const CemRlGradientStats stats = CemRlGradient(step.td3, step.replay, options, rng, &individual);
+
+  std::vector<float> expected = start;
+  for (int i = 0; i < 7; ++i) by_hand.td3.UpdateCritics(by_hand.replay, start.data());
+  Rng hand_rng = Rng::Stream(9, "cemrl-actor", 3);
+  SgdMutate(by_hand.td3.actor_shape(), by_hand.td3.critic_shape(), by_hand.td3.critic(0), by_hand.replay,
+            options.actor, hand_rng, &expected);
+  EXPECT_EQ(individual, expected);
+  EXPECT_EQ(step.td3.critic(0), by_hand.td3.critic(0));
+  EXPECT_EQ(step.td3.critic_target(1), by_hand.td3.critic_target(1));
+  EXPECT_NE(step.td3.critic(0), actor_only.td3.critic(0)) << "the critic took no step";
+
+  std::vector<float> on_old_critic = start;
+  Rng old_rng = Rng::Stream(9, "cemrl-actor", 3);
+  SgdMutate(actor_only.td3.actor_shape(), actor_only.td3.critic_shape(), actor_only.td3.critic(0),
+            actor_only.replay, options.actor, old_rng, &on_old_critic);
+  EXPECT_NE(individual, on_old_critic);
+
+  Rng state_rng(2);
+  const std::vector<float> states = SampleStates(step.replay, 128, false, state_rng);
+  EXPECT_GT(MeanQ1(step.td3.actor_shape(), individual, step.td3.critic_shape(), step.td3.critic(0), states),
+            MeanQ1(step.td3.actor_shape(), start, step.td3.critic_shape(), step.td3.critic(0), states));
+  EXPECT_NE(stats.critic_loss_first, stats.critic_loss_last);
+  EXPECT_EQ(step.td3.actor(), learner_actor);
 }
 
 TEST(SgdMutation, SameStreamSameChild) {

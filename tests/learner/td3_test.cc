@@ -194,6 +194,42 @@ TEST(Td3Test, UpdatesDoNotAllocate) {
   }
 }
 
+// CEM-RL's critic update is Update()'s critic half: given the target actor as its target policy, its critics and
+// their targets after one step are those of an Update() with policy delay 1 (whose actor step comes after the
+// critics' and leaves them be), while its actor and actor target stay where they were. Given another policy, the
+// critics move elsewhere. It allocates nothing, on one lane or two.
+TEST(Td3Test, UpdateCriticsIsTheCriticHalfOfUpdateWithTheTargetPolicyGiven) {
+  const ReplayBuffer buffer = RandomBuffer(500);
+  for (int threads : {1, 2}) {
+    Td3Options options = SmallOptions(threads, 21);
+    options.policy_delay = 1;
+    Td3 critics_only(options), whole(options), other_policy(options);
+    const std::vector<float> actor_before = critics_only.actor();
+    const double loss = critics_only.UpdateCritics(buffer, critics_only.actor_target().data());
+    const Td3UpdateStats stats = whole.Update(buffer);
+    ASSERT_TRUE(stats.actor_updated);
+    EXPECT_EQ(loss, stats.critic_loss);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_EQ(critics_only.critic(k), whole.critic(k)) << "critic " << k << ", " << threads << " threads";
+      EXPECT_EQ(critics_only.critic_target(k), whole.critic_target(k)) << "critic target " << k;
+      EXPECT_NE(critics_only.critic_target(k), other_policy.critic_target(k)) << "the target moved";
+    }
+    EXPECT_EQ(critics_only.actor(), actor_before);
+    EXPECT_EQ(critics_only.actor_target(), actor_before);
+    EXPECT_NE(whole.actor(), actor_before);
+    EXPECT_EQ(critics_only.updates(), 1);
+
+    std::vector<float> policy = other_policy.actor();
+    for (float& w : policy) w *= 1.5f;
+    other_policy.UpdateCritics(buffer, policy.data());
+    EXPECT_NE(other_policy.critic(0), critics_only.critic(0)) << "the target policy given was not used";
+
+    const int64_t before = testing::Allocations();
+    for (int i = 0; i < 5; ++i) critics_only.UpdateCritics(buffer, policy.data());
+    EXPECT_EQ(testing::Allocations() - before, 0) << threads << " threads";
+  }
+}
+
 TEST(Td3Test, DdpgIsOneCriticNoDelay) {
   Td3Options o = Td3Options::Ddpg(kObs, kAct, 1.0f, 3);
   o.hidden = {16};
