@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <utility>
+
+#include "common/util/text.h"
 
 namespace lcerl::coordinator {
 
@@ -64,5 +67,23 @@ void SepCem::Tell(const std::vector<std::vector<float>>& solutions, const std::v
 }
 
 std::vector<float> SepCem::MeanParams() const { return std::vector<float>(mean_.begin(), mean_.end()); }
+
+Status SepCem::Restore(std::vector<double> mean, std::vector<double> variance, double damping) {
+  if (mean.size() != variance.size())
+    return Status::InvalidArgument("CEM state: " + std::to_string(mean.size()) + " means and " +
+                                   std::to_string(variance.size()) + " variances");
+  for (size_t i = 0; i < mean.size(); ++i) {
+    if (!std::isfinite(mean[i]))
+      return Status::InvalidArgument("CEM state: mean " + std::to_string(i) + " is " + NumberText(mean[i]));
+    if (!(std::isfinite(variance[i]) && variance[i] > 0))
+      return Status::InvalidArgument("CEM state: variance " + std::to_string(i) + " is " + NumberText(variance[i]));
+  }
+  if (!(std::isfinite(damping) && damping > 0))
+    return Status::InvalidArgument("CEM state: damping " + NumberText(damping));
+  mean_ = std::move(mean);
+  variance_ = std::move(variance);
+  damping_ = damping;
+  return Status::OK();
+}
 
 }  // namespace lcerl::coordinator

@@ -49,6 +49,10 @@ class SepCem {
   const std::vector<double>& weights() const { return weights_; }
   std::vector<float> MeanParams() const;
 
+  // The distribution back from a checkpoint: InvalidArgument naming what does not fit unless mean and variance
+  // have the same size, every value is finite, every variance and the damping positive; nothing changes then.
+  Status Restore(std::vector<double> mean, std::vector<double> variance, double damping);
+
  private:
   CemOptions options_;
   std::vector<double> mean_, variance_, weights_;

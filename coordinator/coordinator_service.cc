@@ -165,9 +165,9 @@ Status CoordinatorService::Impl::Setup() {
 }
 
 Status CoordinatorService::Impl::Run() {
-  if (!config::IsPopulationAlgorithm(config_.algorithm()))
+  if (!config::ServiceRuns(config_.algorithm()))
     return Status::InvalidArgument("the service runs LCERL and ERL configs; " +
-                                   config::Algorithm_Name(config_.algorithm()) + " runs in the embedded trainer");
+                                   config::Algorithm_Name(config_.algorithm()) + " runs in the reference runner");
   const bool async = config_.service().mode() == config::ASYNC;
   if (async && config_.algorithm() != config::LCERL)
     return Status::InvalidArgument(config::Algorithm_Name(config_.algorithm()) + " needs service.mode LOCKSTEP "

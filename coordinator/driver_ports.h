@@ -75,7 +75,9 @@ class Driver {
 
 // The roles' side of a driver. Every method may block; a non-OK Status ends the run with it (Cancelled: stopped
 // with a checkpoint). LcerlDriver calls them in Algorithm 1's order (lcerl_driver_test.cc pins it down), ErlDriver
-// in ERL's (erl_driver_test.cc); MakeChildren and ClusterStates are LCERL's only, AwaitRlProgress async LCERL's.
+// in ERL's (erl_driver_test.cc), CemRlDriver in CEM-RL's (cemrl_driver_test.cc); MakeChildren and ClusterStates
+// are LCERL's only, AwaitRlProgress async LCERL's, the last three CEM-RL's (ports that do not run CEM-RL keep
+// their defaults, which fail the run naming the port).
 class DriverPorts {
  public:
   virtual ~DriverPorts() = default;
@@ -116,6 +118,19 @@ class DriverPorts {
   virtual void BestArchiveChanged(const DriverActor& best) = 0;
   // The generation's record, for generations.jsonl (and metrics); seconds is its wall time.
   virtual Status GenerationDone(const io::GenerationRecord& record, double seconds) = 0;
+
+  // CEM-RL's evaluations: RunElites's episodes, stored and counted but not trained on (its gradient steps are
+  // TrainActors').
+  virtual Status RunStoredEpisodes(uint64_t generation, const std::vector<DriverActor>& actors,
+                                   const std::vector<uint64_t>& streams, std::vector<EliteEpisode>* episodes);
+  // CEM-RL's gradient steps (learner/cemrl_gradient.h), actor by actor in order: the shared critics' critic_steps
+  // updates with the actor as the target policy, then actor_steps of its own steps (batches from the stream
+  // ("cemrl-actor", streams[i])); each actor's params replaced by the trained ones.
+  virtual Status TrainActors(uint64_t generation, int critic_steps, int actor_steps,
+                             const std::vector<uint64_t>& streams, std::vector<DriverActor>* actors);
+  // CEM-RL: these parameters (the distribution's mean) become the RL actor, the curve's first actor and the
+  // output's candidate; no optimiser state changes.
+  virtual Status SetRlActor(const std::vector<float>& params);
 
   // Training is over: the last curve row, files closed.
   virtual Status EndTraining() = 0;

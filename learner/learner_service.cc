@@ -163,9 +163,9 @@ Status LearnerService::Impl::CreateEndpoints() {
 }
 
 Status LearnerService::Impl::Run() {
-  if (!config::IsPopulationAlgorithm(config_.algorithm()))
+  if (!config::ServiceRuns(config_.algorithm()))
     return Status::InvalidArgument("the service runs LCERL and ERL configs; " +
-                                   config::Algorithm_Name(config_.algorithm()) + " runs in the embedded trainer");
+                                   config::Algorithm_Name(config_.algorithm()) + " runs in the reference runner");
   if (config_.service().mode() == config::ASYNC && config_.algorithm() != config::LCERL)
     return Status::InvalidArgument(config::Algorithm_Name(config_.algorithm()) + " needs service.mode LOCKSTEP "
                                    "(async mode runs LCERL only)");

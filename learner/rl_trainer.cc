@@ -101,6 +101,23 @@ void RlTrainer::Store(const float* obs, const float* action, float reward, const
   if (rl_step) personal_->Add(obs);
 }
 
+void RlTrainer::TrainIndividual(const CemRlGradientOptions& options, Rng& rng, std::vector<float>* actor) {
+  if (!health_.ok()) return;
+  const auto start = std::chrono::steady_clock::now();
+  const CemRlGradientStats stats = CemRlGradient(*td3_, *replay_, options, rng, actor);
+  update_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options.critic_steps > 0) last_critic_loss_ = stats.critic_loss_last;
+  if (options.actor.steps > 0) last_mean_q_ = -stats.actor.loss_last;
+  const bool finite = std::isfinite(stats.critic_loss_first) && std::isfinite(stats.critic_loss_last) &&
+                      std::isfinite(stats.actor.loss_first) && std::isfinite(stats.actor.loss_last);
+  if (!finite) {
+    health_ = Status::Diverged("CEM-RL gradient step at TD3 update " + std::to_string(td3_->updates()) +
+                               ": critic loss " + NumberText(stats.critic_loss_last) + ", actor loss " +
+                               NumberText(stats.actor.loss_last) + " (replay buffer " +
+                               std::to_string(replay_->size()) + " transitions)");
+  }
+}
+
 void RlTrainer::Update() {
   if (!health_.ok()) return;
   if (sac_) return UpdateSac();

@@ -15,6 +15,7 @@
 #include "common/env/env.h"
 #include "common/rng/rng.h"
 #include "common/util/status.h"
+#include "learner/cemrl_gradient.h"
 #include "learner/personal_buffer.h"
 #include "learner/replay_buffer.h"
 #include "learner/sac.h"
@@ -49,6 +50,9 @@ class RlTrainer {
   void Store(const float* obs, const float* action, float reward, const float* next_obs, bool terminated,
              bool rl_step);
   void Update();
+  // CEM-RL's gradient steps on *actor (learner/cemrl_gradient.h) with this trainer's TD3 and D (TD3 only; D
+  // non-empty). The critics' updates count in updates() and update_seconds(); a non-finite loss sets health().
+  void TrainIndividual(const CemRlGradientOptions& options, Rng& rng, std::vector<float>* actor);
 
   // What the updates did, for status and metrics: the latest update's critic loss, the latest actor update's
   // mean Q1(s, pi(s)) (= -actor loss; SAC: the soft value mean(min Q - alpha log pi), also -actor loss), and the

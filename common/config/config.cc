@@ -337,6 +337,20 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   check.Require(erl.learner() == TD3 || erl.learner() == DDPG, "erl.learner",
                 "must be TD3 or DDPG, got " + Algorithm_Name(erl.learner()));
 
+  const CemRlConfig& cem = c.cemrl();
+  check.InRange(cem.population_size(), 2, kMaxPopulation, "cemrl.population_size");
+  check.Require(cem.population_size() % 2 == 0, "cemrl.population_size",
+                "must be even (antithetic pairs), got " + std::to_string(cem.population_size()));
+  check.InRange(cem.trained_individuals(), 0, cem.population_size(), "cemrl.trained_individuals");
+  check.InRange(cem.parents(), 1, cem.population_size(), "cemrl.parents");
+  for (const auto& [value, field] : {std::pair{cem.initial_variance(), "cemrl.initial_variance"},
+                                     std::pair{cem.damping(), "cemrl.damping"},
+                                     std::pair{cem.damping_limit(), "cemrl.damping_limit"}})
+    check.Require(std::isfinite(value) && value > 0, field, "must be positive and finite, got " + NumberText(value));
+  check.Require(cem.damping_decay() >= 0 && cem.damping_decay() < 1, "cemrl.damping_decay",
+                "must be in [0, 1), got " + NumberText(cem.damping_decay()));
+  check.Require(cem.gradient_start_steps() >= 0, "cemrl.gradient_start_steps", "must be >= 0");
+
   const LcerlConfig& l = c.lcerl();
   check.InRange(l.delta(), 0.0, 1.0, "lcerl.delta");
   check.InRange(l.early_stop_fraction(), 0.0, 1.0, "lcerl.early_stop_fraction");
@@ -436,7 +450,11 @@ int ErlElites(const ErlConfig& erl) {
   return std::max(1, static_cast<int>(erl.elite_fraction() * erl.population_size()));
 }
 
-bool IsPopulationAlgorithm(Algorithm algorithm) { return algorithm == LCERL || algorithm == ERL; }
+bool IsPopulationAlgorithm(Algorithm algorithm) {
+  return algorithm == LCERL || algorithm == ERL || algorithm == CEMRL;
+}
+
+bool ServiceRuns(Algorithm algorithm) { return algorithm == LCERL || algorithm == ERL; }
 
 double EliteExplorationNoise(const RunConfig& config) {
   return config.algorithm() == LCERL ? config.lcerl().elite_exploration_noise() : 0.0;
@@ -450,6 +468,7 @@ std::string DefiningConfigText(const RunConfig& config) {
   *defining.mutable_td3() = config.td3();
   *defining.mutable_sac() = config.sac();
   *defining.mutable_erl() = config.erl();
+  *defining.mutable_cemrl() = config.cemrl();
   *defining.mutable_lcerl() = config.lcerl();
   *defining.mutable_budget() = config.budget();
   *defining.mutable_eval() = config.eval();

@@ -43,9 +43,11 @@ void FillDefaults(RunConfig* config);
 
 // ERL's elites: max(1, int(elite_fraction x population_size)), as their code computes them.
 int ErlElites(const ErlConfig& erl);
-// Whether the algorithm runs a population over the driver ports (coordinator/driver_ports.h): LCERL and ERL; the
-// others run in the embedded trainer (learner/embedded_trainer.h).
+// Whether the algorithm runs a population over the driver ports (coordinator/driver_ports.h): LCERL, ERL and
+// CEM-RL; the others run in the embedded trainer (learner/embedded_trainer.h).
 bool IsPopulationAlgorithm(Algorithm algorithm);
+// Whether the distributed service runs it: LCERL and ERL (CEM-RL runs in the reference runner for now).
+bool ServiceRuns(Algorithm algorithm);
 // The exploration noise of a population algorithm's elite episodes, one rule for the reference runner and the
 // workers: lcerl.elite_exploration_noise for LCERL; 0 for ERL, whose code evaluates its population noise-free.
 double EliteExplorationNoise(const RunConfig& config);

@@ -28,6 +28,11 @@ inline constexpr char kErlEpoch[] = "erl-epoch";
 inline constexpr char kErlCrossover[] = "erl-crossover";
 inline constexpr char kErlMutation[] = "erl-mutation";
 
+// CEM-RL (coordinator/cemrl_driver.h): generation g's samples ("cemrl-ask", g); individual i's episode (its reset:
+// kEliteReset at ChildId(g, N, i)) and its actor steps' batches ("cemrl-actor", ChildId(g, N, i)).
+inline constexpr char kCemRlAsk[] = "cemrl-ask";
+inline constexpr char kCemRlActor[] = "cemrl-actor";
+
 // Child i of generation g of a population of n: its actor id, unique and increasing over the run, which is also
 // its archive id and the index of its per-child streams.
 inline uint64_t ChildId(uint64_t generation, int n, int i) {

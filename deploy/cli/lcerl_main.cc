@@ -147,11 +147,13 @@ int Train(int argc, char** argv) {
     return UsageError("lcerl train", Status::NotFound(checkpoint_dir + ": no checkpoint: " + resume + " cannot be "
                                                       "continued (--overwrite starts it afresh)"));
   if (runner.empty()) runner = service_checkpoints || (lcerl && !reference_checkpoints) ? "service" : "reference";
-  if (runner == "service" && !config::IsPopulationAlgorithm(config->algorithm()))
+  if (runner == "service" && !config::ServiceRuns(config->algorithm()))
     return UsageError("lcerl train", Status::InvalidArgument(
                                          "--runner service runs LCERL and ERL configs; " +
                                          config::Algorithm_Name(config->algorithm()) +
-                                         " runs in the embedded trainer (--runner reference)"));
+                                         (config::IsPopulationAlgorithm(config->algorithm())
+                                              ? " runs in the reference runner for now (--runner reference)"
+                                              : " runs in the embedded trainer (--runner reference)")));
 
   std::error_code ec;
   if (overwrite)  // what a resume would read, or a new run would append to

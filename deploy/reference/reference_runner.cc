@@ -27,6 +27,7 @@
 #include "common/rng/rng.h"
 #include "common/util/test_hooks.h"
 #include "deploy/reference/reference_state.pb.h"
+#include "coordinator/cemrl_driver.h"
 #include "coordinator/erl_driver.h"
 #include "coordinator/lcerl_driver.h"
 #include "common/rng/lcerl_streams.h"
@@ -69,6 +70,9 @@ class ReferenceRun : public coordinator::DriverPorts {
     if (config.algorithm() == config::ERL)
       erl_ = std::make_unique<coordinator::ErlDriver>(config, coordinator::ErlOptionsFromConfig(config.erl()), out_dir,
                                                       this);
+    if (config.algorithm() == config::CEMRL)
+      cemrl_ = std::make_unique<coordinator::CemRlDriver>(config, coordinator::CemRlOptionsFromConfig(config.cemrl()),
+                                                          out_dir, this);
   }
 
   Status Run();
@@ -87,6 +91,12 @@ class ReferenceRun : public coordinator::DriverPorts {
   Status ClusterStates(uint64_t generation, std::vector<float>* states) override;
   Status RunElites(uint64_t generation, const std::vector<DriverActor>& elites, const std::vector<uint64_t>& streams,
                    std::vector<coordinator::EliteEpisode>* episodes) override;
+  Status RunStoredEpisodes(uint64_t generation, const std::vector<DriverActor>& actors,
+                           const std::vector<uint64_t>& streams,
+                           std::vector<coordinator::EliteEpisode>* episodes) override;
+  Status TrainActors(uint64_t generation, int critic_steps, int actor_steps, const std::vector<uint64_t>& streams,
+                     std::vector<DriverActor>* actors) override;
+  Status SetRlActor(const std::vector<float>& params) override;
   void BestArchiveChanged(const DriverActor&) override {}  // the next curve row reads driver().best_archive()
   Status GenerationDone(const io::GenerationRecord& record, double seconds) override;
   Status EndTraining() override;
@@ -98,9 +108,16 @@ class ReferenceRun : public coordinator::DriverPorts {
  private:
   Status Setup();
   // The driver of this run's algorithm.
-  const coordinator::Driver& driver() const {
-    return erl_ ? static_cast<const coordinator::Driver&>(*erl_) : driver_;
+  coordinator::Driver& driver() {
+    if (erl_) return *erl_;
+    if (cemrl_) return *cemrl_;
+    return driver_;
   }
+  const coordinator::Driver& driver() const { return const_cast<ReferenceRun*>(this)->driver(); }
+  // The elites' (LCERL, ERL) or the samples' (CEM-RL) episodes, noise-free unless LCERL's noise is set, stored and
+  // counted; trained on (one update per step) when train.
+  Status RunEpisodes(const std::vector<DriverActor>& actors, const std::vector<uint64_t>& streams, bool train,
+                     std::vector<coordinator::EliteEpisode>* episodes);
   std::string Label() const {
     return config::Algorithm_Name(config_.algorithm()) + " " + spec_.name + " seed " + std::to_string(config_.seed());
   }
@@ -116,7 +133,7 @@ class ReferenceRun : public coordinator::DriverPorts {
   // One stored, counted (RL or elite) step; returns whether the budget allows another.
   // OK, or the trainer's divergence with the run and j.
   Status TrainingHealth() const;
-  bool OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind);
+  bool OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind, bool train = true);
   double FitnessOf(const std::vector<float>& params, uint64_t generation);
   learner::EvalResult Evaluate(const float* actor_params, int episodes);
   double Seconds() const {
@@ -132,6 +149,7 @@ class ReferenceRun : public coordinator::DriverPorts {
   coordinator::StepAccounting steps_;
   coordinator::LcerlDriver driver_;
   std::unique_ptr<coordinator::ErlDriver> erl_;  // algorithm ERL: its driver, instead of driver_
+  std::unique_ptr<coordinator::CemRlDriver> cemrl_;  // algorithm CEMRL: its driver, instead of driver_
 
   std::unique_ptr<env::Env> rl_env_, rollout_env_, eval_env_;
   env::TaskSpec spec_;
@@ -200,6 +218,7 @@ Status ReferenceRun::SaveCheckpoint() {
   state.set_counted_steps(steps_.counted_steps());
   state.set_total_env_steps(steps_.total_env_steps());
   if (erl_) erl_->SaveTo(state.mutable_erl_driver());
+  else if (cemrl_) cemrl_->SaveTo(state.mutable_cemrl_driver());
   else driver_.SaveTo(state.mutable_driver());
   state.set_next_eval_step(next_eval_);
   state.set_last_row_step(last_row_);
@@ -243,13 +262,16 @@ Status ReferenceRun::RestoreNewestCheckpoint(uint64_t* curve_bytes, uint64_t* ge
 }
 
 Status ReferenceRun::Restore(const ReferenceState& state, const io::CheckpointContents& contents) {
-  if (erl_ ? !state.has_erl_driver() : !state.has_driver())
-    return Status::Corruption(erl_ ? "no ERL state in a checkpoint of an ERL run"
-                                   : "no Algorithm 1 state (a checkpoint of an lcerl before the one driver): start "
-                                     "the run afresh");
+  if (erl_ ? !state.has_erl_driver() : cemrl_ ? !state.has_cemrl_driver() : !state.has_driver())
+    return Status::Corruption(erl_     ? "no ERL state in a checkpoint of an ERL run"
+                              : cemrl_ ? "no CEM-RL state in a checkpoint of a CEMRL run"
+                                       : "no Algorithm 1 state (a checkpoint of an lcerl before the one driver): "
+                                         "start the run afresh");
   if (Status s = trainer_->RestoreFrom(state.trainer(), contents); !s.ok()) return s;
-  if (Status s = erl_ ? erl_->RestoreFrom(state.erl_driver(), td3_->actor().size())
-                      : driver_.RestoreFrom(state.driver(), td3_->actor().size());
+  const size_t actor_size = td3_->actor().size();
+  if (Status s = erl_     ? erl_->RestoreFrom(state.erl_driver(), actor_size)
+                 : cemrl_ ? cemrl_->RestoreFrom(state.cemrl_driver(), actor_size)
+                          : driver_.RestoreFrom(state.driver(), actor_size);
       !s.ok())
     return s;
   steps_.Restore(state.counted_steps(), state.total_env_steps());
@@ -323,21 +345,25 @@ void ReferenceRun::MaybeProgress(const char* phase) {
   spdlog::info("{}: {} counted {}/{} ({:.1f}%), total env steps {}, {:.0f} counted steps/s, "
                "generation {}, last eval rl {:.1f} {} {:.1f}, ETA {}",
                Label(), phase, counted, budget_, 100.0 * counted / budget_, steps_.total_env_steps(), rate,
-               driver().generation(), last_rl_eval_, erl_ ? "champion" : "best-archive", last_best_eval_,
+               driver().generation(), last_rl_eval_, erl_ || cemrl_ ? "champion" : "best-archive", last_best_eval_,
                FormatDuration((budget_ - counted) / std::max(rate, 1e-9)));
   last_progress_ = now;
   progress_counted_ = counted;
 }
 
-bool ReferenceRun::OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind) {
+bool ReferenceRun::OnTrainingStep(const rollout_worker::StepRecord& step, EpisodeKind kind, bool train) {
   steps_.Record(kind, 1);
   if (steps_.counted_steps() == kill_at_) std::raise(SIGKILL);  // a crash mid-episode, for the resume tests
   // Algorithm 1 lines 7 and 31: one update per stored transition, after the random warm-up.
-  trainer_->Train(step.obs, step.action, step.reward, step.next_obs, step.terminated, kind == EpisodeKind::kRl,
-                  steps_.counted_steps());
+  if (train) {
+    trainer_->Train(step.obs, step.action, step.reward, step.next_obs, step.terminated, kind == EpisodeKind::kRl,
+                    steps_.counted_steps());
+  } else {
+    trainer_->Store(step.obs, step.action, step.reward, step.next_obs, step.terminated, kind == EpisodeKind::kRl);
+  }
   MaybeEvaluate();
   MaybeProgress(kind == EpisodeKind::kRl ? (steps_.counted_steps() < trainer_->start_steps() ? "warm-up" : "rl")
-                                         : erl_ ? "population" : "elites");
+                                         : erl_ || cemrl_ ? "population" : "elites");
   return steps_.counted_steps() < budget_ && trainer_->health().ok();
 }
 
@@ -438,15 +464,50 @@ Status ReferenceRun::ClusterStates(uint64_t generation, std::vector<float>* stat
 
 Status ReferenceRun::RunElites(uint64_t, const std::vector<DriverActor>& elites,
                                const std::vector<uint64_t>& streams, std::vector<coordinator::EliteEpisode>* episodes) {
-  for (size_t e = 0; e < elites.size() && steps_.counted_steps() < budget_; ++e) {
-    rollout_worker::ElitePolicy policy(td3_->actor_shape(), elites[e].params.data(), spec_,
+  return RunEpisodes(elites, streams, /*train=*/true, episodes);
+}
+
+Status ReferenceRun::RunStoredEpisodes(uint64_t, const std::vector<DriverActor>& actors,
+                                       const std::vector<uint64_t>& streams,
+                                       std::vector<coordinator::EliteEpisode>* episodes) {
+  return RunEpisodes(actors, streams, /*train=*/false, episodes);
+}
+
+Status ReferenceRun::RunEpisodes(const std::vector<DriverActor>& actors, const std::vector<uint64_t>& streams,
+                                 bool train, std::vector<coordinator::EliteEpisode>* episodes) {
+  for (size_t e = 0; e < actors.size() && steps_.counted_steps() < budget_; ++e) {
+    rollout_worker::ElitePolicy policy(td3_->actor_shape(), actors[e].params.data(), spec_,
                                        config::EliteExplorationNoise(config_), config_.seed(), streams[e]);
     const rollout_worker::EpisodeResult episode = rollout_worker::RunEpisode(
         *rollout_env_, policy.reset_rng(), [&policy](const float* obs, float* action) { policy(obs, action); },
-        [this](const rollout_worker::StepRecord& step) { return OnTrainingStep(step, EpisodeKind::kElite); });
+        [this, train](const rollout_worker::StepRecord& step) {
+          return OnTrainingStep(step, EpisodeKind::kElite, train);
+        });
     episodes->push_back({episode.episode_return, episode.steps, !episode.stopped});
     if (Status s = TrainingHealth(); !s.ok()) return s;
   }
+  return Status::OK();
+}
+
+Status ReferenceRun::TrainActors(uint64_t, int critic_steps, int actor_steps,
+                                 const std::vector<uint64_t>& actor_streams, std::vector<DriverActor>* actors) {
+  // [R] the critics' batches and the actors' steps use the td3.* fields, as every arm's learner does.
+  learner::CemRlGradientOptions options;
+  options.critic_steps = critic_steps;
+  options.actor = {.steps = actor_steps, .batch = config_.td3().batch_size(), .lr = config_.td3().actor_lr()};
+  for (size_t i = 0; i < actors->size(); ++i) {
+    Rng rng = Rng::Stream(config_.seed(), streams::kCemRlActor, actor_streams[i]);
+    trainer_->TrainIndividual(options, rng, &(*actors)[i].params);
+    if (Status s = TrainingHealth(); !s.ok()) return s;
+  }
+  return Status::OK();
+}
+
+Status ReferenceRun::SetRlActor(const std::vector<float>& params) {
+  if (params.size() != td3_->actor().size())
+    return Status::Internal("an RL actor of " + std::to_string(params.size()) + " parameters for a network of " +
+                            std::to_string(td3_->actor().size()));
+  td3_->mutable_actor() = params;
   return Status::OK();
 }
 
@@ -478,7 +539,13 @@ Status ReferenceRun::Run() {
   start_ = last_progress_ = Clock::now();
   progress_counted_ = steps_.counted_steps();
   const std::string resumed = resume_ ? ", resumed at j = " + std::to_string(steps_.counted_steps()) : "";
-  if (erl_) {
+  if (cemrl_) {
+    const config::CemRlConfig& cem = config_.cemrl();
+    spdlog::info("CEM-RL reference run: {} seed {}, budget {} counted steps ({}), population {}, {} trained by TD3 "
+                 "steps from j > {}{}",
+                 spec_.name, config_.seed(), budget_, config::StepCounting_Name(steps_.mode()), cem.population_size(),
+                 cem.trained_individuals(), cem.gradient_start_steps(), resumed);
+  } else if (erl_) {
     const config::ErlConfig& erl = config_.erl();
     spdlog::info("ERL reference run: {} seed {}, budget {} counted steps ({}), population {} x {} episodes, "
                  "{} learner, RL actor synced every {} generations{}",
@@ -492,8 +559,7 @@ Status ReferenceRun::Run() {
                  gate.early_stop_step() >= 0 ? " until j = " + std::to_string(gate.early_stop_step()) : "", resumed);
   }
   if (!resume_) MaybeEvaluate();  // the row at j = 0
-  if (erl_) return erl_->Run();
-  return driver_.Run();
+  return driver().Run();
 }
 
 }  // namespace

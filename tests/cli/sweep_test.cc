@@ -341,5 +341,19 @@ TEST(ReferenceResume, KilledErlRunResumesToTheUninterruptedRun) {
   EXPECT_TRUE(fs::exists(base + "/whole/output.json"));
 }
 
+// CEM-RL's distribution in a reference checkpoint (the gradient steps start at j > 1,000, so the kill at 2,600
+// falls among generations that train): resumed, equal to the uninterrupted run bit for bit.
+std::vector<std::string> CemRlArgs(const std::string& out) {
+  return {BinPath("lcerl"), "train", "--config", SourcePath("deploy/configs/cemrl.pbtxt"), "--set",
+          "budget.counted_steps=4000", "--set", "checkpoint.interval_steps=1000", "--set",
+          "cemrl.gradient_start_steps=1000", "--set", "cemrl.population_size=4", "--set", "cemrl.trained_individuals=2",
+          "--set", "cemrl.parents=2", "--set", "td3.hidden_width=64", "--set", "td3.batch_size=64", "--set",
+          "eval.interval_steps=1000", "--set", "eval.episodes=2", "--set", "lcerl.final_eval_episodes=2", "--out", out};
+}
+
+TEST(ReferenceResume, KilledCemRlRunResumesToTheUninterruptedRun) {
+  ExpectKilledAndResumedEqualsWhole(CemRlArgs, testing::FreshTempDir("sweep", "reference-cemrl"));
+}
+
 }  // namespace
 }  // namespace lcerl

@@ -148,6 +148,14 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   ExpectError(LoadRunConfig("", {"erl.episodes_per_actor=101"}), {"erl.episodes_per_actor", "101"});
   EXPECT_TRUE(LoadRunConfig("", {"erl.elite_fraction=0.5"}).ok());
   EXPECT_TRUE(LoadRunConfig("", {"algorithm=ERL", "erl.learner=TD3", "erl.elite_fraction=0"}).ok());
+  ExpectError(LoadRunConfig("", {"cemrl.population_size=7"}), {"cemrl.population_size", "even", "7"});
+  ExpectError(LoadRunConfig("", {"cemrl.trained_individuals=11"}), {"cemrl.trained_individuals", "11"});
+  ExpectError(LoadRunConfig("", {"cemrl.parents=0"}), {"cemrl.parents"});
+  ExpectError(LoadRunConfig("", {"cemrl.initial_variance=0"}), {"cemrl.initial_variance", "positive"});
+  ExpectError(LoadRunConfig("", {"cemrl.damping_limit=inf"}), {"cemrl.damping_limit", "finite"});
+  ExpectError(LoadRunConfig("", {"cemrl.damping_decay=1"}), {"cemrl.damping_decay", "[0, 1)"});
+  ExpectError(LoadRunConfig("", {"cemrl.gradient_start_steps=-1"}), {"cemrl.gradient_start_steps", ">= 0"});
+  EXPECT_TRUE(LoadRunConfig("", {"algorithm=CEMRL", "cemrl.trained_individuals=0"}).ok());
   ExpectError(LoadRunConfig("", {"lcerl.nope=1"}), {"lcerl.nope", "no field 'nope'"});
   ExpectError(LoadRunConfig("", {"seed=-1"}), {"seed", "negative"});
   ExpectError(LoadRunConfig("", {"dds.discovery_server=localhost"}), {"dds.discovery_server", "HOST:PORT"});

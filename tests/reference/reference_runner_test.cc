@@ -265,5 +265,48 @@ TEST(ReferenceRunner, ErlRunsAndIsDeterministic) {
   EXPECT_NE(ReadFile(a + "/generations.jsonl"), ReadFile(c + "/generations.jsonl"));
 }
 
+// CEM-RL (coordinator/cemrl_driver.h) in the reference runner: pure CEM until j > 1,000, then the first half of each
+// population trained; the run writes the documented files, every generation evaluates 4 samples once, the
+// trained ones are marked, the curve's RL actor is the distribution's mean (it moves though no RL episode runs),
+// and a seed gives the same run twice.
+std::vector<std::string> TinyCemRl() {
+  return {"cemrl.population_size=4", "cemrl.trained_individuals=2", "cemrl.parents=2", "cemrl.gradient_start_steps=1000"};
+}
+
+TEST(ReferenceRunner, CemRlRunsAndIsDeterministic) {
+  const std::string a = RunConfigFile("cemrl", "cemrl_a", TinyCemRl());
+  const std::string b = RunConfigFile("cemrl", "cemrl_b", TinyCemRl());
+  ExpectCompleteRun(a);
+  EXPECT_TRUE(std::filesystem::exists(a + "/output.json"));
+  EXPECT_EQ(CurveWithoutWallTime(a + "/curve.csv"), CurveWithoutWallTime(b + "/curve.csv"));
+  EXPECT_EQ(ReadFile(a + "/generations.jsonl"), ReadFile(b + "/generations.jsonl"));
+  EXPECT_EQ(ReadFile(a + "/final_actor.pb"), ReadFile(b + "/final_actor.pb"));
+  const std::vector<std::string> generations = Lines(ReadFile(a + "/generations.jsonl"));
+  ASSERT_GE(generations.size(), 3u);
+  auto field = [](const std::string& g, const std::string& key) {
+    return std::stoll(g.substr(g.find("\"" + key + "\":") + key.size() + 3));
+  };
+  bool trained_seen = false;
+  for (size_t i = 0; i < generations.size(); ++i) {
+    const std::string& g = generations[i];
+    const size_t begin = g.find("\"elite_steps\":[") + 15;
+    const std::vector<std::string> steps = Split(g.substr(begin, g.find(']', begin) - begin));
+    ASSERT_EQ(steps.size(), 4u) << g;
+    int64_t sum = 0;
+    for (const std::string& cell : steps) sum += std::stoll(cell);
+    EXPECT_EQ(field(g, "counted_steps_end") - field(g, "counted_steps"), sum) << "only the samples' episodes count";
+    const bool trained = g.find("\"operator\":\"cem+td3\"") != std::string::npos;
+    EXPECT_EQ(trained, field(g, "counted_steps") > 1000) << g;
+    trained_seen |= trained;
+  }
+  EXPECT_TRUE(trained_seen);
+  const std::vector<std::string> curve = Lines(ReadFile(a + "/curve.csv"));
+  EXPECT_NE(Split(curve[1])[3], Split(curve[4])[3]) << "the mean's return did not change";
+  std::vector<std::string> other_seed = TinyCemRl();
+  other_seed.push_back("seed=1");
+  const std::string c = RunConfigFile("cemrl", "cemrl_c", other_seed);
+  EXPECT_NE(ReadFile(a + "/generations.jsonl"), ReadFile(c + "/generations.jsonl"));
+}
+
 }  // namespace
 }  // namespace lcerl::reference
