@@ -7,7 +7,8 @@ lcerl_protoc(LCERL_DRIVER_PROTO lcerl_driver_state.proto curve_rows_state.proto)
 lcerl_library(lcerl_coordinator
   late_start_gate.cc archive.cc clustering.cc elite_selection.cc output_choice.cc
   generation_selection.cc lcerl_driver.cc task_scheduler.cc curve_rows.cc elite_ledger.cc service_report.cc
-  erl_operators.cc erl_epoch.cc cem.cc run_output.cc erl_driver.cc driver_ports.cc cemrl_driver.cc
+  erl_operators.cc erl_epoch.cc cem.cc run_output.cc erl_driver.cc driver_ports.cc driver_actor_state.cc
+  cemrl_driver.cc
   ${LCERL_DRIVER_PROTO})
 target_link_libraries(lcerl_coordinator PUBLIC lcerl_nn lcerl_config lcerl_io lcerl_rng lcerl_util spdlog::spdlog
   protobuf::libprotobuf)

@@ -6,8 +6,8 @@
 
 #include "common/config/config.h"
 #include "common/rng/lcerl_streams.h"
-#include "common/util/finite.h"
 #include "common/util/text.h"
+#include "coordinator/driver_actor_state.h"
 #include "coordinator/run_output.h"
 
 namespace lcerl::coordinator {
@@ -48,13 +48,7 @@ Status CemRlDriver::Run() {
     if (Status s = ports_->RlActor(&initial); !s.ok()) return s;
     cem_.emplace(initial.params, options_.cem);
   }
-  while (!ports_->TrainingDone()) {
-    if (Status s = ports_->BetweenEpisodes(*this); !s.ok()) return s;
-    if (Status s = Generation(); !s.ok()) return s;
-  }
-  if (Status s = ports_->EndTraining(); !s.ok()) return s;
-  return WriteRunOutput(config_, out_dir_, ports_, champion_.id >= 0 ? &champion_ : nullptr, champion_, generation_,
-                        &output_);
+  return RunGenerations(config_, out_dir_, ports_, *this, [this] { return Generation(); }, &output_);
 }
 
 Status CemRlDriver::Generation() {
@@ -88,11 +82,8 @@ Status CemRlDriver::Generation() {
   // 3. One episode of each.
   std::vector<EliteEpisode> episodes;
   if (Status s = ports_->RunStoredEpisodes(g, actors, actor_streams, &episodes); !s.ok()) return s;
-  if (episodes.size() < actors.size() || !episodes.back().whole) {
-    if (ports_->TrainingDone()) return Status::OK();
-    return Status::Internal("generation " + std::to_string(generation_) + ": " + std::to_string(episodes.size()) +
-                            " of " + std::to_string(actors.size()) + " episodes came back, and the budget is not reached");
-  }
+  const StatusOr<bool> whole = EpisodesWhole(episodes, actors.size(), *ports_, generation_);
+  if (!whole.ok() || !*whole) return whole.status();
   std::vector<double> fitness(n);
   int64_t steps = 0;
   for (int i = 0; i < n; ++i) {
@@ -151,12 +142,7 @@ void CemRlDriver::SaveTo(CemRlDriverState* state) const {
     state->set_damping(cem_->damping());
   }
   state->set_last_generation_steps(last_generation_steps_);
-  if (champion_.id >= 0) {
-    DriverActorState* c = state->mutable_champion();
-    c->set_id(champion_.id);
-    c->set_fitness(champion_.fitness);
-    c->mutable_params()->Assign(champion_.params.begin(), champion_.params.end());
-  }
+  if (champion_.id >= 0) ActorToState(champion_, state->mutable_champion());
 }
 
 Status CemRlDriver::CheckState(const CemRlDriverState& state, size_t actor_size) {
@@ -176,15 +162,7 @@ Status CemRlDriver::CheckState(const CemRlDriverState& state, size_t actor_size)
   }
   if (!(std::isfinite(state.damping()) && state.damping() > 0))
     return Status::Corruption("CEM-RL state: damping " + NumberText(state.damping()));
-  if (state.has_champion()) {
-    const DriverActorState& c = state.champion();
-    if (c.params_size() != static_cast<int>(actor_size))
-      return Status::Corruption("CEM-RL champion has " + std::to_string(c.params_size()) + " parameters, the network " +
-                                std::to_string(actor_size));
-    if (int64_t i = FirstNonFinite(c.params().data(), c.params_size()); i >= 0)
-      return Status::Corruption("CEM-RL champion: parameter " + std::to_string(i) + " is " + NumberText(c.params(i)));
-    if (!std::isfinite(c.fitness())) return Status::Corruption("CEM-RL champion has fitness " + NumberText(c.fitness()));
-  }
+  if (state.has_champion()) return CheckActorState(state.champion(), actor_size, "CEM-RL champion");
   return Status::OK();
 }
 
@@ -198,10 +176,7 @@ Status CemRlDriver::RestoreFrom(const CemRlDriverState& state, size_t actor_size
   cem_.emplace(std::move(cem));
   generation_ = state.generation();
   last_generation_steps_ = state.last_generation_steps();
-  champion_ = DriverActor();
-  if (state.has_champion())
-    champion_ = {state.champion().id(), state.champion().fitness(),
-                 std::vector<float>(state.champion().params().begin(), state.champion().params().end())};
+  champion_ = state.has_champion() ? ActorOfState(state.champion()) : DriverActor();
   return Status::OK();
 }
 

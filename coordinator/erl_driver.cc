@@ -10,9 +10,9 @@
 #include "common/nn/flat_params.h"
 #include "common/nn/init.h"
 #include "common/rng/lcerl_streams.h"
-#include "common/util/finite.h"
 #include "common/util/text.h"
 #include "coordinator/archive.h"
+#include "coordinator/driver_actor_state.h"
 #include "coordinator/run_output.h"
 
 namespace lcerl::coordinator {
@@ -70,13 +70,7 @@ Status ErlDriver::Run() {
       origins_.push_back("initial");
     }
   }
-  while (!ports_->TrainingDone()) {
-    if (Status s = ports_->BetweenEpisodes(*this); !s.ok()) return s;
-    if (Status s = Generation(); !s.ok()) return s;
-  }
-  if (Status s = ports_->EndTraining(); !s.ok()) return s;
-  return WriteRunOutput(config_, out_dir_, ports_, champion_.id >= 0 ? &champion_ : nullptr, champion_, generation_,
-                        &output_);
+  return RunGenerations(config_, out_dir_, ports_, *this, [this] { return Generation(); }, &output_);
 }
 
 Status ErlDriver::Generation() {
@@ -98,12 +92,8 @@ Status ErlDriver::Generation() {
   std::vector<EliteEpisode> episodes;
   if (Status s = ports_->RunElites(g, episodes_of, episode_streams, &episodes); !s.ok()) return s;
   // The budget ended the generation (an individual's fitness would come from a cut episode): no selection.
-  if (episodes.size() < episodes_of.size() || !episodes.back().whole) {
-    if (ports_->TrainingDone()) return Status::OK();
-    return Status::Internal("generation " + std::to_string(generation_) + ": " + std::to_string(episodes.size()) +
-                            " of " + std::to_string(episodes_of.size()) +
-                            " population episodes came back, and the budget is not reached");
-  }
+  const StatusOr<bool> whole = EpisodesWhole(episodes, episodes_of.size(), *ports_, generation_);
+  if (!whole.ok() || !*whole) return whole.status();
   std::vector<double> fitness(n, 0.0);
   for (int slot = 0; slot < n; ++slot) {
     for (int e = 0; e < k; ++e) fitness[slot] += episodes[slot * k + e].episode_return / k;
@@ -177,40 +167,24 @@ void ErlDriver::SaveTo(ErlDriverState* state) const {
   state->Clear();
   state->set_generation(generation_);
   for (size_t slot = 0; slot < population_.size(); ++slot) {
-    DriverActorState* a = state->add_population();
-    a->set_id(static_cast<int64_t>(slot));
-    a->mutable_params()->Assign(population_[slot].begin(), population_[slot].end());
+    ActorToState({static_cast<int64_t>(slot), 0, population_[slot]}, state->add_population());
     state->add_origins(origins_[slot]);
   }
-  if (champion_.id >= 0) {
-    DriverActorState* c = state->mutable_champion();
-    c->set_id(champion_.id);
-    c->set_fitness(champion_.fitness);
-    c->mutable_params()->Assign(champion_.params.begin(), champion_.params.end());
-  }
+  if (champion_.id >= 0) ActorToState(champion_, state->mutable_champion());
 }
 
 Status ErlDriver::CheckState(const ErlDriverState& state, const ErlOptions& options, size_t actor_size) {
-  auto check_params = [actor_size](const DriverActorState& a, const std::string& what) {
-    if (a.params_size() != static_cast<int>(actor_size))
-      return Status::Corruption(what + " has " + std::to_string(a.params_size()) + " parameters, the network " +
-                                std::to_string(actor_size));
-    if (int64_t i = FirstNonFinite(a.params().data(), a.params_size()); i >= 0)
-      return Status::Corruption(what + ": parameter " + std::to_string(i) + " is " + NumberText(a.params(i)));
-    return Status::OK();
-  };
   if (state.generation() < 0) return Status::Corruption("ERL state: generation " + std::to_string(state.generation()));
   if (state.population_size() != options.population_size || state.origins_size() != options.population_size)
     return Status::Corruption("ERL state: " + std::to_string(state.population_size()) + " individuals and " +
                               std::to_string(state.origins_size()) + " origins, the run has " +
                               std::to_string(options.population_size));
   for (int slot = 0; slot < state.population_size(); ++slot)
-    if (Status s = check_params(state.population(slot), "ERL individual " + std::to_string(slot)); !s.ok()) return s;
-  if (state.has_champion()) {
-    if (Status s = check_params(state.champion(), "ERL champion"); !s.ok()) return s;
-    if (!std::isfinite(state.champion().fitness()))
-      return Status::Corruption("ERL champion has fitness " + NumberText(state.champion().fitness()));
-  }
+    if (Status s = CheckActorState(state.population(slot), actor_size, "ERL individual " + std::to_string(slot));
+        !s.ok())
+      return s;
+  if (state.has_champion())
+    if (Status s = CheckActorState(state.champion(), actor_size, "ERL champion"); !s.ok()) return s;
   return Status::OK();
 }
 
@@ -223,10 +197,7 @@ Status ErlDriver::RestoreFrom(const ErlDriverState& state, size_t actor_size) {
     population_.emplace_back(state.population(slot).params().begin(), state.population(slot).params().end());
     origins_.push_back(state.origins(slot));
   }
-  champion_ = DriverActor();
-  if (state.has_champion())
-    champion_ = {state.champion().id(), state.champion().fitness(),
-                 std::vector<float>(state.champion().params().begin(), state.champion().params().end())};
+  champion_ = state.has_champion() ? ActorOfState(state.champion()) : DriverActor();
   return Status::OK();
 }
 

@@ -9,25 +9,13 @@
 
 #include "common/nn/actor_file.h"
 #include "common/rng/lcerl_streams.h"
-#include "common/util/finite.h"
 #include "common/util/text.h"
 #include "coordinator/generation_selection.h"
+#include "coordinator/driver_actor_state.h"
 #include "coordinator/run_output.h"
 
 namespace lcerl::coordinator {
 namespace {
-
-void ActorToState(int64_t id, double fitness, const std::vector<float>& params, int evaluations,
-                  DriverActorState* out) {
-  out->set_id(id);
-  out->set_fitness(fitness);
-  out->mutable_params()->Assign(params.begin(), params.end());
-  out->set_evaluations(evaluations);
-}
-
-DriverActor ActorOfState(const DriverActorState& s) {
-  return {s.id(), s.fitness(), std::vector<float>(s.params().begin(), s.params().end())};
-}
 
 // The best of `actors` by BetterActor; nullptr if empty.
 const DriverActor* BestOf(const std::vector<DriverActor>& actors) {
@@ -170,25 +158,27 @@ Status LcerlDriver::Finish() {
 void LcerlDriver::SaveTo(LcerlDriverState* state) const {
   state->Clear();
   state->set_generation(generation_);
-  for (const ArchiveEntry& e : archive_->entries())
-    ActorToState(e.id, e.fitness, e.params, e.evaluations, state->add_archive());
-  if (best_archive_.id >= 0)
-    ActorToState(best_archive_.id, best_archive_.fitness, best_archive_.params, 1, state->mutable_best_archive());
-  for (const DriverActor& a : last_elites_) ActorToState(a.id, a.fitness, a.params, 1, state->add_last_elites());
+  for (const ArchiveEntry& e : archive_->entries()) {
+    DriverActorState* entry = state->add_archive();
+    ActorToState({e.id, e.fitness, e.params}, entry);
+    entry->set_evaluations(e.evaluations);
+  }
+  if (best_archive_.id >= 0) {
+    ActorToState(best_archive_, state->mutable_best_archive());
+    state->mutable_best_archive()->set_evaluations(1);
+  }
+  for (const DriverActor& a : last_elites_) {
+    DriverActorState* elite = state->add_last_elites();
+    ActorToState(a, elite);
+    elite->set_evaluations(1);
+  }
 }
 
 Status LcerlDriver::CheckState(const LcerlDriverState& state, const config::LcerlConfig& lcerl, size_t actor_size) {
   // A checkpoint's CRC says its bytes are the ones written, not that they make sense: sizes, finiteness and
   // counts.
   auto check = [actor_size](const DriverActorState& a, const char* where) {
-    const std::string actor = std::string(where) + " actor " + std::to_string(a.id());
-    if (a.params_size() != static_cast<int>(actor_size))
-      return Status::Corruption(actor + " has " + std::to_string(a.params_size()) + " parameters, the network " +
-                                std::to_string(actor_size));
-    if (!std::isfinite(a.fitness())) return Status::Corruption(actor + " has fitness " + NumberText(a.fitness()));
-    if (int64_t i = FirstNonFinite(a.params().data(), a.params_size()); i >= 0)
-      return Status::Corruption(actor + ": parameter " + std::to_string(i) + " is " + NumberText(a.params(i)));
-    return Status::OK();
+    return CheckActorState(a, actor_size, std::string(where) + " actor " + std::to_string(a.id()));
   };
   if (state.generation() < 0)
     return Status::Corruption("generation " + std::to_string(state.generation()) + " is negative");

@@ -8,6 +8,26 @@
 
 namespace lcerl::coordinator {
 
+Status RunGenerations(const config::RunConfig& config, const std::string& out_dir, DriverPorts* ports,
+                      const Driver& driver, const std::function<Status()>& generation, io::OutputRecord* output) {
+  while (!ports->TrainingDone()) {
+    if (Status s = ports->BetweenEpisodes(driver); !s.ok()) return s;
+    if (Status s = generation(); !s.ok()) return s;
+  }
+  if (Status s = ports->EndTraining(); !s.ok()) return s;
+  const DriverActor& champion = driver.best_archive();
+  return WriteRunOutput(config, out_dir, ports, champion.id >= 0 ? &champion : nullptr, champion, driver.generation(),
+                        output);
+}
+
+StatusOr<bool> EpisodesWhole(const std::vector<EliteEpisode>& episodes, size_t expected, const DriverPorts& ports,
+                             int64_t generation) {
+  if (episodes.size() == expected && (episodes.empty() || episodes.back().whole)) return true;
+  if (ports.TrainingDone()) return false;
+  return Status::Internal("generation " + std::to_string(generation) + ": " + std::to_string(episodes.size()) + " of " +
+                          std::to_string(expected) + " episodes came back, and the budget is not reached");
+}
+
 Status WriteRunOutput(const config::RunConfig& config, const std::string& out_dir, DriverPorts* ports,
                       const DriverActor* best_elite, const DriverActor& best_archive, int64_t generations,
                       io::OutputRecord* output) {

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "common/config/lcerl_config.pb.h"
 #include "common/io/run_records.h"
@@ -13,6 +15,18 @@
 #include "coordinator/driver_ports.h"
 
 namespace lcerl::coordinator {
+
+// The run of a driver whose candidate output is its last generation's champion (driver.best_archive(): ERL,
+// CEM-RL): generation() until the budget, the ports' BetweenEpisodes at the top of each, then EndTraining and
+// WriteRunOutput.
+Status RunGenerations(const config::RunConfig& config, const std::string& out_dir, DriverPorts* ports,
+                      const Driver& driver, const std::function<Status()>& generation, io::OutputRecord* output);
+
+// Whether a generation's `expected` evaluation episodes all came back whole: false when the budget cut them (the
+// generation then ends without a selection); Internal, naming the generation, when some are missing though the
+// budget is not reached.
+StatusOr<bool> EpisodesWhole(const std::vector<EliteEpisode>& episodes, size_t expected, const DriverPorts& ports,
+                             int64_t generation);
 
 // best_elite: null when no generation ran (the RL actor is then the output); best_archive: id -1 when none.
 // *output: what output.json says.
