@@ -125,12 +125,8 @@ Status CemRlDriver::Generation() {
   // 5. The mean, the policy CEM-RL reports.
   if (Status s = ports_->SetRlActor(cem_->MeanParams()); !s.ok()) return s;
 
-  const StepCounts end = ports_->Counts();
-  record.counted_steps_end = end.counted_steps;
-  record.total_env_steps_end = end.total_env_steps;
   ++generation_;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return ports_->GenerationDone(record, seconds);
+  return ReportGeneration(ports_, wall_start, &record);
 }
 
 void CemRlDriver::SaveTo(CemRlDriverState* state) const {

@@ -155,12 +155,8 @@ Status ErlDriver::Generation() {
   }
   origins_ = std::move(origins);
 
-  const StepCounts end = ports_->Counts();
-  record.counted_steps_end = end.counted_steps;
-  record.total_env_steps_end = end.total_env_steps;
   ++generation_;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return ports_->GenerationDone(record, seconds);
+  return ReportGeneration(ports_, wall_start, &record);
 }
 
 void ErlDriver::SaveTo(ErlDriverState* state) const {

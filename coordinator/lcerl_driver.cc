@@ -127,13 +127,10 @@ Status LcerlDriver::Generation() {
   }
   if (best_archive_.id >= 0) ports_->BestArchiveChanged(best_archive_);
 
-  const StepCounts end = ports_->Counts();
   io::GenerationRecord record;
   record.generation = generation_;
   record.counted_steps = start.counted_steps;
   record.total_env_steps = start.total_env_steps;
-  record.counted_steps_end = end.counted_steps;
-  record.total_env_steps_end = end.total_env_steps;
   record.f_before = f_before;
   for (DriverChild& c : children) record.children.push_back(std::move(c.record));
   for (const ArchiveEntry& e : archive_->entries()) record.archive.push_back({e.id, e.fitness});
@@ -146,8 +143,7 @@ Status LcerlDriver::Generation() {
     record.elite_steps.push_back(e.steps);
   }
   ++generation_;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return ports_->GenerationDone(record, seconds);
+  return ReportGeneration(ports_, wall_start, &record);
 }
 
 Status LcerlDriver::Finish() {

@@ -20,6 +20,14 @@ Status RunGenerations(const config::RunConfig& config, const std::string& out_di
                         output);
 }
 
+Status ReportGeneration(DriverPorts* ports, std::chrono::steady_clock::time_point start, io::GenerationRecord* record) {
+  const StepCounts end = ports->Counts();
+  record->counted_steps_end = end.counted_steps;
+  record->total_env_steps_end = end.total_env_steps;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return ports->GenerationDone(*record, seconds);
+}
+
 StatusOr<bool> EpisodesWhole(const std::vector<EliteEpisode>& episodes, size_t expected, const DriverPorts& ports,
                              int64_t generation) {
   if (episodes.size() == expected && (episodes.empty() || episodes.back().whole)) return true;

@@ -4,6 +4,7 @@
 // (lcerl sweep). Shared by every driver, so that every algorithm's output files mean the same.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -21,6 +22,10 @@ namespace lcerl::coordinator {
 // WriteRunOutput.
 Status RunGenerations(const config::RunConfig& config, const std::string& out_dir, DriverPorts* ports,
                       const Driver& driver, const std::function<Status()>& generation, io::OutputRecord* output);
+
+// A generation's record completed and reported (GenerationDone): its end counts are the ports' now, its wall
+// time the time since start.
+Status ReportGeneration(DriverPorts* ports, std::chrono::steady_clock::time_point start, io::GenerationRecord* record);
 
 // Whether a generation's `expected` evaluation episodes all came back whole: false when the budget cut them (the
 // generation then ends without a selection); Internal, naming the generation, when some are missing though the
