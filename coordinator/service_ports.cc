@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "common/dds/actor_message.h"
 #include "common/dds/vocabulary.h"
@@ -12,13 +13,6 @@
 #include "coordinator/run_metrics.h"
 
 namespace lcerl::coordinator {
-namespace {
-
-// Elite tasks per ELITES command in lockstep: the learner's inbox (learner_service.cc) holds 256 unapplied tasks,
-// and two windows are out at a time.
-constexpr size_t kEliteWindow = 64;
-
-}  // namespace
 
 ServicePorts::ServicePorts(dds::RoleProcess& role, CoordinatorLink* link, ServiceMetrics* metrics,
                            std::function<Status()> between_episodes)
@@ -447,7 +441,7 @@ uint64_t ServicePorts::SubmitElite(uint64_t g, const DriverActor& elite, uint64_
 Status ServicePorts::GenerationDone(const io::GenerationRecord& record, double seconds) {
   metrics_->Generation(record, seconds);
   if (Status s = generations_file_->Append(io::GenerationJson(record)); !s.ok()) return s;
-  double best = record.f_before;
+  double best = -std::numeric_limits<double>::infinity();
   for (const io::ChildRecord& child : record.children) best = std::max(best, child.fitness);
   spdlog::info("generation {} done: j = {}, {} children, best fitness {:.1f}", record.generation, counted(),
                record.children.size(), best);
@@ -456,18 +450,18 @@ Status ServicePorts::GenerationDone(const io::GenerationRecord& record, double s
 
 Status ServicePorts::LockstepElites(uint64_t g, const std::vector<DriverActor>& elites,
                                     const std::vector<uint64_t>& streams, std::vector<EliteEpisode>* episodes) {
-  // Two windows of kEliteWindow out at most: 128 unapplied tasks, within the learner's inbox of 256.
-  const size_t n = elites.size();
+  // Two windows out at most: within the learner's inbox (service.elite_window <= config::kLearnerEliteInbox / 2).
+  const size_t n = elites.size(), window_size = static_cast<size_t>(config_.service().elite_window());
   std::vector<uint64_t> tasks;
   auto submit_window = [&] {
-    for (size_t end = std::min(n, tasks.size() + kEliteWindow); tasks.size() < end;)
+    for (size_t end = std::min(n, tasks.size() + window_size); tasks.size() < end;)
       tasks.push_back(SubmitElite(g, elites[tasks.size()], streams[tasks.size()]));
   };
   submit_window();
   submit_window();
-  for (size_t from = 0; from < tasks.size(); from += kEliteWindow) {
+  for (size_t from = 0; from < tasks.size(); from += window_size) {
     const std::vector<uint64_t> window(tasks.begin() + static_cast<std::ptrdiff_t>(from),
-                                       tasks.begin() + static_cast<std::ptrdiff_t>(std::min(tasks.size(), from + kEliteWindow)));
+                                       tasks.begin() + static_cast<std::ptrdiff_t>(std::min(tasks.size(), from + window_size)));
     if (Status s = LockstepWindow(window, episodes); !s.ok()) return s;
     if (counted() < budget_) submit_window();
   }

@@ -111,9 +111,9 @@ class ServicePorts : public DriverPorts, public CurveRows::Ports {
   // Asks the learner for `count` states drawn without replacement from source (PERSONAL or REPLAY) with the
   // stream (name, index); the reply comes under request id.
   void SendStateRequest(uint64_t id, std::string_view source, int count, uint64_t index, std::string_view stream);
-  // Elites in lockstep: windows of their tasks go to the workers, at most two windows ahead of the learner (whose
-  // inbox holds a bounded number of unapplied tasks); the learner applies each window's transitions in E's order
-  // (LockstepWindow: the budget cut checked), and no window goes out once the budget is reached.
+  // Elites in lockstep: windows of service.elite_window tasks go to the workers, at most two windows ahead of the
+  // learner (whose inbox holds a bounded number of unapplied tasks); the learner applies each window's transitions
+  // in E's order (LockstepWindow: the budget cut checked), and no window goes out once the budget is reached.
   Status LockstepElites(uint64_t generation, const std::vector<DriverActor>& elites,
                         const std::vector<uint64_t>& streams, std::vector<EliteEpisode>* episodes);
   Status LockstepWindow(const std::vector<uint64_t>& elite_tasks, std::vector<EliteEpisode>* episodes);

@@ -103,7 +103,7 @@ class LearnerService::Impl {
   std::optional<Clock::time_point> run_start_;  // the first command's arrival: busy fraction's denominator
   Clock::time_point last_status_ = Clock::now(), rate_since_ = Clock::now();
   int64_t rate_updates_ = 0;
-  static constexpr size_t kMaxPendingTasks = 256;
+  static constexpr size_t kMaxPendingTasks = config::kLearnerEliteInbox;
   // Declared last: destroyed first, so that its side thread's last jobs still find the writers they publish on.
   std::unique_ptr<LearnerRun> run_;
 };

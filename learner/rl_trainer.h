@@ -51,7 +51,8 @@ class RlTrainer {
              bool rl_step);
   void Update();
   // CEM-RL's gradient steps on *actor (learner/cemrl_gradient.h) with this trainer's TD3 and D (TD3 only; D
-  // non-empty). The critics' updates count in updates() and update_seconds(); a non-finite loss sets health().
+  // non-empty). The critics' updates count in updates(); the time of both parts in update_seconds(); a non-finite
+  // loss sets health().
   void TrainIndividual(const CemRlGradientOptions& options, Rng& rng, std::vector<float>* actor);
 
   // What the updates did, for status and metrics: the latest update's critic loss, the latest actor update's

@@ -393,6 +393,7 @@ Status ValidateRunConfig(const RunConfig& c, const std::string& source) {
   check.Positive(c.service().workers(), "service.workers");
   check.Positive(c.service().tasks_per_worker(), "service.tasks_per_worker");
   check.InRange(c.service().transition_batch(), 1, 4096, "service.transition_batch");
+  check.InRange(c.service().elite_window(), 1, kLearnerEliteInbox / 2, "service.elite_window");
   check.Positive(c.service().worker_lease_seconds(), "service.worker_lease_seconds");
   check.Require(c.service().update_to_data_ratio() > 0 && c.service().update_to_data_ratio() <= 1000,
                 "service.update_to_data_ratio", "must be in (0, 1000] (TD3 updates per counted step)");

@@ -41,6 +41,10 @@ StatusOr<RunConfig> LoadRunConfig(const std::string& path, const std::vector<std
 // effective values. Fields without a schema default (task options meaning "the task's own default") stay unset.
 void FillDefaults(RunConfig* config);
 
+// The unapplied elite tasks the learner service holds (learner/elite_inbox.h); service.elite_window is at most
+// half of it, since two windows are out at a time.
+inline constexpr int kLearnerEliteInbox = 256;
+
 // ERL's elites: max(1, int(elite_fraction x population_size)), as their code computes them.
 int ErlElites(const ErlConfig& erl);
 // Whether the algorithm runs a population over the driver ports (coordinator/driver_ports.h): LCERL, ERL and

@@ -90,14 +90,14 @@ int Train(int argc, char** argv) {
   ArgParser p("lcerl train",
               "A whole run on this host. Runners: service (LCERL's default): a coordinator, a learner and N\n"
               "workers as processes over DDS (docs/service.md); reference: the sequential reference of\n"
-              "Algorithm 1 (or ERL's loop) in this process (TD3, DDPG and SAC always run the embedded\n"
-              "single-process trainer; ERL runs in the reference runner unless --runner service, lockstep\n"
-              "only). Writes config.pbtxt, curve.csv,\n"
-              "generations.jsonl, final_actor.pb (and for LCERL and ERL output.json,\n"
-              "best_archive_actor.pb), metrics/, logs/, launches.jsonl and checkpoints/ into --out (default:\n"
-              "output_dir of the config); refuses a directory that holds a run unless --overwrite. --resume DIR\n"
-              "continues a service run or a reference-runner run (LCERL, ERL, TD3, DDPG, SAC) from its newest\n"
-              "checkpoint (the runner that made it, found from its checkpoints). Ctrl-C or SIGTERM: the run\n"
+              "Algorithm 1 (or ERL's or CEM-RL's loop) in this process (TD3, DDPG and SAC always run the\n"
+              "embedded single-process trainer; ERL and CEM-RL run in the reference runner, ERL in the\n"
+              "lockstep service with --runner service). Writes config.pbtxt, curve.csv, generations.jsonl,\n"
+              "final_actor.pb (and for LCERL, ERL and CEM-RL output.json, best_archive_actor.pb), metrics/,\n"
+              "logs/, launches.jsonl and checkpoints/ into --out (default: output_dir of the config); refuses\n"
+              "a directory that holds a run unless --overwrite. --resume DIR continues a service run or a\n"
+              "reference-runner run (LCERL, ERL, CEM-RL, TD3, DDPG, SAC) from its newest checkpoint (the\n"
+              "runner that made it, found from its checkpoints). Ctrl-C or SIGTERM: the run\n"
               "takes a checkpoint first (Ctrl-C again stops at once); exit 130.");
   cf.AddTo(p);
   AddCommonFlags(p, &common);
@@ -138,22 +138,27 @@ int Train(int argc, char** argv) {
     return UsageError("lcerl train", Status::InvalidArgument(
                                          out_dir + " holds a run: --resume " + out_dir + " to continue it, --overwrite "
                                          "to start it afresh, or --out another directory"));
-  const bool lcerl = config->algorithm() == config::LCERL;
-  // A resume continues under the runner whose checkpoints the run directory holds.
+  const config::Algorithm algorithm = config->algorithm();
+  const bool lcerl = algorithm == config::LCERL, population = config::IsPopulationAlgorithm(algorithm);
+  // A resume continues under the runner whose checkpoints the run directory holds (the reference runner's first,
+  // when there are both).
   const std::string checkpoint_dir = out_dir + "/checkpoints";
   const bool reference_checkpoints = !resume.empty() && !io::ListCheckpoints(checkpoint_dir, "reference").empty();
   const bool service_checkpoints = !resume.empty() && !io::ListCheckpoints(checkpoint_dir, "coordinator").empty();
-  if (!resume.empty() && lcerl && !reference_checkpoints && !service_checkpoints)
+  if (!resume.empty() && population && !reference_checkpoints && !service_checkpoints)
     return UsageError("lcerl train", Status::NotFound(checkpoint_dir + ": no checkpoint: " + resume + " cannot be "
                                                       "continued (--overwrite starts it afresh)"));
-  if (runner.empty()) runner = service_checkpoints || (lcerl && !reference_checkpoints) ? "service" : "reference";
-  if (runner == "service" && !config::ServiceRuns(config->algorithm()))
+  if (runner.empty()) runner = !reference_checkpoints && (service_checkpoints || lcerl) ? "service" : "reference";
+  if (runner == "service" && !config::ServiceRuns(algorithm))
     return UsageError("lcerl train", Status::InvalidArgument(
                                          "--runner service runs LCERL and ERL configs; " +
-                                         config::Algorithm_Name(config->algorithm()) +
-                                         (config::IsPopulationAlgorithm(config->algorithm())
-                                              ? " runs in the reference runner for now (--runner reference)"
-                                              : " runs in the embedded trainer (--runner reference)")));
+                                         config::Algorithm_Name(algorithm) +
+                                         (population ? " runs in the reference runner for now (--runner reference)"
+                                                     : " runs in the embedded trainer (--runner reference)")));
+  if (runner == "service" && !lcerl && config->service().mode() == config::ASYNC)
+    return UsageError("lcerl train", Status::InvalidArgument(config::Algorithm_Name(algorithm) +
+                                                             " needs service.mode LOCKSTEP (async mode runs LCERL "
+                                                             "only)"));
 
   std::error_code ec;
   if (overwrite)  // what a resume would read, or a new run would append to

@@ -381,6 +381,31 @@ TEST(ResumeTest, ResumeRefusesADirectoryWithoutARunAndANewRunRefusesToOverwrite)
   EXPECT_NE(text.find("no checkpoint"), std::string::npos) << text;
 }
 
+// `--runner service` for an algorithm the service does not run, or in a mode it does not run it in, is a usage
+// error that says why, before anything is written or started.
+TEST(ResumeTest, TrainRefusesAServiceRunOfAnAlgorithmOrModeItDoesNotRunSayingWhy) {
+  struct Refused {
+    const char* config;
+    const char* mode;
+    const char* says;
+  };
+  for (const Refused& r : {Refused{"cemrl", "lockstep", "CEMRL runs in the reference runner"},
+                           Refused{"td3", "lockstep", "TD3 runs in the embedded trainer"},
+                           Refused{"erl", "async", "ERL needs service.mode LOCKSTEP"}}) {
+    const std::string out = TempDir(std::string("refused-") + r.config);
+    const std::string says = r.says;
+    const std::string config = SourcePath(std::string("deploy/configs/") + r.config + ".pbtxt");
+    Subprocess train({BinPath("lcerl"), "train", "--config", config, "--runner", "service", "--mode", r.mode, "--out",
+                      out},
+                     /*merge_stderr=*/true);
+    std::string text;
+    for (auto line = train.ReadLine(30s); line; line = train.ReadLine(30s)) text += *line + "\n";
+    EXPECT_EQ(train.Wait(), 2) << text;
+    EXPECT_NE(text.find(says), std::string::npos) << text;
+    EXPECT_FALSE(std::filesystem::exists(out + "/config.pbtxt")) << r.config;
+  }
+}
+
 // The first cell of every data line of a CSV file (curve.csv's step), or the value after "key": of every line
 // of a JSON-lines file, as numbers in file order.
 std::vector<int64_t> CurveSteps(const std::string& path) {

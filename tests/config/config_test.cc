@@ -148,6 +148,8 @@ TEST(ConfigTest, InvalidConfigsNameFileFieldAndProblem) {
   ExpectError(LoadRunConfig("", {"erl.episodes_per_actor=101"}), {"erl.episodes_per_actor", "101"});
   EXPECT_TRUE(LoadRunConfig("", {"erl.elite_fraction=0.5"}).ok());
   EXPECT_TRUE(LoadRunConfig("", {"algorithm=ERL", "erl.learner=TD3", "erl.elite_fraction=0"}).ok());
+  ExpectError(LoadRunConfig("", {"service.elite_window=129"}), {"service.elite_window", "129"});
+  ExpectError(LoadRunConfig("", {"service.elite_window=0"}), {"service.elite_window"});
   ExpectError(LoadRunConfig("", {"cemrl.population_size=7"}), {"cemrl.population_size", "even", "7"});
   ExpectError(LoadRunConfig("", {"cemrl.trained_individuals=11"}), {"cemrl.trained_individuals", "11"});
   ExpectError(LoadRunConfig("", {"cemrl.parents=0"}), {"cemrl.parents"});
@@ -217,6 +219,16 @@ TEST(ConfigTest, RunIdIsSharedByProcessesOfOneRunAndDiffersBetweenRuns) {
   EXPECT_NE(EffectiveRunId(*a), EffectiveRunId(*other_seed));
   EXPECT_EQ(EffectiveRunId(*named), "my-run");
   EXPECT_EQ(EffectiveRunId(*a).rfind("run-", 0), 0u);
+}
+
+// The elite episodes' noise, one rule for both runners: LCERL's field; ERL and CEM-RL evaluate noise-free whatever
+// the field says.
+TEST(ConfigTest, EliteExplorationNoiseIsLcerlsFieldAndZeroForTheOtherPopulations) {
+  for (const auto& [algorithm, noise] : {std::pair{"LCERL", 0.1}, std::pair{"ERL", 0.0}, std::pair{"CEMRL", 0.0}}) {
+    auto c = LoadRunConfig("", {std::string("algorithm=") + algorithm, "lcerl.elite_exploration_noise=0.1"});
+    ASSERT_TRUE(c.ok()) << c.status().ToString();
+    EXPECT_EQ(EliteExplorationNoise(*c), noise) << algorithm;
+  }
 }
 
 TEST(ConfigTest, ShippedConfigsLoadAndValidate) {

@@ -224,16 +224,25 @@ TEST(CemRlDriverTest, TheDistributionIsRefittedToTheSamplesAsEvaluatedAndItsMean
   EXPECT_NE(ports.rl_params_, initial);
 }
 
+// 1.5 generations: the second is cut in its third episode, with and without gradient steps before it; the cut
+// generation is not refitted, and its samples (trained or not) are not the RL actor.
 TEST(CemRlDriverTest, TheBudgetEndsAGenerationWithoutARefit) {
-  // 1.5 generations: the second is cut in its third episode.
-  const config::RunConfig config = Config(kGenerationSteps + 100);
-  FakePorts ports(kGenerationSteps + 100);
-  CemRlDriver driver(config, Options(1000000), TempDir("cut"), &ports);
-  ASSERT_TRUE(driver.Run().ok());
-  ASSERT_EQ(ports.records.size(), 1u);
-  EXPECT_EQ(driver.generation(), 1);
-  EXPECT_EQ(std::count(ports.calls.begin(), ports.calls.end(), "set_rl"), 1);
-  EXPECT_EQ(driver.output().generations, 1);
+  for (const int64_t gradient_start : {int64_t{1000000}, int64_t{0}}) {
+    const config::RunConfig config = Config(kGenerationSteps + 100);
+    FakePorts ports(kGenerationSteps + 100);
+    CemRlDriver driver(config, Options(gradient_start), TempDir("cut"), &ports);
+    ASSERT_TRUE(driver.Run().ok());
+    ASSERT_EQ(ports.records.size(), 1u);
+    EXPECT_EQ(driver.generation(), 1);
+    EXPECT_EQ(ports.trained.size(), gradient_start == 0 ? 1u : 0u);
+    EXPECT_EQ(std::count(ports.calls.begin(), ports.calls.end(), "set_rl"), 1);
+    EXPECT_EQ(driver.output().generations, 1);
+    CemRlDriverState state;
+    driver.SaveTo(&state);
+    EXPECT_EQ(state.generation(), 1) << "the cut generation was counted";
+    EXPECT_EQ(std::vector<float>(state.mean().begin(), state.mean().end()), ports.rl_params_)
+        << "the mean is the one the last whole generation made the RL actor";
+  }
 }
 
 TEST(CemRlDriverTest, ANonFiniteFitnessStopsTheRunNamingTheSample) {

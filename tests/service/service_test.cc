@@ -540,9 +540,9 @@ TEST(ServiceWorkers, KilledWorkerTasksReissuedExactlyOnceAndLateJoinerServes) {
 
 // ERL (coordinator/erl_driver.h) through the service: its population's episodes are ELITE tasks on the workers and
 // its RL episodes the learner's, in the reference runner's order, so the files are the reference run's bit for
-// bit. 10 individuals x 7 episodes are 70 tasks a generation: more than one window of ELITES (service_ports.cc),
-// with the second out while the learner applies the first. An LCERL noise setting reaches neither runner's ERL
-// episodes (config::EliteExplorationNoise).
+// bit. 10 individuals x 7 episodes are 70 tasks a generation: with service.elite_window 8, nine ELITES commands
+// (service_ports.cc), each window sent while the learner applies the one before, and the budget ends the third
+// generation in one of its windows.
 std::vector<std::string> ErlSets() {
   return {"algorithm=ERL", "erl.population_size=10", "erl.episodes_per_actor=7", "erl.sync_period=1",
           "budget.counted_steps=12000", "lcerl.elite_exploration_noise=0.1"};
@@ -565,6 +565,7 @@ TEST(ServiceLockstep, ErlMatchesReferenceBitForBit) {
   run.domain = 201;
   run.out = TempDir("erl");
   run.sets = ErlSets();
+  run.sets.push_back("service.elite_window=8");
   ASSERT_EQ(RunService(run), 0);
   ExpectSameAsReference(run.out, run.sets);
   const std::string& ref = ReferenceDir(run.sets);
@@ -577,6 +578,8 @@ TEST(ServiceLockstep, ErlMatchesReferenceBitForBit) {
   ASSERT_NE(steps_at, std::string::npos) << first;
   const std::string steps = first.substr(steps_at, first.find(']', steps_at) - steps_at);
   EXPECT_EQ(std::count(steps.begin(), steps.end(), ','), 69) << "70 population episodes in generation 0: " << first;
+  const std::string last = generations.substr(generations.rfind('\n', generations.size() - 2) + 1);
+  EXPECT_LT(JsonInt(last, "counted_steps_end"), 12000) << "the budget cut no generation: " << last;
   const std::string json = ReadFile(run.out + "/service.json");
   EXPECT_GT(JsonInt(json, "elite_transitions_expected"), 0) << json;
   EXPECT_EQ(JsonInt(json, "elite_transitions_applied"), JsonInt(json, "elite_transitions_expected")) << json;
